@@ -1,0 +1,257 @@
+//! Shared vocabulary for grasp analysis: contacts, grasps, friction, wrenches and
+//! the stage traits of the generate-and-test planner (chapter §6.2 and §6.6.1).
+//!
+//! Every value is validated when it is built, so that code further down never sees
+//! a NaN, a zero-length normal or a non-positive friction coefficient.
+//!
+//! ```
+//! use grasp::{Contact, Friction, Grasp, TorqueReference};
+//! let top = Contact::new([0.0, 0.0, 0.05], [0.0, 0.0, 1.0])?;
+//! let bottom = Contact::new([0.0, 0.0, -0.05], [0.0, 0.0, -1.0])?;
+//! let grasp = Grasp::new(vec![top, bottom])?;
+//! assert_eq!(grasp.len(), 2);
+//! assert!(Friction::new(0.0).is_err());
+//! let r = TorqueReference::new([0.0; 3], 0.05)?;
+//! assert_eq!(r.length(), 0.05);
+//! # Ok::<(), grasp::Error>(())
+//! ```
+
+mod quality;
+
+pub use quality::{Bounds, Quality, QualityEvaluator, QualityReport, Witness};
+
+use nalgebra::{Point3, Unit, Vector3, Vector6};
+
+/// A wrench `(f, τ)`: force in N first, then torque, as in eq. (6.2).
+///
+/// Where a torque length λ is in use, the torque part is `τ / λ` and so also in N.
+pub type Wrench = Vector6<f64>;
+
+/// Shortest normal vector accepted before normalisation (dimensionless).
+///
+/// A normal read from a file is normalised; one shorter than this has no direction.
+pub const MIN_NORMAL_NORM: f64 = 1e-9;
+
+/// The errors of the core types.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A value that must be finite was NaN or infinite.
+    #[error("{what} is not finite: {value}")]
+    NonFinite { what: &'static str, value: f64 },
+    /// The friction coefficient must be positive.
+    #[error("friction coefficient must be positive and finite, got {mu}")]
+    Friction { mu: f64 },
+    /// A normal too short to have a direction.
+    #[error("normal {normal:?} has length {norm:e}, below {min:e}")]
+    ZeroNormal { normal: [f64; 3], norm: f64, min: f64 },
+    /// The torque length λ must be positive.
+    #[error("torque length must be positive and finite, got {length} m")]
+    TorqueLength { length: f64 },
+    /// A grasp needs at least one contact.
+    #[error("a grasp needs at least one contact")]
+    EmptyGrasp,
+}
+
+fn finite3(what: &'static str, v: [f64; 3]) -> Result<(), Error> {
+    match v.iter().find(|x| !x.is_finite()) {
+        Some(&value) => Err(Error::NonFinite { what, value }),
+        None => Ok(()),
+    }
+}
+
+/// A friction coefficient μ > 0 (Coulomb, eq. 6.1).
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+pub struct Friction(f64);
+
+impl Friction {
+    /// Checks that `mu` is finite and positive.
+    pub fn new(mu: f64) -> Result<Self, Error> {
+        if mu.is_finite() && mu > 0.0 { Ok(Self(mu)) } else { Err(Error::Friction { mu }) }
+    }
+
+    /// The coefficient μ (dimensionless).
+    pub fn mu(self) -> f64 {
+        self.0
+    }
+
+    /// Half-angle of the friction cone, `atan μ`, in rad.
+    pub fn half_angle(self) -> f64 {
+        self.0.atan()
+    }
+}
+
+/// A point contact with friction: a point on the object surface and the outward unit
+/// surface normal there, both in the object frame.
+///
+/// The finger pushes along −n, so a contact force `f` satisfies `f·n ≤ 0` (eq. 6.1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    point: Point3<f64>,
+    normal: Unit<Vector3<f64>>,
+}
+
+impl Contact {
+    /// Builds a contact from a point in m and an outward normal of any positive length,
+    /// which is normalised.
+    pub fn new(point: [f64; 3], normal: [f64; 3]) -> Result<Self, Error> {
+        finite3("contact point", point)?;
+        finite3("contact normal", normal)?;
+        let n = Vector3::from(normal);
+        let norm = n.norm();
+        if norm < MIN_NORMAL_NORM {
+            return Err(Error::ZeroNormal { normal, norm, min: MIN_NORMAL_NORM });
+        }
+        Ok(Self { point: Point3::from(point), normal: Unit::new_unchecked(n / norm) })
+    }
+
+    /// The contact point, in m.
+    pub fn point(&self) -> Point3<f64> {
+        self.point
+    }
+
+    /// The outward unit surface normal.
+    pub fn normal(&self) -> Unit<Vector3<f64>> {
+        self.normal
+    }
+
+    /// The same contact moved by a rigid motion `x ↦ R x + t`.
+    pub fn transformed(&self, rotation: &nalgebra::Rotation3<f64>, translation: &Vector3<f64>) -> Self {
+        Self {
+            point: rotation * self.point + translation,
+            normal: Unit::new_normalize(rotation * self.normal.into_inner()),
+        }
+    }
+}
+
+/// A grasp: one point contact per finger (a precision grasp, §6.2.1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grasp {
+    contacts: Vec<Contact>,
+}
+
+impl Grasp {
+    /// A grasp of one or more contacts.
+    pub fn new(contacts: Vec<Contact>) -> Result<Self, Error> {
+        if contacts.is_empty() { Err(Error::EmptyGrasp) } else { Ok(Self { contacts }) }
+    }
+
+    /// The contacts, in the order given.
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+
+    /// The number of contacts `k`.
+    pub fn len(&self) -> usize {
+        self.contacts.len()
+    }
+
+    /// Never true: a grasp has at least one contact.
+    pub fn is_empty(&self) -> bool {
+        self.contacts.is_empty()
+    }
+
+    /// The grasp with one more contact.
+    pub fn with_contact(&self, contact: Contact) -> Self {
+        let mut contacts = self.contacts.clone();
+        contacts.push(contact);
+        Self { contacts }
+    }
+
+    /// Every contact moved by the same rigid motion.
+    pub fn transformed(&self, rotation: &nalgebra::Rotation3<f64>, translation: &Vector3<f64>) -> Self {
+        Self { contacts: self.contacts.iter().map(|c| c.transformed(rotation, translation)).collect() }
+    }
+}
+
+/// The point `r` about which torques are taken and the torque length λ that turns
+/// torques into forces (`τ / λ`, in N), fig. 6.2.
+///
+/// The default is `r = 0` and λ = 1 m; with an object, use its centre of mass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorqueReference {
+    origin: Point3<f64>,
+    length: f64,
+}
+
+impl Default for TorqueReference {
+    fn default() -> Self {
+        Self { origin: Point3::origin(), length: 1.0 }
+    }
+}
+
+impl TorqueReference {
+    /// A reference point `origin` in m and a torque length in m.
+    pub fn new(origin: [f64; 3], length: f64) -> Result<Self, Error> {
+        finite3("reference point", origin)?;
+        if !(length.is_finite() && length > 0.0) {
+            return Err(Error::TorqueLength { length });
+        }
+        Ok(Self { origin: Point3::from(origin), length })
+    }
+
+    /// The point r, in m.
+    pub fn origin(&self) -> Point3<f64> {
+        self.origin
+    }
+
+    /// The torque length λ, in m.
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// The lever arm `(c − r) / λ` of a point, dimensionless.
+    pub fn lever(&self, point: &Point3<f64>) -> Vector3<f64> {
+        (point - self.origin) / self.length
+    }
+
+    /// The same reference moved by a rigid motion.
+    pub fn transformed(&self, rotation: &nalgebra::Rotation3<f64>, translation: &Vector3<f64>) -> Self {
+        Self { origin: rotation * self.origin + translation, length: self.length }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check_contact(point: [f64; 3], normal: [f64; 3], ok: bool) {
+        assert_eq!(Contact::new(point, normal).is_ok(), ok, "{point:?} {normal:?}");
+    }
+
+    #[test]
+    fn contact_validation() {
+        check_contact([0.0; 3], [0.0, 0.0, 2.0], true);
+        check_contact([0.0; 3], [0.0, 0.0, 0.0], false);
+        check_contact([0.0; 3], [1e-12, 0.0, 0.0], false);
+        check_contact([f64::NAN, 0.0, 0.0], [0.0, 0.0, 1.0], false);
+        check_contact([0.0; 3], [f64::INFINITY, 0.0, 1.0], false);
+    }
+
+    #[test]
+    fn normal_is_normalised() {
+        let c = Contact::new([0.0; 3], [0.0, 3.0, 4.0]).unwrap();
+        assert!((c.normal().norm() - 1.0).abs() < 1e-15);
+        assert!((c.normal().y - 0.6).abs() < 1e-15);
+    }
+
+    #[test]
+    fn friction_validation() {
+        for (mu, ok) in [(0.5, true), (0.0, false), (-1.0, false), (f64::NAN, false), (f64::INFINITY, false)] {
+            assert_eq!(Friction::new(mu).is_ok(), ok, "{mu}");
+        }
+    }
+
+    #[test]
+    fn error_names_the_value() {
+        let e = Friction::new(-0.25).unwrap_err().to_string();
+        assert!(e.contains("-0.25"), "{e}");
+        let e = TorqueReference::new([0.0; 3], 0.0).unwrap_err().to_string();
+        assert!(e.contains("0 m"), "{e}");
+    }
+
+    #[test]
+    fn empty_grasp_is_an_error() {
+        assert_eq!(Grasp::new(vec![]), Err(Error::EmptyGrasp));
+    }
+}

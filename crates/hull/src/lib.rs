@@ -1,0 +1,669 @@
+//! Convex hulls in `D` dimensions: built by Quickhull, grown one point at a time
+//! (beneath–beyond), with outward unit facet normals, offsets and a nearest-facet
+//! query, as the incremental quality algorithm of chapter §6.3.3 needs.
+//!
+//! The hull is triangulated: every facet is a simplex of `D` vertices, so a square face
+//! of a cube is two facets with the same hyperplane ([`ConvexHull::distinct_hyperplanes`]
+//! merges them).
+//! The crate knows nothing about grasps.
+//!
+//! ```
+//! use hull::{ConvexHull, HullConfig};
+//! let cube: Vec<[f64; 3]> = (0..8)
+//!     .map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64])
+//!     .collect();
+//! let hull = ConvexHull::<3>::new(&cube, HullConfig::default())?;
+//! assert_eq!(hull.n_vertices(), 8);
+//! assert_eq!(hull.distinct_hyperplanes(1e-9), 6);
+//! assert!(hull.contains(&[0.5, 0.5, 0.5]));
+//! # Ok::<(), hull::HullError>(())
+//! ```
+
+mod affine;
+
+pub use affine::{AffineHull, affine_hull};
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// Default for [`HullConfig::relative_tolerance`].
+pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-10;
+
+/// Numerical settings of a hull.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HullConfig {
+    /// Distance below which a point counts as lying on a facet's hyperplane, relative to
+    /// the largest absolute coordinate of the points the hull was built from
+    /// (dimensionless; the absolute tolerance is in the points' own unit).
+    ///
+    /// A point no further than this outside every facet is inside; a new facet whose
+    /// vertices are flatter than a hundredth of it is refused as degenerate.
+    pub relative_tolerance: f64,
+}
+
+impl Default for HullConfig {
+    fn default() -> Self {
+        Self { relative_tolerance: DEFAULT_RELATIVE_TOLERANCE }
+    }
+}
+
+/// Why a hull could not be built or grown.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum HullError {
+    /// A coordinate was NaN or infinite.
+    #[error("point {index} has a non-finite coordinate {coordinate}: {value}")]
+    NonFinite { index: usize, coordinate: usize, value: f64 },
+    /// Fewer points than a full-dimensional hull needs.
+    #[error("{got} points cannot span {dim} dimensions: at least {need} are needed")]
+    TooFewPoints { got: usize, need: usize, dim: usize },
+    /// The points lie in a lower-dimensional affine subspace.
+    #[error("the points span an affine subspace of dimension {affine_dim}, not {dim}")]
+    LowerDimensional { affine_dim: usize, dim: usize },
+    /// Adding the point would create a facet flatter than the tolerance allows; the hull
+    /// is unchanged.
+    #[error("point {index} is too close to the hull's boundary to insert robustly")]
+    Degenerate { index: usize },
+    /// The tolerance must be positive and finite.
+    #[error("relative tolerance must be positive and finite, got {value}")]
+    BadTolerance { value: f64 },
+}
+
+/// Identifies a facet of a hull while it is alive.
+pub type FacetId = usize;
+
+/// A borrowed view of one facet.
+#[derive(Debug, Clone, Copy)]
+pub struct FacetRef<'a, const D: usize> {
+    /// The facet's id.
+    pub id: FacetId,
+    /// The outward unit normal `n`.
+    pub normal: &'a [f64; D],
+    /// The offset `b` of the hyperplane `n·x = b`; the signed distance of the origin to it
+    /// is `−b`, so for a hull around the origin `b` is the origin's distance to the facet.
+    pub offset: f64,
+    /// Indices of the facet's vertices into [`ConvexHull::points`].
+    pub vertices: &'a [usize; D],
+}
+
+/// The outcome of [`ConvexHull::add_point`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Insertion {
+    /// The point was inside (or within tolerance of) the hull, which is unchanged.
+    Inside,
+    /// The point is now a vertex; `new_facets` facets were created.
+    Added { new_facets: usize },
+}
+
+#[derive(Debug, Clone)]
+struct Facet<const D: usize> {
+    vertices: [usize; D],
+    neighbors: [FacetId; D],
+    normal: [f64; D],
+    offset: f64,
+    alive: bool,
+    generation: u32,
+    visit: u32,
+    visible: bool,
+    outside: Vec<usize>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct HeapEntry {
+    offset: f64,
+    id: FacetId,
+    generation: u32,
+}
+
+impl PartialEq for HeapEntry {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for HeapEntry {}
+impl PartialOrd for HeapEntry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for HeapEntry {
+    // BinaryHeap is a max-heap: reverse so that the smallest offset is on top.
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.offset.total_cmp(&self.offset).then_with(|| other.id.cmp(&self.id))
+    }
+}
+
+/// A new facet computed before the hull is changed.
+struct Pending<const D: usize> {
+    vertices: [usize; D],
+    across: FacetId,
+    replaced: FacetId,
+    apex_slot: usize,
+    normal: [f64; D],
+    offset: f64,
+    neighbors: [usize; D],
+}
+
+/// A triangulated convex hull of points in `D` dimensions.
+#[derive(Debug, Clone)]
+pub struct ConvexHull<const D: usize> {
+    points: Vec<[f64; D]>,
+    facets: Vec<Facet<D>>,
+    free: Vec<FacetId>,
+    n_alive: usize,
+    interior: [f64; D],
+    tolerance: f64,
+    heap: BinaryHeap<HeapEntry>,
+    epoch: u32,
+}
+
+fn dot<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
+    let mut s = 0.0;
+    for i in 0..D {
+        s += a[i] * b[i];
+    }
+    s
+}
+
+pub(crate) fn check_finite<const D: usize>(points: &[[f64; D]]) -> Result<(), HullError> {
+    for (index, p) in points.iter().enumerate() {
+        if let Some((coordinate, &value)) = p.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(HullError::NonFinite { index, coordinate, value });
+        }
+    }
+    Ok(())
+}
+
+impl<const D: usize> ConvexHull<D> {
+    /// Builds the hull of `points` by Quickhull.
+    ///
+    /// Fails with [`HullError::LowerDimensional`] (naming the affine dimension) when the
+    /// points do not span `D` dimensions.
+    pub fn new(points: &[[f64; D]], config: HullConfig) -> Result<Self, HullError> {
+        let rel = config.relative_tolerance;
+        if !(rel.is_finite() && rel > 0.0) {
+            return Err(HullError::BadTolerance { value: rel });
+        }
+        check_finite(points)?;
+        if points.len() < D + 1 {
+            return Err(HullError::TooFewPoints { got: points.len(), need: D + 1, dim: D });
+        }
+        let scale = points.iter().flat_map(|p| p.iter()).fold(0.0f64, |m, x| m.max(x.abs()));
+        let tolerance = rel * scale.max(f64::MIN_POSITIVE);
+        let affine = affine_hull(points, tolerance);
+        if affine.dim() < D {
+            return Err(HullError::LowerDimensional { affine_dim: affine.dim(), dim: D });
+        }
+        let simplex = affine.spanning_indices().to_vec();
+        let mut interior = [0.0; D];
+        for &i in &simplex {
+            for k in 0..D {
+                interior[k] += points[i][k] / (D + 1) as f64;
+            }
+        }
+        let mut hull = Self {
+            points: points.to_vec(),
+            facets: Vec::with_capacity(8 * D),
+            free: Vec::new(),
+            n_alive: 0,
+            interior,
+            tolerance,
+            heap: BinaryHeap::new(),
+            epoch: 0,
+        };
+        hull.init_simplex(&simplex)?;
+        // Assign every other point to the facet it is farthest outside of.
+        let in_simplex = |i: usize| simplex.contains(&i);
+        let all: Vec<FacetId> = (0..hull.facets.len()).collect();
+        for q in (0..points.len()).filter(|&i| !in_simplex(i)) {
+            hull.assign(q, &all);
+        }
+        let mut stack: Vec<FacetId> = all;
+        while let Some(f) = stack.pop() {
+            if !hull.facets[f].alive || hull.facets[f].outside.is_empty() {
+                continue;
+            }
+            let outside = &hull.facets[f].outside;
+            let far = *outside
+                .iter()
+                .max_by(|&&a, &&b| hull.distance(f, a).total_cmp(&hull.distance(f, b)))
+                .expect("non-empty");
+            let (new, orphans) = match hull.insert(far, f) {
+                Ok(x) => x,
+                Err(HullError::Degenerate { .. }) => {
+                    // The farthest point cannot be inserted robustly: it lies within
+                    // rounding of the hull; drop it and go on with the rest.
+                    hull.facets[f].outside.retain(|&q| q != far);
+                    stack.push(f);
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
+            for q in orphans.into_iter().filter(|&q| q != far) {
+                hull.assign(q, &new);
+            }
+            stack.extend(new.iter().copied().filter(|&g| !hull.facets[g].outside.is_empty()));
+        }
+        hull.clean_heap();
+        Ok(hull)
+    }
+
+    fn init_simplex(&mut self, simplex: &[usize]) -> Result<(), HullError> {
+        // Facet `i` leaves out simplex vertex `i`; its neighbour opposite vertex `j` is
+        // facet `j`.
+        for i in 0..=D {
+            let mut vertices = [0; D];
+            let mut neighbors = [0; D];
+            let mut slot = 0;
+            for j in 0..=D {
+                if j != i {
+                    vertices[slot] = simplex[j];
+                    neighbors[slot] = j;
+                    slot += 1;
+                }
+            }
+            let (normal, offset) =
+                self.hyperplane(&vertices).ok_or(HullError::LowerDimensional { affine_dim: D - 1, dim: D })?;
+            self.push_facet(vertices, neighbors, normal, offset);
+        }
+        Ok(())
+    }
+
+    fn push_facet(&mut self, vertices: [usize; D], neighbors: [FacetId; D], normal: [f64; D], offset: f64) -> FacetId {
+        let id = if let Some(id) = self.free.pop() {
+            let f = &mut self.facets[id];
+            f.vertices = vertices;
+            f.neighbors = neighbors;
+            f.normal = normal;
+            f.offset = offset;
+            f.alive = true;
+            f.generation = f.generation.wrapping_add(1);
+            f.visible = false;
+            f.outside.clear();
+            id
+        } else {
+            self.facets.push(Facet {
+                vertices,
+                neighbors,
+                normal,
+                offset,
+                alive: true,
+                generation: 0,
+                visit: 0,
+                visible: false,
+                outside: Vec::new(),
+            });
+            self.facets.len() - 1
+        };
+        self.n_alive += 1;
+        let generation = self.facets[id].generation;
+        self.heap.push(HeapEntry { offset, id, generation });
+        id
+    }
+
+    fn assign(&mut self, q: usize, candidates: &[FacetId]) {
+        let mut best = None;
+        let mut best_d = self.tolerance;
+        for &f in candidates {
+            if !self.facets[f].alive {
+                continue;
+            }
+            let d = self.distance(f, q);
+            if d > best_d {
+                best_d = d;
+                best = Some(f);
+            }
+        }
+        if let Some(f) = best {
+            self.facets[f].outside.push(q);
+        }
+    }
+
+    fn distance(&self, f: FacetId, q: usize) -> f64 {
+        let facet = &self.facets[f];
+        dot(&facet.normal, &self.points[q]) - facet.offset
+    }
+
+    /// The outward unit normal and offset of the hyperplane through `vertices`, or
+    /// `None` when they are affinely dependent to within the tolerance.
+    fn hyperplane(&self, vertices: &[usize; D]) -> Option<([f64; D], f64)> {
+        let base = self.points[vertices[0]];
+        let mut m = [[0.0; D]; D];
+        for r in 0..D - 1 {
+            let p = &self.points[vertices[r + 1]];
+            for c in 0..D {
+                m[r][c] = p[c] - base[c];
+            }
+        }
+        let normal = null_vector(&mut m, 1e-2 * self.tolerance)?;
+        let mut offset = dot(&normal, &base);
+        let mut normal = normal;
+        if dot(&normal, &self.interior) > offset {
+            for x in normal.iter_mut() {
+                *x = -*x;
+            }
+            offset = -offset;
+        }
+        Some((normal, offset))
+    }
+
+    /// Adds point `q` (already in `self.points`) seen from facet `start`. Returns the new
+    /// facets and the outside points of the removed ones. The hull is unchanged on error.
+    fn insert(&mut self, q: usize, start: FacetId) -> Result<(Vec<FacetId>, Vec<usize>), HullError> {
+        self.epoch = self.epoch.wrapping_add(1);
+        let epoch = self.epoch;
+        let mut visible = vec![start];
+        self.facets[start].visit = epoch;
+        self.facets[start].visible = true;
+        let mut i = 0;
+        while i < visible.len() {
+            let f = visible[i];
+            i += 1;
+            for k in 0..D {
+                let g = self.facets[f].neighbors[k];
+                if self.facets[g].visit != epoch {
+                    self.facets[g].visit = epoch;
+                    let vis = self.distance(g, q) > self.tolerance;
+                    self.facets[g].visible = vis;
+                    if vis {
+                        visible.push(g);
+                    }
+                }
+            }
+        }
+        // New facets: one per horizon ridge, computed before anything changes.
+        let mut pending: Vec<Pending<D>> = Vec::new();
+        for &f in &visible {
+            for slot in 0..D {
+                let g = self.facets[f].neighbors[slot];
+                if self.facets[g].visible && self.facets[g].visit == epoch {
+                    continue;
+                }
+                let mut vertices = self.facets[f].vertices;
+                vertices[slot] = q;
+                let (normal, offset) = self.hyperplane(&vertices).ok_or(HullError::Degenerate { index: q })?;
+                pending.push(Pending {
+                    vertices,
+                    across: g,
+                    replaced: f,
+                    apex_slot: slot,
+                    normal,
+                    offset,
+                    neighbors: [usize::MAX; D],
+                });
+            }
+        }
+        // Pair the new facets along their shared sub-ridges (ridges through q).
+        let mut keys: Vec<([usize; D], usize, usize)> = Vec::with_capacity(pending.len() * (D - 1));
+        for (idx, p) in pending.iter().enumerate() {
+            for slot in (0..D).filter(|&s| s != p.apex_slot) {
+                let mut key = p.vertices;
+                key[slot] = usize::MAX;
+                key.sort_unstable();
+                keys.push((key, idx, slot));
+            }
+        }
+        keys.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        if keys.len() % 2 != 0 {
+            return Err(HullError::Degenerate { index: q });
+        }
+        for pair in keys.chunks_exact(2) {
+            if pair[0].0 != pair[1].0 {
+                return Err(HullError::Degenerate { index: q });
+            }
+            pending[pair[0].1].neighbors[pair[0].2] = pair[1].1;
+            pending[pair[1].1].neighbors[pair[1].2] = pair[0].1;
+        }
+        // Commit: kill the visible facets, then create the new ones.
+        let mut orphans = Vec::new();
+        for &f in &visible {
+            let facet = &mut self.facets[f];
+            facet.alive = false;
+            orphans.append(&mut facet.outside);
+            self.n_alive -= 1;
+        }
+        let ids: Vec<FacetId> = pending
+            .iter()
+            .map(|p| self.push_facet(p.vertices, [usize::MAX; D], p.normal, p.offset))
+            .collect();
+        self.free.extend(visible.iter().copied());
+        for (p, &id) in pending.iter().zip(&ids) {
+            let mut neighbors = [0; D];
+            for slot in 0..D {
+                neighbors[slot] = if slot == p.apex_slot { p.across } else { ids[p.neighbors[slot]] };
+            }
+            self.facets[id].neighbors = neighbors;
+            let across = &mut self.facets[p.across];
+            if let Some(s) = across.neighbors.iter().position(|&n| n == p.replaced) {
+                across.neighbors[s] = id;
+            }
+        }
+        Ok((ids, orphans))
+    }
+
+    fn clean_heap(&mut self) {
+        while let Some(top) = self.heap.peek() {
+            let f = &self.facets[top.id];
+            if f.alive && f.generation == top.generation {
+                break;
+            }
+            self.heap.pop();
+        }
+        // Stale entries below the top are skipped when they surface; rebuild when they
+        // outnumber the live ones so the heap does not grow without bound.
+        if self.heap.len() > 4 * self.n_alive + 64 {
+            let facets = &self.facets;
+            self.heap.retain(|e| facets[e.id].alive && facets[e.id].generation == e.generation);
+        }
+    }
+
+    /// Adds one point. A point inside the hull (to within the tolerance) leaves it
+    /// unchanged; one that cannot be inserted robustly gives [`HullError::Degenerate`]
+    /// and also leaves it unchanged.
+    pub fn add_point(&mut self, point: [f64; D]) -> Result<Insertion, HullError> {
+        let index = self.points.len();
+        check_finite(std::slice::from_ref(&point)).map_err(|e| match e {
+            HullError::NonFinite { coordinate, value, .. } => HullError::NonFinite { index, coordinate, value },
+            other => other,
+        })?;
+        let mut best = None;
+        let mut best_d = self.tolerance;
+        for (id, f) in self.facets.iter().enumerate() {
+            if f.alive {
+                let d = dot(&f.normal, &point) - f.offset;
+                if d > best_d {
+                    best_d = d;
+                    best = Some(id);
+                }
+            }
+        }
+        let Some(start) = best else { return Ok(Insertion::Inside) };
+        self.points.push(point);
+        match self.insert(index, start) {
+            Ok((new, _)) => {
+                self.clean_heap();
+                Ok(Insertion::Added { new_facets: new.len() })
+            }
+            Err(e) => {
+                self.points.pop();
+                Err(e)
+            }
+        }
+    }
+
+    /// All points given to the hull, vertices or not, in the order given.
+    pub fn points(&self) -> &[[f64; D]] {
+        &self.points
+    }
+
+    /// The absolute tolerance in the points' unit.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
+    /// The alive facets.
+    pub fn facets(&self) -> impl Iterator<Item = FacetRef<'_, D>> {
+        self.facets.iter().enumerate().filter(|(_, f)| f.alive).map(|(id, f)| FacetRef {
+            id,
+            normal: &f.normal,
+            offset: f.offset,
+            vertices: &f.vertices,
+        })
+    }
+
+    /// The facet with the smallest offset: for a hull that contains the origin, the facet
+    /// nearest to it. O(1); the hull keeps a heap.
+    pub fn nearest_facet(&self) -> FacetRef<'_, D> {
+        let top = self.heap.peek().expect("a hull has facets");
+        let f = &self.facets[top.id];
+        FacetRef { id: top.id, normal: &f.normal, offset: f.offset, vertices: &f.vertices }
+    }
+
+    /// The number of (simplicial) facets.
+    pub fn n_facets(&self) -> usize {
+        self.n_alive
+    }
+
+    /// The number of points that are vertices of some facet.
+    pub fn n_vertices(&self) -> usize {
+        let mut used = vec![false; self.points.len()];
+        for f in self.facets.iter().filter(|f| f.alive) {
+            for &v in &f.vertices {
+                used[v] = true;
+            }
+        }
+        used.iter().filter(|&&u| u).count()
+    }
+
+    /// How far `point` is outside the hull's farthest facet plane (negative inside).
+    pub fn max_violation(&self, point: &[f64; D]) -> f64 {
+        self.facets().map(|f| dot(f.normal, point) - f.offset).fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// True when `point` is inside or within the tolerance of the hull.
+    pub fn contains(&self, point: &[f64; D]) -> bool {
+        self.max_violation(point) <= self.tolerance
+    }
+
+    /// The number of distinct facet hyperplanes: the facets of the polytope, with the
+    /// triangulation's coplanar simplices merged when their normals agree to within
+    /// `angle_tolerance` (rad) and their offsets to within the hull tolerance.
+    pub fn distinct_hyperplanes(&self, angle_tolerance: f64) -> usize {
+        let ids: Vec<FacetId> = self.facets().map(|f| f.id).collect();
+        let mut parent: Vec<usize> = (0..self.facets.len()).collect();
+        fn find(parent: &mut [usize], mut x: usize) -> usize {
+            while parent[x] != x {
+                parent[x] = parent[parent[x]];
+                x = parent[x];
+            }
+            x
+        }
+        let cos_tol = angle_tolerance.cos();
+        for &f in &ids {
+            for &g in &self.facets[f].neighbors {
+                let (a, b) = (&self.facets[f], &self.facets[g]);
+                if dot(&a.normal, &b.normal) >= cos_tol && (a.offset - b.offset).abs() <= self.tolerance.max(1e-12) {
+                    let (rf, rg) = (find(&mut parent, f), find(&mut parent, g));
+                    parent[rf] = rg;
+                }
+            }
+        }
+        let mut roots: Vec<usize> = ids.iter().map(|&f| find(&mut parent, f)).collect();
+        roots.sort_unstable();
+        roots.dedup();
+        roots.len()
+    }
+
+    /// Checks the hull's invariants: neighbour links are mutual, every alive facet has
+    /// the interior point strictly inside, and (when `points` is true) every point is
+    /// inside or on every facet. Returns a description of the first violation.
+    pub fn validate(&self, points: bool) -> Result<(), String> {
+        for f in self.facets() {
+            let facet = &self.facets[f.id];
+            for (slot, &g) in facet.neighbors.iter().enumerate() {
+                let other = &self.facets[g];
+                if !other.alive {
+                    return Err(format!("facet {} links dead facet {g}", f.id));
+                }
+                if !other.neighbors.contains(&f.id) {
+                    return Err(format!("facet {} -> {g} is not mutual", f.id));
+                }
+                let shared = facet.vertices.iter().filter(|v| other.vertices.contains(v)).count();
+                if shared != D - 1 || other.vertices.contains(&facet.vertices[slot]) {
+                    return Err(format!("facets {} and {g} do not share the right ridge", f.id));
+                }
+            }
+            if dot(f.normal, &self.interior) - f.offset >= 0.0 {
+                return Err(format!("facet {} faces inward", f.id));
+            }
+            if points {
+                for (i, p) in self.points.iter().enumerate() {
+                    let d = dot(f.normal, p) - f.offset;
+                    if d > self.tolerance {
+                        return Err(format!("point {i} is {d:e} outside facet {}", f.id));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A unit null vector of the first `D − 1` rows of `m`, by Gaussian elimination with
+/// full pivoting; `None` when a pivot is at most `min_pivot`.
+fn null_vector<const D: usize>(m: &mut [[f64; D]; D], min_pivot: f64) -> Option<[f64; D]> {
+    let rows = D - 1;
+    let mut cols: [usize; D] = std::array::from_fn(|i| i);
+    for r in 0..rows {
+        let (mut pr, mut pc, mut best) = (r, r, 0.0);
+        for (i, row) in m.iter().enumerate().take(rows).skip(r) {
+            for (j, &x) in row.iter().enumerate().skip(r) {
+                if x.abs() > best {
+                    best = x.abs();
+                    pr = i;
+                    pc = j;
+                }
+            }
+        }
+        if best.is_nan() || best <= min_pivot {
+            return None;
+        }
+        m.swap(r, pr);
+        if pc != r {
+            for row in m.iter_mut() {
+                row.swap(r, pc);
+            }
+            cols.swap(r, pc);
+        }
+        let pivot = m[r][r];
+        for i in r + 1..rows {
+            let factor = m[i][r] / pivot;
+            if factor != 0.0 {
+                for j in r..D {
+                    m[i][j] -= factor * m[r][j];
+                }
+            }
+        }
+    }
+    let mut x = [0.0; D];
+    x[D - 1] = 1.0;
+    for r in (0..rows).rev() {
+        let mut s = m[r][D - 1];
+        for j in r + 1..rows {
+            s += m[r][j] * x[j];
+        }
+        x[r] = -s / m[r][r];
+    }
+    let norm = dot(&x, &x).sqrt();
+    if !(norm.is_finite() && norm > 0.0) {
+        return None;
+    }
+    let mut normal = [0.0; D];
+    for j in 0..D {
+        normal[cols[j]] = x[j] / norm;
+    }
+    Some(normal)
+}
+
+#[cfg(test)]
+mod tests;

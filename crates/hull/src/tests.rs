@@ -1,0 +1,257 @@
+use super::*;
+use proptest::prelude::*;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn cube<const D: usize>() -> Vec<[f64; D]> {
+    (0..1usize << D).map(|m| std::array::from_fn(|k| if m >> k & 1 == 1 { 1.0 } else { -1.0 })).collect()
+}
+
+fn cross<const D: usize>() -> Vec<[f64; D]> {
+    (0..2 * D)
+        .map(|i| std::array::from_fn(|k| if k == i / 2 { if i % 2 == 0 { 1.0 } else { -1.0 } } else { 0.0 }))
+        .collect()
+}
+
+fn simplex<const D: usize>() -> Vec<[f64; D]> {
+    // The origin and the unit vectors, shifted so the origin is inside.
+    (0..=D).map(|i| std::array::from_fn(|k| if k + 1 == i { 1.0 } else { 0.0 } - 0.1)).collect()
+}
+
+/// One row: a polytope's vertex count, hyperplane count, and (for simplicial
+/// polytopes) its triangulated facet count.
+fn check<const D: usize>(name: &str, points: Vec<[f64; D]>, vertices: usize, hyperplanes: usize, facets: Option<usize>) {
+    let hull = ConvexHull::<D>::new(&points, HullConfig::default()).unwrap();
+    hull.validate(true).unwrap_or_else(|e| panic!("{name} {D}D: {e}"));
+    assert_eq!(hull.n_vertices(), vertices, "{name} {D}D vertices");
+    assert_eq!(hull.distinct_hyperplanes(1e-9), hyperplanes, "{name} {D}D hyperplanes");
+    if let Some(n) = facets {
+        assert_eq!(hull.n_facets(), n, "{name} {D}D facets");
+    }
+}
+
+#[test]
+fn face_counts_of_regular_polytopes() {
+    check::<3>("simplex", simplex(), 4, 4, Some(4));
+    check::<4>("simplex", simplex(), 5, 5, Some(5));
+    check::<5>("simplex", simplex(), 6, 6, Some(6));
+    check::<6>("simplex", simplex(), 7, 7, Some(7));
+    check::<3>("cube", cube(), 8, 6, None);
+    check::<4>("cube", cube(), 16, 8, None);
+    check::<5>("cube", cube(), 32, 10, None);
+    check::<6>("cube", cube(), 64, 12, None);
+    check::<3>("cross", cross(), 6, 8, Some(8));
+    check::<4>("cross", cross(), 8, 16, Some(16));
+    check::<5>("cross", cross(), 10, 32, Some(32));
+    check::<6>("cross", cross(), 12, 64, Some(64));
+}
+
+#[test]
+fn cube_with_interior_and_face_points() {
+    // Points on faces and inside the cube must not become vertices.
+    let mut points = cube::<4>();
+    points.push([0.0; 4]);
+    points.push([1.0, 0.0, 0.0, 0.0]);
+    points.push([1.0, 1.0, 0.0, 0.0]);
+    points.push([0.3, -0.2, 0.1, 0.5]);
+    let hull = ConvexHull::<4>::new(&points, HullConfig::default()).unwrap();
+    hull.validate(true).unwrap();
+    assert_eq!(hull.distinct_hyperplanes(1e-9), 8);
+    // Face points may be vertices of the triangulation, but the origin is never one.
+    assert!(hull.facets().all(|f| !f.vertices.contains(&16)));
+}
+
+/// Brute force: every D-subset whose hyperplane has all points on one side spans a
+/// facet. Counts distinct hyperplanes, for points in general position.
+fn brute_force_facets<const D: usize>(points: &[[f64; D]]) -> usize {
+    let n = points.len();
+    let mut planes: Vec<([f64; D], f64)> = Vec::new();
+    let mut idx: Vec<usize> = (0..D).collect();
+    loop {
+        let mut m = [[0.0; D]; D];
+        for r in 0..D - 1 {
+            for c in 0..D {
+                m[r][c] = points[idx[r + 1]][c] - points[idx[0]][c];
+            }
+        }
+        if let Some(normal) = null_vector(&mut m, 1e-12) {
+            let b = dot(&normal, &points[idx[0]]);
+            let side: Vec<f64> = points.iter().map(|p| dot(&normal, p) - b).collect();
+            let (pos, neg) = (side.iter().any(|&s| s > 1e-9), side.iter().any(|&s| s < -1e-9));
+            if pos != neg {
+                let (nn, bb) = if pos { (normal.map(|x| -x), -b) } else { (normal, b) };
+                if !planes.iter().any(|(q, c)| dot(q, &nn) > 1.0 - 1e-9 && (c - bb).abs() < 1e-9) {
+                    planes.push((nn, bb));
+                }
+            }
+        }
+        // Next combination.
+        let mut i = D;
+        loop {
+            if i == 0 {
+                return planes.len();
+            }
+            i -= 1;
+            if idx[i] < n - D + i {
+                idx[i] += 1;
+                for j in i + 1..D {
+                    idx[j] = idx[j - 1] + 1;
+                }
+                break;
+            }
+        }
+    }
+}
+
+fn random_points<const D: usize>(rng: &mut ChaCha8Rng, n: usize) -> Vec<[f64; D]> {
+    (0..n).map(|_| std::array::from_fn(|_| rng.random_range(-1.0..1.0))).collect()
+}
+
+#[test]
+fn facet_counts_match_brute_force() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for _ in 0..20 {
+        let p3 = random_points::<3>(&mut rng, 12);
+        assert_eq!(ConvexHull::new(&p3, HullConfig::default()).unwrap().distinct_hyperplanes(1e-9), brute_force_facets(&p3));
+        let p4 = random_points::<4>(&mut rng, 11);
+        assert_eq!(ConvexHull::new(&p4, HullConfig::default()).unwrap().n_facets(), brute_force_facets(&p4));
+        let p6 = random_points::<6>(&mut rng, 10);
+        assert_eq!(ConvexHull::new(&p6, HullConfig::default()).unwrap().n_facets(), brute_force_facets(&p6));
+    }
+}
+
+#[test]
+fn incremental_equals_batch() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let points = random_points::<6>(&mut rng, 200);
+    let batch = ConvexHull::<6>::new(&points, HullConfig::default()).unwrap();
+    let mut inc = ConvexHull::<6>::new(&points[..7], HullConfig::default()).unwrap();
+    for p in &points[7..] {
+        inc.add_point(*p).unwrap();
+    }
+    inc.validate(true).unwrap();
+    assert_eq!(inc.n_facets(), batch.n_facets());
+    assert_eq!(inc.n_vertices(), batch.n_vertices());
+    let mut a: Vec<f64> = batch.facets().map(|f| f.offset).collect();
+    let mut b: Vec<f64> = inc.facets().map(|f| f.offset).collect();
+    a.sort_by(f64::total_cmp);
+    b.sort_by(f64::total_cmp);
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn nearest_facet_is_the_minimum_offset() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let points = random_points::<6>(&mut rng, 60);
+    let mut hull = ConvexHull::<6>::new(&points, HullConfig::default()).unwrap();
+    for _ in 0..40 {
+        let min = hull.facets().map(|f| f.offset).fold(f64::INFINITY, f64::min);
+        assert_eq!(hull.nearest_facet().offset, min);
+        let p: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.5..1.5));
+        hull.add_point(p).unwrap();
+    }
+}
+
+fn check_error<const D: usize>(points: &[[f64; D]], expected: HullError) {
+    assert_eq!(ConvexHull::<D>::new(points, HullConfig::default()).unwrap_err(), expected);
+}
+
+#[test]
+fn degenerate_inputs() {
+    // Coplanar points in 3-D.
+    check_error::<3>(&[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [0.5, 0.2, 0.0]], HullError::LowerDimensional { affine_dim: 2, dim: 3 });
+    // Collinear points.
+    check_error::<3>(&[[0.0; 3], [1.0; 3], [2.0; 3], [3.0; 3]], HullError::LowerDimensional { affine_dim: 1, dim: 3 });
+    // Duplicates of one point.
+    check_error::<4>(&[[0.5; 4]; 9], HullError::LowerDimensional { affine_dim: 0, dim: 4 });
+    // A 6-D set that lies in a 5-D hyperplane.
+    let flat: Vec<[f64; 6]> = cube::<5>().iter().map(|p| [p[0], p[1], p[2], p[3], p[4], p[0] + p[1]]).collect();
+    check_error::<6>(&flat, HullError::LowerDimensional { affine_dim: 5, dim: 6 });
+    check_error::<3>(&[[0.0; 3]; 3], HullError::TooFewPoints { got: 3, need: 4, dim: 3 });
+    assert!(matches!(ConvexHull::<3>::new(&cube::<3>(), HullConfig { relative_tolerance: 0.0 }), Err(HullError::BadTolerance { .. })));
+}
+
+#[test]
+fn nan_equality_in_error() {
+    // NaN != NaN, so check the NaN case by pattern.
+    let e = ConvexHull::<3>::new(&[[0.0; 3], [1.0, 0.0, 0.0], [0.0, f64::NAN, 0.0], [0.0, 0.0, 1.0]], HullConfig::default());
+    assert!(matches!(e, Err(HullError::NonFinite { index: 2, coordinate: 1, .. })));
+    let mut hull = ConvexHull::<3>::new(&cube::<3>(), HullConfig::default()).unwrap();
+    assert!(matches!(hull.add_point([f64::INFINITY, 0.0, 0.0]), Err(HullError::NonFinite { index: 8, coordinate: 0, .. })));
+    hull.validate(true).unwrap();
+}
+
+#[test]
+fn duplicates_and_near_duplicates() {
+    let mut points = cube::<6>();
+    points.extend(cube::<6>());
+    points.extend(cube::<6>().iter().map(|p| p.map(|x| x * (1.0 + 1e-13))));
+    let hull = ConvexHull::<6>::new(&points, HullConfig::default()).unwrap();
+    hull.validate(true).unwrap();
+    assert_eq!(hull.distinct_hyperplanes(1e-9), 12);
+    assert_eq!(hull.n_vertices(), 64);
+}
+
+#[test]
+fn inside_point_leaves_hull_unchanged() {
+    let mut hull = ConvexHull::<6>::new(&cross::<6>(), HullConfig::default()).unwrap();
+    assert_eq!(hull.add_point([0.1; 6]), Ok(Insertion::Inside));
+    assert_eq!(hull.add_point([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]), Ok(Insertion::Inside));
+    assert_eq!(hull.n_facets(), 64);
+}
+
+#[test]
+fn affine_hull_complement() {
+    let flat: Vec<[f64; 4]> = cube::<3>().iter().map(|p| [p[0], p[1], p[2], 2.0 * p[0] - p[2] + 3.0]).collect();
+    let a = affine_hull(&flat, 1e-9);
+    assert_eq!(a.dim(), 3);
+    let normals = a.normals();
+    assert_eq!(normals.len(), 1);
+    let n = normals[0];
+    // The normal is orthogonal to every difference of points.
+    for p in &flat {
+        let d: f64 = (0..4).map(|k| (p[k] - flat[0][k]) * n[k]).sum();
+        assert!(d.abs() < 1e-12);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// Every input point is inside or on every facet, links are consistent and the
+    /// vertices are input points.
+    #[test]
+    fn every_point_inside_every_facet(seed in any::<u64>(), n in 7usize..120, spread in 1e-3f64..1e3) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let points: Vec<[f64; 6]> = random_points::<6>(&mut rng, n).iter().map(|p| p.map(|x| x * spread)).collect();
+        let hull = ConvexHull::<6>::new(&points, HullConfig::default()).unwrap();
+        prop_assert!(hull.validate(true).is_ok(), "{:?}", hull.validate(true));
+    }
+
+    /// Incremental growth keeps the invariants, including for points on a sphere (all
+    /// vertices) and for points snapped to a grid (many coplanar).
+    #[test]
+    fn incremental_keeps_invariants(seed in any::<u64>(), grid in any::<bool>()) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut hull = ConvexHull::<6>::new(&cross::<6>(), HullConfig::default()).unwrap();
+        for _ in 0..60 {
+            let mut p: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+            if grid {
+                p = p.map(|x| (x * 2.0).round() / 2.0 * 1.5);
+            } else {
+                let n = p.iter().map(|x| x * x).sum::<f64>().sqrt();
+                p = p.map(|x| 1.5 * x / n);
+            }
+            let before = hull.n_facets();
+            match hull.add_point(p) {
+                Ok(Insertion::Inside) => prop_assert_eq!(hull.n_facets(), before),
+                Ok(Insertion::Added { .. }) => {}
+                Err(HullError::Degenerate { .. }) => prop_assert_eq!(hull.n_facets(), before),
+                Err(e) => prop_assert!(false, "{e}"),
+            }
+        }
+        prop_assert!(hull.validate(true).is_ok(), "{:?}", hull.validate(true));
+    }
+}
