@@ -1,1 +1,145 @@
+//! Friction cones, the exact grasp wrench space and the grasp quality measure of
+//! chapter §6.2–6.3: the contact wrench map (eqs. 6.13–6.15), the exact cone support
+//! with the four cases of fig. 6.8, the incremental weakest-wrench algorithm of §6.3.3,
+//! and the Ferrari–Canny baselines on DGWS_Q1 (eq. 6.9) and DGWS_Q2 (eq. 6.10).
+//!
+//! ```
+//! use grasp::{Contact, Friction, Grasp, TorqueReference};
+//! use wrench::{Method, SphereEvaluator};
+//! use grasp::QualityEvaluator;
+//! // Four contacts on a sphere of radius 5 cm, as a tetrahedron.
+//! let s = 0.05 / 3f64.sqrt();
+//! let contacts = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]]
+//!     .map(|d| Contact::new([d[0] * s, d[1] * s, d[2] * s], d).unwrap());
+//! let grasp = Grasp::new(contacts.to_vec())?;
+//! let reference = TorqueReference::new([0.0; 3], 0.05)?;
+//! let eval = SphereEvaluator::new(Friction::new(0.5)?, reference, Method::Exact)?;
+//! let report = eval.quality(&grasp);
+//! assert!(report.quality.is_force_closure());
+//! let b = report.quality.bounds();
+//! assert!(b.upper - b.lower <= 1e-3 * b.upper);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
+pub mod cone;
+pub mod gws;
+pub mod quality;
+
+pub use cone::{ConeSupport, ContactCone, EdgeConvention, ProjectionCase, tangent_basis};
+pub use gws::{GraspWrenchSpace, LinearizedGws, MAX_MINKOWSKI_POINTS, Support, minkowski_points, union_points};
+pub use quality::{QualityConfig, TaskQuality, full_hull_quality, sphere_quality, task_quality};
+
+use grasp::{Bounds, Friction, Grasp, Quality, QualityEvaluator, QualityReport, TorqueReference, Wrench};
+
+/// The errors of wrench computations.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A linearised cone needs at least three edges.
+    #[error("a linearised friction cone needs at least 3 edges, got {edges}")]
+    EdgeCount { edges: usize },
+    /// The full Minkowski point set would be too large.
+    #[error("DGWS_Q2 with {edges} edges and {contacts} contacts has more than {limit} points")]
+    TooManyPoints { edges: usize, contacts: usize, limit: usize },
+    /// A task TWS needs at least one wrench.
+    #[error("the task wrench space has no wrenches")]
+    EmptyTask,
+    /// A task wrench had a NaN or infinite component.
+    #[error("task wrench {index} has a non-finite component: {value}")]
+    NonFiniteTask { index: usize, value: f64 },
+    /// A zero task wrench can be scaled without bound.
+    #[error("task wrench {index} is zero")]
+    ZeroTask { index: usize },
+    /// The hull failed.
+    #[error("convex hull: {0}")]
+    Hull(#[from] hull::HullError),
+}
+
+/// Which GWS model a [`SphereEvaluator`] measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// The exact GWS of eq. (6.3) by the incremental algorithm of §6.3.3.
+    Exact,
+    /// Ferrari–Canny ε on DGWS_Q1 (eq. 6.9), by a full hull of `edges · k` points.
+    L1 { edges: usize, convention: EdgeConvention },
+    /// Ferrari–Canny ε on DGWS_Q2 (eq. 6.10), computed without enumerating the
+    /// `(edges + 1)^k` Minkowski points: the incremental algorithm on the linearised
+    /// support, iterated to the polytope's own vertices.
+    Linf { edges: usize, convention: EdgeConvention },
+}
+
+/// Number of starting edges per contact in the exact algorithm (§6.3.3, step 1).
+pub const INITIAL_EDGES: usize = 4;
+
+/// Sphere-TWS quality of grasps for one friction coefficient and reference.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SphereEvaluator {
+    friction: Friction,
+    reference: TorqueReference,
+    method: Method,
+    config: QualityConfig,
+}
+
+impl SphereEvaluator {
+    /// An evaluator with the default tolerances; a linearised method needs `edges ≥ 3`.
+    pub fn new(friction: Friction, reference: TorqueReference, method: Method) -> Result<Self, Error> {
+        if let Method::L1 { edges, .. } | Method::Linf { edges, .. } = method {
+            gws::check_edges(edges)?;
+        }
+        Ok(Self { friction, reference, method, config: QualityConfig::default() })
+    }
+
+    /// The same evaluator with other tolerances.
+    pub fn with_config(self, config: QualityConfig) -> Self {
+        Self { config, ..self }
+    }
+
+    /// The tolerances in use.
+    pub fn config(&self) -> &QualityConfig {
+        &self.config
+    }
+
+    /// Evaluates one grasp; an error means the hull numerics failed.
+    pub fn try_quality(&self, grasp: &Grasp) -> Result<QualityReport, Error> {
+        let gws = GraspWrenchSpace::new(grasp, self.friction, &self.reference);
+        match self.method {
+            Method::Exact => {
+                let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
+                sphere_quality(&gws, initial, &self.config)
+            }
+            Method::L1 { edges, convention } => full_hull_quality(&union_points(&gws, edges, convention)?, &self.config),
+            Method::Linf { edges, convention } => {
+                let lin = LinearizedGws::new(&gws, edges, convention)?;
+                let initial = gws.edge_wrenches(edges, convention);
+                // A polytope has finitely many vertices: refine to the hull tolerance.
+                let config = QualityConfig { rel_tol: 1e-12, abs_tol: 1e-12, ..self.config };
+                sphere_quality(&lin, initial, &config)
+            }
+        }
+    }
+}
+
+impl QualityEvaluator for SphereEvaluator {
+    /// Evaluates one grasp; a failure of the numerics gives `Undecided` with the trivial
+    /// bounds `[0, ∞)`.
+    fn quality(&self, grasp: &Grasp) -> QualityReport {
+        self.try_quality(grasp).unwrap_or(QualityReport {
+            quality: Quality::Undecided(Bounds { lower: 0.0, upper: f64::INFINITY }),
+            iterations: 0,
+            n_vertices: 0,
+            n_facets: 0,
+        })
+    }
+}
+
+/// The wrench of a force at a contact point, as a convenience for task specifications:
+/// `(f, (c − r) × f / λ)`.
+pub fn point_wrench(point: [f64; 3], force: [f64; 3], reference: &TorqueReference) -> Wrench {
+    let lever = reference.lever(&nalgebra::Point3::from(point));
+    let f = nalgebra::Vector3::from(force);
+    let t = lever.cross(&f);
+    Wrench::new(f.x, f.y, f.z, t.x, t.y, t.z)
+}
+
+#[cfg(test)]
+mod tests;

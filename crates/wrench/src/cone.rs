@@ -1,0 +1,268 @@
+//! One contact's friction cone and cone wrench space: the contact wrench map
+//! (eqs. 6.13–6.15), the exact support of the CWS (eq. 6.2) with the four cases of
+//! fig. 6.8, and the m-edge linearised cones of fig. 6.4.
+
+use grasp::{Contact, Friction, TorqueReference, Wrench};
+use nalgebra::{Unit, Vector3};
+
+/// Which of the four cases of fig. 6.8 the force-domain projection `f_min` (eq. 6.16)
+/// falls in.
+///
+/// The cone is `K = {f : ‖f_t‖ ≤ μ f·(−n)}` and the best unit force for a direction is
+/// the normalised Euclidean projection of `f_min` onto `K`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ProjectionCase {
+    /// A: `f_min` is the null vector; the contact cannot contribute.
+    Null,
+    /// B: `f_min` lies in the polar cone of `K` (`μ‖f_t‖ ≤ −f·(−n)`), so `f·f_min ≤ 0` for
+    /// every cone force; the contact cannot contribute.
+    ///
+    /// The chapter states this case as "the dot product with the normal is negative or
+    /// zero". Read literally that would discard directions that a wide cone can still
+    /// serve through its boundary; the polar-cone test is the exact one.
+    Polar,
+    /// C: neither inside `K` nor in its polar: the best force is on the cone boundary, in
+    /// the plane of the cone axis and `f_min`.
+    Boundary,
+    /// D: `f_min` lies inside `K` and is itself the best direction.
+    Inside,
+}
+
+/// The exact support of one cone wrench space in a direction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConeSupport {
+    /// The case of fig. 6.8.
+    pub case: ProjectionCase,
+    /// The maximising force: a unit vector in the cone, or zero in cases A and B (in N,
+    /// for a finger force bound of 1 N).
+    pub force: Vector3<f64>,
+    /// The support value `max u·w` over the CWS, in N.
+    pub value: f64,
+}
+
+/// A contact as seen by wrench computations: the lever `(c − r)/λ`, the cone axis `−n`
+/// and μ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactCone {
+    lever: Vector3<f64>,
+    axis: Unit<Vector3<f64>>,
+    mu: f64,
+}
+
+impl ContactCone {
+    /// The cone of `contact` with friction `friction`, torques about `reference`.
+    pub fn new(contact: &Contact, friction: Friction, reference: &TorqueReference) -> Self {
+        Self { lever: reference.lever(&contact.point()), axis: -contact.normal(), mu: friction.mu() }
+    }
+
+    /// The dimensionless lever arm `(c − r)/λ`.
+    pub fn lever(&self) -> Vector3<f64> {
+        self.lever
+    }
+
+    /// The inward cone axis `−n`, along which the finger pushes.
+    pub fn axis(&self) -> Unit<Vector3<f64>> {
+        self.axis
+    }
+
+    /// The friction coefficient μ.
+    pub fn mu(&self) -> f64 {
+        self.mu
+    }
+
+    /// The contact wrench map: the wrench `(f, (c − r) × f / λ)` of a force `f` (eq. 6.13).
+    pub fn wrench(&self, force: &Vector3<f64>) -> Wrench {
+        let t = self.lever.cross(force);
+        Wrench::new(force.x, force.y, force.z, t.x, t.y, t.z)
+    }
+
+    /// Projects a wrench direction into this contact's force manifold, eq. (6.16): the
+    /// components of `u` along the basis wrenches `e_k = (f_ek, (c − r) × f_ek / λ)` of
+    /// eqs. (6.14)–(6.15), so that `u·wrench(f) = f_min·f` for every force `f`.
+    pub fn project(&self, u: &Wrench) -> Vector3<f64> {
+        let uf = Vector3::new(u[0], u[1], u[2]);
+        let ut = Vector3::new(u[3], u[4], u[5]);
+        uf + ut.cross(&self.lever)
+    }
+
+    /// Is `force` inside the friction cone, to within `tolerance` N (eq. 6.1)?
+    pub fn contains_force(&self, force: &Vector3<f64>, tolerance: f64) -> bool {
+        let normal_part = force.dot(&self.axis);
+        let tangential = (force - normal_part * self.axis.into_inner()).norm();
+        tangential <= self.mu * normal_part + tolerance
+    }
+
+    /// The exact support of this contact's CWS (eq. 6.2, `‖f‖ ≤ 1`) in direction `u`:
+    /// the four cases of fig. 6.8.
+    pub fn support(&self, u: &Wrench) -> ConeSupport {
+        self.support_force(&self.project(u))
+    }
+
+    /// The support in the force domain: maximises `g·f` over `f ∈ K, ‖f‖ ≤ 1`.
+    pub fn support_force(&self, g: &Vector3<f64>) -> ConeSupport {
+        let a = self.axis.into_inner();
+        let gn = g.dot(&a);
+        let gt = g - gn * a;
+        let t = gt.norm();
+        let norm = g.norm();
+        if norm == 0.0 {
+            return ConeSupport { case: ProjectionCase::Null, force: Vector3::zeros(), value: 0.0 };
+        }
+        if t <= self.mu * gn {
+            return ConeSupport { case: ProjectionCase::Inside, force: g / norm, value: norm };
+        }
+        if self.mu * t <= -gn {
+            return ConeSupport { case: ProjectionCase::Polar, force: Vector3::zeros(), value: 0.0 };
+        }
+        // The boundary ray in the plane of the axis and g: d = (a + μ t̂) / √(1 + μ²).
+        let s = (1.0 + self.mu * self.mu).sqrt();
+        let d = (a + gt * (self.mu / t)) / s;
+        let value = (gn + self.mu * t) / s;
+        ConeSupport { case: ProjectionCase::Boundary, force: d, value }
+    }
+
+    /// The `m` edge forces of the linearised cone (fig. 6.4), the first along the first
+    /// tangent of [`tangent_basis`].
+    pub fn edges(&self, m: usize, convention: EdgeConvention) -> Vec<Vector3<f64>> {
+        let (t1, t2) = tangent_basis(&self.axis);
+        let a = self.axis.into_inner();
+        let (along, across) = match convention {
+            EdgeConvention::UnitNorm => {
+                let s = (1.0 + self.mu * self.mu).sqrt();
+                (1.0 / s, self.mu / s)
+            }
+            EdgeConvention::UnitNormal => (1.0, self.mu),
+        };
+        (0..m)
+            .map(|j| {
+                let th = std::f64::consts::TAU * j as f64 / m as f64;
+                a * along + (t1 * th.cos() + t2 * th.sin()) * across
+            })
+            .collect()
+    }
+}
+
+/// How linearised cone edges are scaled (fig. 6.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum EdgeConvention {
+    /// Unit-norm edges, as in the chapter: every edge is a force of 1 N, so the
+    /// linearised cone lies inside the exact one and its quality is a lower bound.
+    #[default]
+    UnitNorm,
+    /// Unit normal component, `‖f‖ = √(1 + μ²)`, as GraspIt! and Dex-Net use; the edges
+    /// stick out of the unit ball, so the quality can exceed the exact one.
+    UnitNormal,
+}
+
+/// A right-handed orthonormal tangent pair `(t1, t2)` with `t1 × t2 = a`, built from the
+/// coordinate axis least aligned with `a`.
+pub fn tangent_basis(a: &Unit<Vector3<f64>>) -> (Vector3<f64>, Vector3<f64>) {
+    let k = a.iamin();
+    let mut e = Vector3::zeros();
+    e[k] = 1.0;
+    let t1 = (e - a.into_inner() * a[k]).normalize();
+    let t2 = a.cross(&t1);
+    (t1, t2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn cone(mu: f64) -> ContactCone {
+        let c = Contact::new([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]).unwrap();
+        ContactCone::new(&c, Friction::new(mu).unwrap(), &TorqueReference::default())
+    }
+
+    /// One row of fig. 6.8: the force-domain direction `g`, the expected case, force and
+    /// value.
+    fn check(mu: f64, g: [f64; 3], case: ProjectionCase, force: [f64; 3], value: f64) {
+        let s = cone(mu).support_force(&Vector3::from(g));
+        assert_eq!(s.case, case, "{g:?}");
+        assert!((s.force - Vector3::from(force)).norm() < 1e-12, "{g:?}: {:?}", s.force);
+        assert!((s.value - value).abs() < 1e-12, "{g:?}: {}", s.value);
+    }
+
+    #[test]
+    fn four_cases_of_fig_6_8() {
+        // The cone axis is −z (outward normal +z); μ = 1 gives a 45° cone.
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        check(1.0, [0.0, 0.0, 0.0], ProjectionCase::Null, [0.0; 3], 0.0);
+        check(1.0, [0.0, 0.0, 2.0], ProjectionCase::Polar, [0.0; 3], 0.0);
+        check(1.0, [2.0, 0.0, 0.0], ProjectionCase::Boundary, [h, 0.0, -h], 2.0 * h);
+        check(1.0, [0.0, 0.3, -1.0], ProjectionCase::Inside, [0.0, 0.3 / 1.09f64.sqrt(), -1.0 / 1.09f64.sqrt()], 1.09f64.sqrt());
+    }
+
+    #[test]
+    fn wide_cone_serves_backward_directions() {
+        // g points slightly away from the axis (g·(−n) < 0) but a μ = 2 cone still has a
+        // positive component along it: case C, not B.
+        let s = cone(2.0).support_force(&Vector3::new(1.0, 0.0, 0.2));
+        assert_eq!(s.case, ProjectionCase::Boundary);
+        assert!(s.value > 0.5);
+    }
+
+    #[test]
+    fn projection_satisfies_the_wrench_identity() {
+        // u·wrench(f) = project(u)·f for any f (eq. 6.12–6.16).
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let c = Contact::new([0.03, -0.02, 0.05], [0.2, 0.1, 1.0]).unwrap();
+        let r = TorqueReference::new([0.01, 0.0, -0.01], 0.05).unwrap();
+        let k = ContactCone::new(&c, Friction::new(0.5).unwrap(), &r);
+        for _ in 0..100 {
+            let u = Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let f = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            assert!((u.dot(&k.wrench(&f)) - k.project(&u).dot(&f)).abs() < 1e-12);
+        }
+    }
+
+    /// Brute force: the largest `g·f` over thousands of unit forces in the cone (plus the
+    /// zero force) must match the support value from below and come close to it.
+    #[test]
+    fn support_matches_brute_force_sampling() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for &mu in &[0.1, 0.25, 0.5, 1.0, 1.5, 2.5] {
+            let k = cone(mu);
+            let alpha = k.mu.atan();
+            let (t1, t2) = tangent_basis(&k.axis);
+            // A dense grid of unit forces over the cone: polar angle up to α, full azimuth.
+            let mut samples = vec![Vector3::zeros()];
+            for i in 0..=60 {
+                let th = alpha * i as f64 / 60.0;
+                for j in 0..120 {
+                    let ph = std::f64::consts::TAU * j as f64 / 120.0;
+                    samples.push(k.axis.into_inner() * th.cos() + (t1 * ph.cos() + t2 * ph.sin()) * th.sin());
+                }
+            }
+            for _ in 0..300 {
+                let g = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                let s = k.support_force(&g);
+                let best = samples.iter().map(|f| g.dot(f)).fold(f64::NEG_INFINITY, f64::max);
+                assert!(best <= s.value + 1e-12, "mu {mu}: sampled {best} above support {}", s.value);
+                // Grid spacing α/60 and 3° in azimuth bound the gap.
+                assert!(s.value - best <= 2e-3 * g.norm(), "mu {mu}: support {} far above {best}", s.value);
+                assert!(k.contains_force(&s.force, 1e-12));
+                assert!(s.force.norm() <= 1.0 + 1e-12);
+                assert!((g.dot(&s.force) - s.value).abs() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn edges_lie_on_the_cone() {
+        for conv in [EdgeConvention::UnitNorm, EdgeConvention::UnitNormal] {
+            let k = cone(0.7);
+            let edges = k.edges(8, conv);
+            assert_eq!(edges.len(), 8);
+            for f in &edges {
+                let n = f.dot(&k.axis);
+                let t = (f - n * k.axis.into_inner()).norm();
+                assert!((t - 0.7 * n).abs() < 1e-12);
+                let expected = if conv == EdgeConvention::UnitNorm { 1.0 } else { 1.49f64.sqrt() };
+                assert!((f.norm() - expected).abs() < 1e-12);
+            }
+        }
+    }
+}

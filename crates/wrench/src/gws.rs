@@ -1,0 +1,134 @@
+//! Grasp wrench spaces as support functions: the exact GWS of eq. (6.3) and its
+//! linearised counterparts, and the point sets DGWS_Q1 (eq. 6.9) and DGWS_Q2 (eq. 6.10).
+
+use crate::Error;
+use crate::cone::{ContactCone, EdgeConvention};
+use grasp::{Friction, Grasp, TorqueReference, Wrench};
+
+/// A convex set in wrench space, known through its support function.
+pub trait Support {
+    /// The largest `u·w` over the set and a point `w` that attains it (eq. 6.11).
+    fn support(&self, u: &Wrench) -> (f64, Wrench);
+}
+
+impl<T: Support + ?Sized> Support for &T {
+    fn support(&self, u: &Wrench) -> (f64, Wrench) {
+        (**self).support(u)
+    }
+}
+
+/// The exact grasp wrench space of eq. (6.3): the Minkowski sum of the contacts' cone
+/// wrench spaces, each finger pushing with at most 1 N inside its friction cone.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraspWrenchSpace {
+    cones: Vec<ContactCone>,
+}
+
+impl GraspWrenchSpace {
+    /// The GWS of `grasp` with one friction coefficient for every contact.
+    pub fn new(grasp: &Grasp, friction: Friction, reference: &TorqueReference) -> Self {
+        Self { cones: grasp.contacts().iter().map(|c| ContactCone::new(c, friction, reference)).collect() }
+    }
+
+    /// The contacts' cones.
+    pub fn cones(&self) -> &[ContactCone] {
+        &self.cones
+    }
+
+    /// The union of `m` edge wrenches per contact: points of the GWS (the other fingers
+    /// push with zero force) and the starting hull of §6.3.3, step 1.
+    pub fn edge_wrenches(&self, m: usize, convention: EdgeConvention) -> Vec<Wrench> {
+        self.cones.iter().flat_map(|k| k.edges(m, convention).into_iter().map(|f| k.wrench(&f))).collect()
+    }
+}
+
+impl Support for GraspWrenchSpace {
+    /// The weakest-wrench step of §6.3.3: by eq. (6.12) the sum of each contact's exact
+    /// cone support (fig. 6.8).
+    fn support(&self, u: &Wrench) -> (f64, Wrench) {
+        let mut value = 0.0;
+        let mut point = Wrench::zeros();
+        for k in &self.cones {
+            let s = k.support(u);
+            if s.value > 0.0 {
+                value += s.value;
+                point += k.wrench(&s.force);
+            }
+        }
+        (value, point)
+    }
+}
+
+/// The linearised GWS of eqs. (6.7)–(6.8), DGWS_Q2: the Minkowski sum over contacts of
+/// `conv({0} ∪ {w_i1 … w_im})`, each finger applying a convex combination of its edge
+/// forces of total weight at most 1.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearizedGws {
+    edges: Vec<Vec<Wrench>>,
+}
+
+impl LinearizedGws {
+    /// The linearised GWS with `m ≥ 3` edges per cone.
+    pub fn new(gws: &GraspWrenchSpace, m: usize, convention: EdgeConvention) -> Result<Self, Error> {
+        check_edges(m)?;
+        Ok(Self {
+            edges: gws.cones.iter().map(|k| k.edges(m, convention).iter().map(|f| k.wrench(f)).collect()).collect(),
+        })
+    }
+
+    /// Each contact's edge wrenches.
+    pub fn edges(&self) -> &[Vec<Wrench>] {
+        &self.edges
+    }
+}
+
+impl Support for LinearizedGws {
+    fn support(&self, u: &Wrench) -> (f64, Wrench) {
+        let mut value = 0.0;
+        let mut point = Wrench::zeros();
+        for edges in &self.edges {
+            let (best, w) = edges.iter().map(|w| (u.dot(w), w)).fold((0.0, None), |acc, (d, w)| if d > acc.0 { (d, Some(w)) } else { acc });
+            if let Some(w) = w {
+                value += best;
+                point += w;
+            }
+        }
+        (value, point)
+    }
+}
+
+pub(crate) fn check_edges(m: usize) -> Result<(), Error> {
+    if m < 3 { Err(Error::EdgeCount { edges: m }) } else { Ok(()) }
+}
+
+/// The point set of DGWS_Q1 (eq. 6.9): the union of every contact's `m` edge wrenches.
+pub fn union_points(gws: &GraspWrenchSpace, m: usize, convention: EdgeConvention) -> Result<Vec<Wrench>, Error> {
+    check_edges(m)?;
+    Ok(gws.edge_wrenches(m, convention))
+}
+
+/// Largest point set [`minkowski_points`] builds.
+pub const MAX_MINKOWSKI_POINTS: usize = 2_000_000;
+
+/// The point set of DGWS_Q2 (eq. 6.10) with the zero force allowed per finger
+/// (eq. 6.7): every sum of one element of `{0, w_i1 … w_im}` per contact,
+/// `(m + 1)^k` points.
+pub fn minkowski_points(gws: &GraspWrenchSpace, m: usize, convention: EdgeConvention) -> Result<Vec<Wrench>, Error> {
+    let lin = LinearizedGws::new(gws, m, convention)?;
+    let k = lin.edges.len() as u32;
+    let count = (m as u64 + 1).checked_pow(k).filter(|&c| c <= MAX_MINKOWSKI_POINTS as u64);
+    let Some(count) = count else {
+        return Err(Error::TooManyPoints { edges: m, contacts: k as usize, limit: MAX_MINKOWSKI_POINTS });
+    };
+    let mut points = vec![Wrench::zeros()];
+    points.reserve(count as usize);
+    for edges in &lin.edges {
+        let mut next = Vec::with_capacity(points.len() * (m + 1));
+        for p in &points {
+            next.push(*p);
+            next.extend(edges.iter().map(|w| p + w));
+        }
+        points = next;
+    }
+    Ok(points)
+}

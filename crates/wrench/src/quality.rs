@@ -1,0 +1,308 @@
+//! The incremental weakest-wrench algorithm of §6.3.3 on any [`Support`] set, for the
+//! sphere TWS and for a TWS given as task wrenches, and the full-hull
+//! Ferrari–Canny baselines.
+
+use crate::Error;
+use crate::gws::Support;
+use grasp::{Bounds, Quality, QualityReport, Witness, Wrench};
+use hull::{ConvexHull, HullConfig, HullError, Insertion, affine_hull};
+use nalgebra::{Matrix6, SymmetricEigen};
+
+/// Default [`QualityConfig::rel_tol`].
+pub const DEFAULT_REL_TOL: f64 = 1e-3;
+/// Default [`QualityConfig::abs_tol`], in N.
+pub const DEFAULT_ABS_TOL: f64 = 1e-9;
+/// Default [`QualityConfig::max_iterations`].
+pub const DEFAULT_MAX_ITERATIONS: usize = 2000;
+/// Default [`QualityConfig::zero_support`], in N.
+pub const DEFAULT_ZERO_SUPPORT: f64 = 1e-12;
+/// Default [`QualityConfig::rank_tol`].
+pub const DEFAULT_RANK_TOL: f64 = 1e-12;
+
+/// Tolerances and budgets of the incremental algorithm (§6.3.3, step 5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QualityConfig {
+    /// Stop when `upper − lower ≤ max(abs_tol, rel_tol · upper)` (dimensionless).
+    pub rel_tol: f64,
+    /// The absolute part of the stopping rule, in N (or dimensionless for a task TWS).
+    pub abs_tol: f64,
+    /// Refinement steps after the initial hull; on reaching it the bounds still hold.
+    pub max_iterations: usize,
+    /// A support value at most this, in N, counts as zero: the grasp cannot push along
+    /// that direction and so is not force closure.
+    pub zero_support: f64,
+    /// The wrench span counts as rank deficient when the smallest eigenvalue of
+    /// `Σ w wᵀ` over the initial wrenches is below this times the largest (dimensionless).
+    pub rank_tol: f64,
+    /// The hull's own tolerance.
+    pub hull: HullConfig,
+}
+
+impl Default for QualityConfig {
+    fn default() -> Self {
+        Self {
+            rel_tol: DEFAULT_REL_TOL,
+            abs_tol: DEFAULT_ABS_TOL,
+            max_iterations: DEFAULT_MAX_ITERATIONS,
+            zero_support: DEFAULT_ZERO_SUPPORT,
+            rank_tol: DEFAULT_RANK_TOL,
+            hull: HullConfig::default(),
+        }
+    }
+}
+
+impl QualityConfig {
+    fn converged(&self, lower: f64, upper: f64) -> bool {
+        upper - lower <= self.abs_tol.max(self.rel_tol * upper.abs())
+    }
+}
+
+fn to_array(w: &Wrench) -> [f64; 6] {
+    [w[0], w[1], w[2], w[3], w[4], w[5]]
+}
+
+fn from_array(a: &[f64; 6]) -> Wrench {
+    Wrench::from_column_slice(a)
+}
+
+/// A unit direction orthogonal to the linear span of `points`, if they do not span R⁶.
+fn null_direction(points: &[Wrench], rank_tol: f64) -> Option<Wrench> {
+    let mut gram = Matrix6::zeros();
+    for w in points {
+        gram += w * w.transpose();
+    }
+    let eig = SymmetricEigen::new(gram);
+    let (imin, &min) = eig.eigenvalues.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1))?;
+    let max = eig.eigenvalues.max();
+    (min <= rank_tol * max).then(|| eig.eigenvectors.column(imin).into_owned())
+}
+
+/// Builds a full-dimensional hull of `points`; where they lie in a hyperplane, adds the
+/// set's support points along its normals until they span R⁶.
+fn initial_hull<S: Support>(space: &S, mut points: Vec<Wrench>, config: &QualityConfig) -> Result<ConvexHull<6>, Error> {
+    for _ in 0..6 {
+        let arrays: Vec<[f64; 6]> = points.iter().map(to_array).collect();
+        match ConvexHull::<6>::new(&arrays, config.hull) {
+            Ok(h) => return Ok(h),
+            Err(HullError::LowerDimensional { .. }) | Err(HullError::TooFewPoints { .. }) => {
+                let scale = arrays.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs())).max(f64::MIN_POSITIVE);
+                let normals = affine_hull(&arrays, config.hull.relative_tolerance * scale).normals();
+                for n in normals {
+                    let n = from_array(&n);
+                    points.push(space.support(&n).1);
+                    points.push(space.support(&-n).1);
+                }
+            }
+            Err(e) => return Err(Error::Hull(e)),
+        }
+    }
+    let arrays: Vec<[f64; 6]> = points.iter().map(to_array).collect();
+    ConvexHull::<6>::new(&arrays, config.hull).map_err(Error::Hull)
+}
+
+fn report(quality: Quality, iterations: usize, hull: Option<&ConvexHull<6>>) -> QualityReport {
+    QualityReport {
+        quality,
+        iterations,
+        n_vertices: hull.map_or(0, |h| h.n_vertices()),
+        n_facets: hull.map_or(0, |h| h.n_facets()),
+    }
+}
+
+/// Q for the sphere TWS (§6.3.3): the radius of the largest ball about the origin
+/// inside the convex set `space`, by refining an inner hull at its weakest wrench.
+///
+/// `initial` must be points of `space` that linearly span its wrench span (e.g. four
+/// edge wrenches per contact). Every hull vertex is a true point of the set, so
+/// `lower` (the smallest facet distance once the origin is inside) is certified; every
+/// support value is an upper bound, and the smallest seen is `upper`.
+pub fn sphere_quality<S: Support>(space: &S, initial: Vec<Wrench>, config: &QualityConfig) -> Result<QualityReport, Error> {
+    if let Some(u) = null_direction(&initial, config.rank_tol) {
+        // The set lies in the hyperplane u·w = 0 (it contains the origin), so no wrench
+        // along ±u can be resisted.
+        let (hp, _) = space.support(&u);
+        let (hm, _) = space.support(&-u);
+        let (direction, support) = if hp <= hm { (u, hp) } else { (-u, hm) };
+        return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+    }
+    let mut hull = initial_hull(space, initial, config)?;
+    let mut upper = f64::INFINITY;
+    let mut lower = 0.0f64;
+    for iteration in 0..=config.max_iterations {
+        let facet = hull.nearest_facet();
+        let b = facet.offset;
+        let u = from_array(facet.normal);
+        let (h, w) = space.support(&u);
+        upper = upper.min(h);
+        if h <= config.zero_support {
+            return Ok(report(Quality::NotForceClosure(Witness { direction: u, support: h }), iteration, Some(&hull)));
+        }
+        if b > 0.0 {
+            lower = lower.max(b);
+            if config.converged(lower, upper) {
+                return Ok(report(Quality::ForceClosure(Bounds { lower, upper }), iteration, Some(&hull)));
+            }
+        }
+        if iteration == config.max_iterations {
+            break;
+        }
+        match hull.add_point(to_array(&w)) {
+            Ok(Insertion::Added { .. }) => {}
+            // The support point is within the hull's tolerance of the facet: the facet is
+            // as far out as the set reaches, to rounding.
+            Ok(Insertion::Inside) | Err(HullError::Degenerate { .. }) => {
+                let bounds = Bounds { lower, upper };
+                let q = if b > 0.0 { Quality::ForceClosure(bounds) } else { Quality::Undecided(bounds) };
+                return Ok(report(q, iteration, Some(&hull)));
+            }
+            Err(e) => return Err(Error::Hull(e)),
+        }
+    }
+    let bounds = Bounds { lower, upper };
+    let q = if lower > 0.0 { Quality::ForceClosure(bounds) } else { Quality::Undecided(bounds) };
+    Ok(report(q, config.max_iterations, Some(&hull)))
+}
+
+/// The quality for a TWS given as task wrenches `t_j` (§6.3.3, "The Algorithm for a
+/// Given TWS"): `min_j` of the largest `s` with `s·t_j` in the set, dimensionless.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskQuality {
+    /// Certified bounds on `min_j s_j`.
+    pub bounds: Bounds,
+    /// The index of the task wrench with the smallest lower bound.
+    pub worst: usize,
+    /// Per task wrench, certified bounds on its `s_j`.
+    pub per_task: Vec<Bounds>,
+    /// Refinement steps.
+    pub iterations: usize,
+    /// Vertices of the final inner hull.
+    pub n_vertices: usize,
+    /// Facets of the final inner hull.
+    pub n_facets: usize,
+}
+
+/// Computes [`TaskQuality`] by ray shooting against the inner hull, refining the ray of
+/// the currently weakest task wrench. The origin belongs to the GWS (every finger may
+/// push with zero force), so it is added to the inner hull.
+pub fn task_quality<S: Support>(space: &S, initial: Vec<Wrench>, tasks: &[Wrench], config: &QualityConfig) -> Result<TaskQuality, Error> {
+    if tasks.is_empty() {
+        return Err(Error::EmptyTask);
+    }
+    for (index, t) in tasks.iter().enumerate() {
+        if let Some(&value) = t.iter().find(|x| !x.is_finite()) {
+            return Err(Error::NonFiniteTask { index, value });
+        }
+        if t.norm() == 0.0 {
+            return Err(Error::ZeroTask { index });
+        }
+    }
+    let n = tasks.len();
+    let mut per_task = vec![Bounds { lower: 0.0, upper: f64::INFINITY }; n];
+    if let Some(u) = null_direction(&initial, config.rank_tol) {
+        // The set lies in the hyperplane u·w = 0: a task wrench off it scales by 0 only.
+        for (b, t) in per_task.iter_mut().zip(tasks) {
+            if u.dot(t).abs() > 1e-9 * t.norm() {
+                b.upper = 0.0;
+            }
+        }
+        return Ok(finish_task(per_task, 0, None));
+    }
+    let mut points = initial;
+    points.push(Wrench::zeros());
+    let mut hull = initial_hull(space, points, config)?;
+    let mut done = vec![false; n];
+    for iteration in 0..config.max_iterations {
+        let lower = per_task.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
+        let upper = per_task.iter().map(|b| b.upper).fold(f64::INFINITY, f64::min);
+        if upper.is_finite() && config.converged(lower, upper) {
+            return Ok(finish_task(per_task, iteration, Some(&hull)));
+        }
+        // Refine the task wrench with the smallest lower bound that can still improve.
+        let Some(j) = (0..n).filter(|&j| !done[j]).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower)) else {
+            return Ok(finish_task(per_task, iteration, Some(&hull)));
+        };
+        let t = to_array(&tasks[j]);
+        // Ray exit: the facet that the ray s·t crosses first.
+        let mut exit = None;
+        let mut s_exit = f64::INFINITY;
+        for f in hull.facets() {
+            let nt: f64 = (0..6).map(|k| f.normal[k] * t[k]).sum();
+            if nt > 0.0 {
+                let s = f.offset.max(0.0) / nt;
+                if s < s_exit {
+                    s_exit = s;
+                    exit = Some(*f.normal);
+                }
+            }
+        }
+        let Some(normal) = exit else { return Err(Error::Hull(HullError::Degenerate { index: 0 })) };
+        let u = from_array(&normal);
+        let (h, w) = space.support(&u);
+        let b = &mut per_task[j];
+        b.lower = b.lower.max(s_exit);
+        b.upper = b.upper.min(h / u.dot(&tasks[j]));
+        if b.upper < b.lower {
+            // Rounding: the exit facet is as far out as the set reaches.
+            b.lower = b.upper;
+        }
+        if config.converged(b.lower, b.upper) {
+            done[j] = true;
+            continue;
+        }
+        match hull.add_point(to_array(&w)) {
+            Ok(Insertion::Added { .. }) => {}
+            Ok(Insertion::Inside) | Err(HullError::Degenerate { .. }) => done[j] = true,
+            Err(e) => return Err(Error::Hull(e)),
+        }
+    }
+    Ok(finish_task(per_task, config.max_iterations, Some(&hull)))
+}
+
+fn finish_task(per_task: Vec<Bounds>, iterations: usize, hull: Option<&ConvexHull<6>>) -> TaskQuality {
+    let worst = (0..per_task.len()).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower)).unwrap_or(0);
+    let lower = per_task.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
+    let upper = per_task.iter().map(|b| b.upper).fold(f64::INFINITY, f64::min);
+    TaskQuality {
+        bounds: Bounds { lower, upper },
+        worst,
+        per_task,
+        iterations,
+        n_vertices: hull.map_or(0, |h| h.n_vertices()),
+        n_facets: hull.map_or(0, |h| h.n_facets()),
+    }
+}
+
+/// Ferrari–Canny ε of a polytope given by its points: the smallest facet distance of
+/// the full hull when it holds the origin in its interior.
+///
+/// `zero_support` plays the role it has in [`QualityConfig`].
+pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<QualityReport, Error> {
+    if let Some(u) = null_direction(points, config.rank_tol) {
+        let support = points.iter().map(|w| u.dot(w)).fold(f64::NEG_INFINITY, f64::max);
+        let minus = points.iter().map(|w| -u.dot(w)).fold(f64::NEG_INFINITY, f64::max);
+        let (direction, support) = if support <= minus { (u, support) } else { (-u, minus) };
+        return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+    }
+    let arrays: Vec<[f64; 6]> = points.iter().map(to_array).collect();
+    let hull = match ConvexHull::<6>::new(&arrays, config.hull) {
+        Ok(h) => h,
+        Err(HullError::LowerDimensional { .. }) => {
+            // Spanning R⁶ linearly but flat affinely: the points lie in a hyperplane
+            // u·w = c with c ≠ 0, which misses the origin.
+            let scale = arrays.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+            let normal = affine_hull(&arrays, config.hull.relative_tolerance * scale).normals()[0];
+            let u = from_array(&normal);
+            let c = u.dot(&points[0]);
+            let (direction, support) = if c <= 0.0 { (u, c) } else { (-u, -c) };
+            return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+        }
+        Err(e) => return Err(Error::Hull(e)),
+    };
+    let facet = hull.nearest_facet();
+    let q = if facet.offset > config.zero_support {
+        Quality::ForceClosure(Bounds { lower: facet.offset, upper: facet.offset })
+    } else {
+        Quality::NotForceClosure(Witness { direction: from_array(facet.normal), support: facet.offset })
+    };
+    Ok(report(q, 0, Some(&hull)))
+}

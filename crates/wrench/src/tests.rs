@@ -1,0 +1,349 @@
+//! Tests of the quality measures against independent references: a dense full
+//! DGWS_Q2 hull from below and dense direction sampling of the exact support from above.
+
+use super::*;
+use grasp::{Contact, Witness};
+use proptest::prelude::*;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const RADIUS: f64 = 0.05;
+
+fn reference() -> TorqueReference {
+    TorqueReference::new([0.0; 3], RADIUS).unwrap()
+}
+
+fn mu(x: f64) -> Friction {
+    Friction::new(x).unwrap()
+}
+
+fn unit(rng: &mut ChaCha8Rng) -> [f64; 3] {
+    loop {
+        let v: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+        let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if n > 0.1 && n <= 1.0 {
+            return v.map(|x| x / n);
+        }
+    }
+}
+
+/// `k` contacts uniform on a sphere of radius 5 cm with outward normals.
+fn sphere_grasp(rng: &mut ChaCha8Rng, k: usize) -> Grasp {
+    Grasp::new((0..k).map(|_| {
+        let d = unit(rng);
+        Contact::new(d.map(|x| x * RADIUS), d).unwrap()
+    }).collect()).unwrap()
+}
+
+fn exact(grasp: &Grasp, friction: Friction, r: TorqueReference) -> QualityReport {
+    SphereEvaluator::new(friction, r, Method::Exact).unwrap().try_quality(grasp).unwrap()
+}
+
+fn value(method: Method, grasp: &Grasp, friction: Friction) -> f64 {
+    let q = SphereEvaluator::new(friction, reference(), method).unwrap().try_quality(grasp).unwrap().quality;
+    match q {
+        Quality::ForceClosure(b) => b.lower,
+        _ => 0.0,
+    }
+}
+
+/// An upper bound on the exact Q from above: the smallest exact support value over
+/// many random unit directions, each then polished by a random local search.
+fn sampled_upper(gws: &GraspWrenchSpace, rng: &mut ChaCha8Rng, samples: usize) -> f64 {
+    let h = |u: &Wrench| gws.support(&u.normalize()).0;
+    let mut best: Vec<(f64, Wrench)> = (0..samples)
+        .map(|_| {
+            let u = Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            (h(&u), u)
+        })
+        .collect();
+    best.sort_by(|a, b| a.0.total_cmp(&b.0));
+    best.truncate(8);
+    let mut overall = f64::INFINITY;
+    for (mut v, mut u) in best {
+        let mut step = 0.2;
+        while step > 1e-7 {
+            let mut improved = false;
+            for _ in 0..40 {
+                let cand = (u.normalize() + Wrench::from_fn(|_, _| rng.random_range(-step..step))).normalize();
+                let hv = h(&cand);
+                if hv < v {
+                    v = hv;
+                    u = cand;
+                    improved = true;
+                }
+            }
+            if !improved {
+                step *= 0.5;
+            }
+        }
+        overall = overall.min(v);
+    }
+    overall
+}
+
+#[test]
+fn bounds_bracket_independent_references() {
+    let mut rng = ChaCha8Rng::seed_from_u64(42);
+    let mut checked = 0;
+    for _ in 0..40 {
+        let grasp = sphere_grasp(&mut rng, 3);
+        let f = mu(0.5);
+        let report = exact(&grasp, f, reference());
+        let Quality::ForceClosure(b) = report.quality else { continue };
+        checked += 1;
+        let gws = GraspWrenchSpace::new(&grasp, f, &reference());
+        // From below: a dense DGWS_Q2 with 16 unit-norm edges is inside the exact GWS.
+        let below = full_hull_quality(&minkowski_points(&gws, 16, EdgeConvention::UnitNorm).unwrap(), &QualityConfig::default()).unwrap();
+        let below = below.quality.bounds().lower;
+        assert!(below <= b.upper * (1.0 + 1e-9), "dense Q2 {below} above upper {}", b.upper);
+        // From above: sampled supports are at least the true value.
+        let above = sampled_upper(&gws, &mut rng, 4000);
+        assert!(b.lower <= above * (1.0 + 1e-9), "lower {} above sampled {above}", b.lower);
+        // And the references pin the value: sampling comes within 5 % above, and the
+        // dense hull (whose cones are 2 % short radially) within 10 % below.
+        assert!(above <= 1.05 * b.upper, "sampled {above} far above {}", b.upper);
+        assert!(below >= 0.9 * b.lower, "dense Q2 {below} far below {}", b.lower);
+        assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9);
+    }
+    assert!(checked >= 5, "only {checked} force-closure grasps");
+}
+
+#[test]
+fn linf_incremental_equals_full_minkowski_hull() {
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let mut checked = 0;
+    for _ in 0..30 {
+        let k = 3 + checked % 2;
+        let grasp = sphere_grasp(&mut rng, k);
+        for conv in [EdgeConvention::UnitNorm, EdgeConvention::UnitNormal] {
+            let m = 6;
+            let incremental = value(Method::Linf { edges: m, convention: conv }, &grasp, mu(0.5));
+            let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
+            let full = full_hull_quality(&minkowski_points(&gws, m, conv).unwrap(), &QualityConfig::default()).unwrap();
+            let full = match full.quality {
+                Quality::ForceClosure(b) => b.lower,
+                _ => 0.0,
+            };
+            assert!((incremental - full).abs() <= 1e-9 * full.max(1e-3), "k {k} {conv:?}: {incremental} vs {full}");
+            if full > 0.0 {
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 10);
+}
+
+#[test]
+fn q1_uses_the_union_hull() {
+    // Q1 must equal the full hull of the union of edge wrenches, computed here directly.
+    let mut rng = ChaCha8Rng::seed_from_u64(4);
+    for _ in 0..20 {
+        let grasp = sphere_grasp(&mut rng, 4);
+        let gws = GraspWrenchSpace::new(&grasp, mu(0.4), &reference());
+        let points: Vec<[f64; 6]> = union_points(&gws, 8, EdgeConvention::UnitNorm).unwrap().iter().map(|w| std::array::from_fn(|i| w[i])).collect();
+        let h = hull::ConvexHull::<6>::new(&points, hull::HullConfig::default()).unwrap();
+        let eps = h.facets().map(|f| f.offset).fold(f64::INFINITY, f64::min);
+        let q1 = value(Method::L1 { edges: 8, convention: EdgeConvention::UnitNorm }, &grasp, mu(0.4));
+        assert!((q1 - eps.max(0.0)).abs() < 1e-12 || (eps <= 0.0 && q1 == 0.0));
+    }
+}
+
+/// One degenerate grasp: the verdict must be NotForceClosure with a valid witness.
+fn check_not_fc(name: &str, grasp: Grasp) {
+    let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
+    for method in [Method::Exact, Method::L1 { edges: 8, convention: EdgeConvention::UnitNorm }, Method::Linf { edges: 8, convention: EdgeConvention::UnitNorm }] {
+        let q = SphereEvaluator::new(mu(0.5), reference(), method).unwrap().try_quality(&grasp).unwrap().quality;
+        let Quality::NotForceClosure(Witness { direction, support }) = q else { panic!("{name} {method:?}: {q:?}") };
+        assert!((direction.norm() - 1.0).abs() < 1e-9, "{name}");
+        // The witness is real: the exact GWS does not reach past it.
+        let (h, _) = gws.support(&direction);
+        assert!(h <= 1e-9, "{name} {method:?}: support {h} along the witness");
+        assert!(support <= 1e-9);
+    }
+}
+
+fn c(p: [f64; 3], n: [f64; 3]) -> Contact {
+    Contact::new(p, n).unwrap()
+}
+
+#[test]
+fn degenerate_grasps_are_not_force_closure() {
+    let r = RADIUS;
+    check_not_fc("one contact", Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0])]).unwrap());
+    check_not_fc("two antipodal contacts", Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]), c([0.0, 0.0, -r], [0.0, 0.0, -1.0])]).unwrap());
+    check_not_fc("two skew contacts", Grasp::new(vec![c([r, 0.0, 0.0], [1.0, 0.0, 0.0]), c([0.0, r, 0.0], [0.0, 1.0, 0.0])]).unwrap());
+    check_not_fc(
+        "parallel normals",
+        Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]), c([0.01, 0.0, r], [0.0, 0.0, 1.0]), c([0.0, 0.01, r], [0.0, 0.0, 1.0]), c([-0.01, -0.01, r], [0.0, 0.0, 1.0])]).unwrap(),
+    );
+    check_not_fc("coincident points", Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]); 4]).unwrap());
+    check_not_fc(
+        "coincident points, different normals",
+        Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]), c([0.0, 0.0, r], [0.0, 1.0, 1.0]), c([0.0, 0.0, r], [1.0, 0.0, 1.0])]).unwrap(),
+    );
+    check_not_fc(
+        "one hemisphere",
+        Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]), c([r, 0.0, 0.0], [1.0, 0.0, 0.0]), c([0.0, r, 0.0], [0.0, 1.0, 0.0]), c([0.03, 0.03, 0.0244], [0.6, 0.6, 0.4879])]).unwrap(),
+    );
+}
+
+#[test]
+fn bad_values_are_typed_errors() {
+    assert!(matches!(Contact::new([f64::NAN, 0.0, 0.0], [0.0, 0.0, 1.0]), Err(grasp::Error::NonFinite { .. })));
+    assert!(matches!(Contact::new([0.0; 3], [0.0; 3]), Err(grasp::Error::ZeroNormal { .. })));
+    assert!(matches!(Friction::new(-0.1), Err(grasp::Error::Friction { .. })));
+    assert_eq!(SphereEvaluator::new(mu(0.5), reference(), Method::L1 { edges: 2, convention: EdgeConvention::UnitNorm }).unwrap_err(), Error::EdgeCount { edges: 2 });
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let grasp = sphere_grasp(&mut rng, 4);
+    let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
+    let initial = gws.edge_wrenches(4, EdgeConvention::UnitNorm);
+    let cfg = QualityConfig::default();
+    assert_eq!(task_quality(&gws, initial.clone(), &[], &cfg).unwrap_err(), Error::EmptyTask);
+    assert_eq!(task_quality(&gws, initial.clone(), &[Wrench::zeros()], &cfg).unwrap_err(), Error::ZeroTask { index: 0 });
+    let nan = Wrench::new(1.0, f64::NAN, 0.0, 0.0, 0.0, 0.0);
+    assert!(matches!(task_quality(&gws, initial, &[Wrench::x(), nan], &cfg), Err(Error::NonFiniteTask { index: 1, .. })));
+    let too_many = minkowski_points(&GraspWrenchSpace::new(&sphere_grasp(&mut rng, 8), mu(0.5), &reference()), 16, EdgeConvention::UnitNorm);
+    assert!(matches!(too_many, Err(Error::TooManyPoints { .. })));
+}
+
+#[test]
+fn tetrahedral_grasp_has_a_symmetric_value() {
+    // Four contacts at the vertices of a regular tetrahedron, μ = 0.5: the value is
+    // known only numerically, so check it against the dense references.
+    let s = RADIUS / 3f64.sqrt();
+    let dirs = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]];
+    let grasp = Grasp::new(dirs.iter().map(|d| c(d.map(|x| x * s), *d)).collect()).unwrap();
+    let report = exact(&grasp, mu(0.5), reference());
+    let b = report.quality.bounds();
+    assert!(report.quality.is_force_closure());
+    let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let above = sampled_upper(&gws, &mut rng, 3000);
+    assert!(b.lower <= above && above <= b.upper * 1.01, "{b:?} {above}");
+}
+
+#[test]
+fn task_wrenches_against_references() {
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let mut checked = 0;
+    for _ in 0..8 {
+        let grasp = sphere_grasp(&mut rng, 4);
+        let f = mu(0.5);
+        let gws = GraspWrenchSpace::new(&grasp, f, &reference());
+        let tasks: Vec<Wrench> = (0..5).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect();
+        let tq = task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &tasks, &QualityConfig::default()).unwrap();
+        let b = tq.bounds;
+        assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9, "{b:?}");
+        // From above: for any u with u·t > 0, s ≤ h(u) / u·t.
+        let t = tasks[tq.worst];
+        let mut above = f64::INFINITY;
+        for _ in 0..20000 {
+            let u = Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
+            let ut = u.dot(&t);
+            if ut > 0.0 {
+                above = above.min(gws.support(&u).0 / ut);
+            }
+        }
+        assert!(b.lower <= above * (1.0 + 1e-9), "{b:?} above {above}");
+        // From below: ray shooting against a dense full DGWS_Q2 hull.
+        let points: Vec<[f64; 6]> = minkowski_points(&gws, 8, EdgeConvention::UnitNorm).unwrap().iter().map(|w| std::array::from_fn(|i| w[i])).collect();
+        let h = hull::ConvexHull::<6>::new(&points, hull::HullConfig::default()).unwrap();
+        let below = tasks
+            .iter()
+            .map(|t| h.facets().filter_map(|fa| {
+                let nt: f64 = (0..6).map(|k| fa.normal[k] * t[k]).sum();
+                (nt > 0.0).then(|| fa.offset.max(0.0) / nt)
+            }).fold(f64::INFINITY, f64::min))
+            .fold(f64::INFINITY, f64::min);
+        assert!(below <= b.upper * (1.0 + 1e-9), "{b:?} below {below}");
+        if below > 0.0 {
+            checked += 1;
+        }
+    }
+    assert!(checked >= 2);
+}
+
+#[test]
+fn task_quality_of_all_directions_approaches_the_sphere_value() {
+    // The sphere measure is the task measure over every unit wrench; with many unit
+    // task wrenches the task value comes down close to it and never below.
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let s = RADIUS / 3f64.sqrt();
+    let dirs = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]];
+    let grasp = Grasp::new(dirs.iter().map(|d| c(d.map(|x| x * s), *d)).collect()).unwrap();
+    let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
+    let sphere = exact(&grasp, mu(0.5), reference()).quality.bounds();
+    let tasks: Vec<Wrench> = (0..300).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize()).collect();
+    let tq = task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &tasks, &QualityConfig::default()).unwrap();
+    assert!(tq.bounds.upper >= sphere.lower * (1.0 - 1e-9));
+    assert!(tq.bounds.lower <= 1.3 * sphere.upper, "{:?} vs {sphere:?}", tq.bounds);
+}
+
+fn arb_rotation() -> impl Strategy<Value = nalgebra::Rotation3<f64>> {
+    (-3.2f64..3.2, -1.6f64..1.6, -3.2f64..3.2).prop_map(|(a, b, c)| nalgebra::Rotation3::from_euler_angles(a, b, c))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(40))]
+
+    /// Q is invariant under a rigid motion of the grasp with r moved along.
+    #[test]
+    fn rigid_motion_invariance(seed in any::<u64>(), k in 3usize..6, rot in arb_rotation(), t in prop::array::uniform3(-1.0f64..1.0)) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, k);
+        let shift = nalgebra::Vector3::from(t);
+        let r0 = TorqueReference::new([0.01, -0.02, 0.005], RADIUS).unwrap();
+        let a = exact(&grasp, mu(0.5), r0).quality;
+        let b = exact(&grasp.transformed(&rot, &shift), mu(0.5), r0.transformed(&rot, &shift)).quality;
+        prop_assert_eq!(a.is_force_closure(), b.is_force_closure());
+        let (ba, bb) = (a.bounds(), b.bounds());
+        // Both intervals hold the true value, so they must overlap.
+        prop_assert!(ba.lower <= bb.upper * (1.0 + 1e-9) && bb.lower <= ba.upper * (1.0 + 1e-9), "{:?} {:?}", ba, bb);
+    }
+
+    /// Q1(m) ≤ Q2(m) ≤ exact Q, with unit-norm edges.
+    #[test]
+    fn q1_le_q2_le_exact(seed in any::<u64>(), k in 3usize..6, m in 3usize..10, mu_v in 0.1f64..1.5) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, k);
+        let f = mu(mu_v);
+        let conv = EdgeConvention::UnitNorm;
+        let q1 = value(Method::L1 { edges: m, convention: conv }, &grasp, f);
+        let q2 = value(Method::Linf { edges: m, convention: conv }, &grasp, f);
+        let q = exact(&grasp, f, reference()).quality.bounds().upper;
+        prop_assert!(q1 <= q2 * (1.0 + 1e-9) + 1e-12, "q1 {} q2 {}", q1, q2);
+        prop_assert!(q2 <= q * (1.0 + 1e-9) + 1e-12, "q2 {} exact {}", q2, q);
+    }
+
+    /// An extra contact never lowers the exact Q.
+    #[test]
+    fn extra_contact_never_lowers(seed in any::<u64>(), k in 2usize..5) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, k);
+        let more = grasp.with_contact(sphere_grasp(&mut rng, 1).contacts()[0]);
+        let a = exact(&grasp, mu(0.5), reference()).quality.bounds();
+        let b = exact(&more, mu(0.5), reference()).quality.bounds();
+        prop_assert!(a.lower <= b.upper * (1.0 + 1e-9) + 1e-12, "{:?} -> {:?}", a, b);
+    }
+
+    /// The exact support point is a GWS point: each contact force lies in its cone with
+    /// norm at most 1, and the value is the point's projection.
+    #[test]
+    fn support_point_is_in_the_gws(seed in any::<u64>(), k in 1usize..6, mu_v in 0.05f64..3.0) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, k);
+        let gws = GraspWrenchSpace::new(&grasp, mu(mu_v), &reference());
+        let u = Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
+        let (h, w) = gws.support(&u);
+        prop_assert!((u.dot(&w) - h).abs() < 1e-12);
+        let mut sum = Wrench::zeros();
+        for cone in gws.cones() {
+            let s = cone.support(&u);
+            prop_assert!(cone.contains_force(&s.force, 1e-12));
+            prop_assert!(s.force.norm() <= 1.0 + 1e-12);
+            sum += cone.wrench(&s.force);
+        }
+        prop_assert!((sum - w).norm() < 1e-12);
+    }
+}
