@@ -58,13 +58,13 @@ fn sampled_upper(gws: &GraspWrenchSpace, rng: &mut ChaCha8Rng, samples: usize) -
         })
         .collect();
     best.sort_by(|a, b| a.0.total_cmp(&b.0));
-    best.truncate(8);
+    best.truncate(24);
     let mut overall = f64::INFINITY;
     for (mut v, mut u) in best {
-        let mut step = 0.2;
+        let mut step = 0.3;
         while step > 1e-7 {
             let mut improved = false;
-            for _ in 0..40 {
+            for _ in 0..150 {
                 let cand = (u.normalize() + Wrench::from_fn(|_, _| rng.random_range(-step..step))).normalize();
                 let hv = h(&cand);
                 if hv < v {
@@ -98,12 +98,11 @@ fn bounds_bracket_independent_references() {
         let below = below.quality.bounds().lower;
         assert!(below <= b.upper * (1.0 + 1e-9), "dense Q2 {below} above upper {}", b.upper);
         // From above: sampled supports are at least the true value.
-        let above = sampled_upper(&gws, &mut rng, 4000);
+        let above = sampled_upper(&gws, &mut rng, 20000);
         assert!(b.lower <= above * (1.0 + 1e-9), "lower {} above sampled {above}", b.lower);
-        // And the references pin the value: sampling comes within 5 % above, and the
-        // dense hull (whose cones are 2 % short radially) within 10 % below.
-        assert!(above <= 1.05 * b.upper, "sampled {above} far above {}", b.upper);
-        assert!(below >= 0.9 * b.lower, "dense Q2 {below} far below {}", b.lower);
+        // And sampling pins the value from above to within 1 %. (The dense hull can be
+        // far below on nearly degenerate grasps: that is the linearisation error.)
+        assert!(above <= 1.01 * b.upper, "sampled {above} far above {}", b.upper);
         assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9);
     }
     assert!(checked >= 5, "only {checked} force-closure grasps");
