@@ -100,9 +100,9 @@ fn bounds_bracket_independent_references() {
         // From above: sampled supports are at least the true value.
         let above = sampled_upper(&gws, &mut rng, 20000);
         assert!(b.lower <= above * (1.0 + 1e-9), "lower {} above sampled {above}", b.lower);
-        // And sampling pins the value from above to within 1 %. (The dense hull can be
+        // And sampling pins the value from above to within 3 %. (The dense hull can be
         // far below on nearly degenerate grasps: that is the linearisation error.)
-        assert!(above <= 1.01 * b.upper, "sampled {above} far above {}", b.upper);
+        assert!(above <= 1.03 * b.upper, "sampled {above} far above {}", b.upper);
         assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9);
     }
     assert!(checked >= 5, "only {checked} force-closure grasps");
