@@ -105,6 +105,7 @@ struct Facet<const D: usize> {
     generation: u32,
     visit: u32,
     visible: bool,
+    dist: f64,
     outside: Vec<usize>,
 }
 
@@ -134,6 +135,7 @@ impl Ord for HeapEntry {
 }
 
 /// A new facet computed before the hull is changed.
+#[derive(Debug, Clone)]
 struct Pending<const D: usize> {
     vertices: [usize; D],
     across: FacetId,
@@ -142,6 +144,35 @@ struct Pending<const D: usize> {
     normal: [f64; D],
     offset: f64,
     neighbors: [usize; D],
+}
+
+/// Buffers reused across insertions.
+#[derive(Debug, Clone)]
+struct Scratch<const D: usize> {
+    visible: Vec<FacetId>,
+    pending: Vec<Pending<D>>,
+    table: Vec<(u64, u32, u8)>,
+    new_ids: Vec<FacetId>,
+    orphans: Vec<usize>,
+}
+
+impl<const D: usize> Default for Scratch<D> {
+    fn default() -> Self {
+        Self { visible: Vec::new(), pending: Vec::new(), table: Vec::new(), new_ids: Vec::new(), orphans: Vec::new() }
+    }
+}
+
+/// A 64-bit mixer (splitmix64's finaliser) for order-independent set hashes.
+fn mix(mut x: u64) -> u64 {
+    x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    x ^ (x >> 31)
+}
+
+/// Do two facets' vertex sets, less the slots `sa`/`sb` and their apexes, agree?
+fn same_subridge<const D: usize>(a: &[usize; D], sa: usize, aa: usize, b: &[usize; D], sb: usize, ab: usize) -> bool {
+    (0..D).filter(|&k| k != sa && k != aa).all(|k| (0..D).any(|j| j != sb && j != ab && b[j] == a[k]))
 }
 
 /// A triangulated convex hull of points in `D` dimensions.
@@ -155,6 +186,7 @@ pub struct ConvexHull<const D: usize> {
     tolerance: f64,
     heap: BinaryHeap<HeapEntry>,
     epoch: u32,
+    scratch: Scratch<D>,
 }
 
 fn dot<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
@@ -210,6 +242,7 @@ impl<const D: usize> ConvexHull<D> {
             tolerance,
             heap: BinaryHeap::new(),
             epoch: 0,
+            scratch: Scratch::default(),
         };
         hull.init_simplex(&simplex)?;
         // Assign every other point to the facet it is farthest outside of.
@@ -228,8 +261,8 @@ impl<const D: usize> ConvexHull<D> {
                 .iter()
                 .max_by(|&&a, &&b| hull.distance(f, a).total_cmp(&hull.distance(f, b)))
                 .expect("non-empty");
-            let (new, orphans) = match hull.insert(far, f) {
-                Ok(x) => x,
+            match hull.insert(far, f) {
+                Ok(()) => {}
                 Err(HullError::Degenerate { .. }) => {
                     // The farthest point cannot be inserted robustly: it lies within
                     // rounding of the hull; drop it and go on with the rest.
@@ -239,10 +272,14 @@ impl<const D: usize> ConvexHull<D> {
                 }
                 Err(e) => return Err(e),
             };
-            for q in orphans.into_iter().filter(|&q| q != far) {
+            let new = std::mem::take(&mut hull.scratch.new_ids);
+            let orphans = std::mem::take(&mut hull.scratch.orphans);
+            for &q in orphans.iter().filter(|&&q| q != far) {
                 hull.assign(q, &new);
             }
             stack.extend(new.iter().copied().filter(|&g| !hull.facets[g].outside.is_empty()));
+            hull.scratch.new_ids = new;
+            hull.scratch.orphans = orphans;
         }
         hull.clean_heap();
         Ok(hull)
@@ -291,6 +328,7 @@ impl<const D: usize> ConvexHull<D> {
                 generation: 0,
                 visit: 0,
                 visible: false,
+                dist: 0.0,
                 outside: Vec::new(),
             });
             self.facets.len() - 1
@@ -347,98 +385,149 @@ impl<const D: usize> ConvexHull<D> {
         Some((normal, offset))
     }
 
-    /// Adds point `q` (already in `self.points`) seen from facet `start`. Returns the new
-    /// facets and the outside points of the removed ones. The hull is unchanged on error.
-    fn insert(&mut self, q: usize, start: FacetId) -> Result<(Vec<FacetId>, Vec<usize>), HullError> {
+    /// Adds point `q` (already in `self.points`) seen from facet `start`. Leaves the new
+    /// facets in `self.scratch.new_ids` and the outside points of the removed facets in
+    /// `self.scratch.orphans`. The hull is unchanged on error.
+    fn insert(&mut self, q: usize, start: FacetId) -> Result<(), HullError> {
         self.epoch = self.epoch.wrapping_add(1);
         let epoch = self.epoch;
-        let mut visible = vec![start];
-        self.facets[start].visit = epoch;
-        self.facets[start].visible = true;
+        let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.visible.clear();
+        scratch.pending.clear();
+        scratch.new_ids.clear();
+        scratch.orphans.clear();
+        let result = self.insert_with(q, start, epoch, &mut scratch);
+        self.scratch = scratch;
+        result
+    }
+
+    fn insert_with(&mut self, q: usize, start: FacetId, epoch: u32, s: &mut Scratch<D>) -> Result<(), HullError> {
+        let d_start = self.distance(start, q);
+        let f0 = &mut self.facets[start];
+        f0.visit = epoch;
+        f0.visible = true;
+        f0.dist = d_start;
+        s.visible.push(start);
         let mut i = 0;
-        while i < visible.len() {
-            let f = visible[i];
+        while i < s.visible.len() {
+            let f = s.visible[i];
             i += 1;
             for k in 0..D {
                 let g = self.facets[f].neighbors[k];
                 if self.facets[g].visit != epoch {
-                    self.facets[g].visit = epoch;
-                    let vis = self.distance(g, q) > self.tolerance;
-                    self.facets[g].visible = vis;
-                    if vis {
-                        visible.push(g);
+                    let d = self.distance(g, q);
+                    let facet = &mut self.facets[g];
+                    facet.visit = epoch;
+                    facet.dist = d;
+                    facet.visible = d > self.tolerance;
+                    if facet.visible {
+                        s.visible.push(g);
                     }
                 }
             }
         }
-        // New facets: one per horizon ridge, computed before anything changes.
-        let mut pending: Vec<Pending<D>> = Vec::new();
-        for &f in &visible {
+        // New facets: one per horizon ridge, computed before anything changes. The new
+        // hyperplane is in the pencil of the two facets at the ridge; it is checked
+        // against its vertices and recomputed from them where rounding shows.
+        let check = 1e-2 * self.tolerance;
+        for &f in &s.visible {
             for slot in 0..D {
                 let g = self.facets[f].neighbors[slot];
-                if self.facets[g].visible && self.facets[g].visit == epoch {
+                let (fa, ga) = (&self.facets[f], &self.facets[g]);
+                if ga.visible {
                     continue;
                 }
-                let mut vertices = self.facets[f].vertices;
+                let mut vertices = fa.vertices;
                 vertices[slot] = q;
-                let (normal, offset) = self.hyperplane(&vertices).ok_or(HullError::Degenerate { index: q })?;
-                pending.push(Pending {
-                    vertices,
-                    across: g,
-                    replaced: f,
-                    apex_slot: slot,
-                    normal,
-                    offset,
-                    neighbors: [usize::MAX; D],
-                });
+                let (df, dg) = (fa.dist, ga.dist);
+                let mut normal = [0.0; D];
+                for k in 0..D {
+                    normal[k] = df * ga.normal[k] - dg * fa.normal[k];
+                }
+                let mut offset = df * ga.offset - dg * fa.offset;
+                let norm = dot(&normal, &normal).sqrt();
+                let mut ok = norm.is_finite() && norm > 0.0;
+                if ok {
+                    for x in normal.iter_mut() {
+                        *x /= norm;
+                    }
+                    offset /= norm;
+                    ok = vertices.iter().all(|&v| (dot(&normal, &self.points[v]) - offset).abs() <= check)
+                        && dot(&normal, &self.interior) < offset;
+                }
+                if !ok {
+                    (normal, offset) = self.hyperplane(&vertices).ok_or(HullError::Degenerate { index: q })?;
+                }
+                s.pending.push(Pending { vertices, across: g, replaced: f, apex_slot: slot, normal, offset, neighbors: [usize::MAX; D] });
             }
         }
-        // Pair the new facets along their shared sub-ridges (ridges through q).
-        let mut keys: Vec<([usize; D], usize, usize)> = Vec::with_capacity(pending.len() * (D - 1));
-        for (idx, p) in pending.iter().enumerate() {
-            for slot in (0..D).filter(|&s| s != p.apex_slot) {
-                let mut key = p.vertices;
-                key[slot] = usize::MAX;
-                key.sort_unstable();
-                keys.push((key, idx, slot));
+        // Pair the new facets along their shared sub-ridges (ridges through q), with an
+        // open-addressing table keyed by an order-independent hash of the vertex set.
+        let n_keys = s.pending.len() * (D - 1);
+        let cap = (2 * n_keys).next_power_of_two().max(16);
+        s.table.clear();
+        s.table.resize(cap, (0, u32::MAX, 0));
+        let mut unmatched = 0usize;
+        for idx in 0..s.pending.len() {
+            let apex = s.pending[idx].apex_slot;
+            for slot in (0..D).filter(|&x| x != apex) {
+                let verts = &s.pending[idx].vertices;
+                let mut h = 0u64;
+                for (k, &v) in verts.iter().enumerate() {
+                    if k != slot && k != apex {
+                        h = h.wrapping_add(mix(v as u64));
+                    }
+                }
+                let mut pos = (h as usize) & (cap - 1);
+                loop {
+                    let (eh, eidx, eslot) = s.table[pos];
+                    if eidx == u32::MAX {
+                        s.table[pos] = (h, idx as u32, slot as u8);
+                        unmatched += 1;
+                        break;
+                    }
+                    if eidx != u32::MAX - 1 && eh == h {
+                        let other = &s.pending[eidx as usize];
+                        if same_subridge(verts, slot, apex, &other.vertices, eslot as usize, other.apex_slot) {
+                            s.pending[idx].neighbors[slot] = eidx as usize;
+                            s.pending[eidx as usize].neighbors[eslot as usize] = idx;
+                            // A tombstone keeps later probes going past this slot.
+                            s.table[pos] = (h, u32::MAX - 1, 0);
+                            unmatched -= 1;
+                            break;
+                        }
+                    }
+                    pos = (pos + 1) & (cap - 1);
+                }
             }
         }
-        keys.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        if keys.len() % 2 != 0 {
+        if unmatched != 0 {
             return Err(HullError::Degenerate { index: q });
         }
-        for pair in keys.chunks_exact(2) {
-            if pair[0].0 != pair[1].0 {
-                return Err(HullError::Degenerate { index: q });
-            }
-            pending[pair[0].1].neighbors[pair[0].2] = pair[1].1;
-            pending[pair[1].1].neighbors[pair[1].2] = pair[0].1;
-        }
         // Commit: kill the visible facets, then create the new ones.
-        let mut orphans = Vec::new();
-        for &f in &visible {
+        for &f in &s.visible {
             let facet = &mut self.facets[f];
             facet.alive = false;
-            orphans.append(&mut facet.outside);
+            s.orphans.append(&mut facet.outside);
             self.n_alive -= 1;
         }
-        let ids: Vec<FacetId> = pending
-            .iter()
-            .map(|p| self.push_facet(p.vertices, [usize::MAX; D], p.normal, p.offset))
-            .collect();
-        self.free.extend(visible.iter().copied());
-        for (p, &id) in pending.iter().zip(&ids) {
+        for p in &s.pending {
+            let id = self.push_facet(p.vertices, [usize::MAX; D], p.normal, p.offset);
+            s.new_ids.push(id);
+        }
+        self.free.extend(s.visible.iter().copied());
+        for (p, &id) in s.pending.iter().zip(&s.new_ids) {
             let mut neighbors = [0; D];
             for slot in 0..D {
-                neighbors[slot] = if slot == p.apex_slot { p.across } else { ids[p.neighbors[slot]] };
+                neighbors[slot] = if slot == p.apex_slot { p.across } else { s.new_ids[p.neighbors[slot]] };
             }
             self.facets[id].neighbors = neighbors;
             let across = &mut self.facets[p.across];
-            if let Some(s) = across.neighbors.iter().position(|&n| n == p.replaced) {
-                across.neighbors[s] = id;
+            if let Some(k) = across.neighbors.iter().position(|&n| n == p.replaced) {
+                across.neighbors[k] = id;
             }
         }
-        Ok((ids, orphans))
+        Ok(())
     }
 
     fn clean_heap(&mut self) {
@@ -461,28 +550,39 @@ impl<const D: usize> ConvexHull<D> {
     /// unchanged; one that cannot be inserted robustly gives [`HullError::Degenerate`]
     /// and also leaves it unchanged.
     pub fn add_point(&mut self, point: [f64; D]) -> Result<Insertion, HullError> {
+        self.add_point_near(point, None)
+    }
+
+    /// [`add_point`](Self::add_point) for a point thought to lie beyond facet `hint`,
+    /// which saves the scan for a visible facet when it does.
+    pub fn add_point_near(&mut self, point: [f64; D], hint: Option<FacetId>) -> Result<Insertion, HullError> {
         let index = self.points.len();
         check_finite(std::slice::from_ref(&point)).map_err(|e| match e {
             HullError::NonFinite { coordinate, value, .. } => HullError::NonFinite { index, coordinate, value },
             other => other,
         })?;
-        let mut best = None;
-        let mut best_d = self.tolerance;
-        for (id, f) in self.facets.iter().enumerate() {
-            if f.alive {
-                let d = dot(&f.normal, &point) - f.offset;
-                if d > best_d {
-                    best_d = d;
-                    best = Some(id);
+        let beyond = |f: &Facet<D>| dot(&f.normal, &point) - f.offset;
+        let hinted = hint.filter(|&h| h < self.facets.len() && self.facets[h].alive && beyond(&self.facets[h]) > self.tolerance);
+        let start = hinted.or_else(|| {
+            let mut best = None;
+            let mut best_d = self.tolerance;
+            for (id, f) in self.facets.iter().enumerate() {
+                if f.alive {
+                    let d = beyond(f);
+                    if d > best_d {
+                        best_d = d;
+                        best = Some(id);
+                    }
                 }
             }
-        }
-        let Some(start) = best else { return Ok(Insertion::Inside) };
+            best
+        });
+        let Some(start) = start else { return Ok(Insertion::Inside) };
         self.points.push(point);
         match self.insert(index, start) {
-            Ok((new, _)) => {
+            Ok(()) => {
                 self.clean_heap();
-                Ok(Insertion::Added { new_facets: new.len() })
+                Ok(Insertion::Added { new_facets: self.scratch.new_ids.len() })
             }
             Err(e) => {
                 self.points.pop();

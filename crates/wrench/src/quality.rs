@@ -130,7 +130,7 @@ pub fn sphere_quality<S: Support>(space: &S, initial: Vec<Wrench>, config: &Qual
     let mut lower = 0.0f64;
     for iteration in 0..=config.max_iterations {
         let facet = hull.nearest_facet();
-        let b = facet.offset;
+        let (b, id) = (facet.offset, facet.id);
         let u = from_array(facet.normal);
         let (h, w) = space.support(&u);
         upper = upper.min(h);
@@ -146,7 +146,7 @@ pub fn sphere_quality<S: Support>(space: &S, initial: Vec<Wrench>, config: &Qual
         if iteration == config.max_iterations {
             break;
         }
-        match hull.add_point(to_array(&w)) {
+        match hull.add_point_near(to_array(&w), Some(id)) {
             Ok(Insertion::Added { .. }) => {}
             // The support point is within the hull's tolerance of the facet: the facet is
             // as far out as the set reaches, to rounding.
@@ -231,11 +231,11 @@ pub fn task_quality<S: Support>(space: &S, initial: Vec<Wrench>, tasks: &[Wrench
                 let s = f.offset.max(0.0) / nt;
                 if s < s_exit {
                     s_exit = s;
-                    exit = Some(*f.normal);
+                    exit = Some((*f.normal, f.id));
                 }
             }
         }
-        let Some(normal) = exit else { return Err(Error::Hull(HullError::Degenerate { index: 0 })) };
+        let Some((normal, exit_id)) = exit else { return Err(Error::Hull(HullError::Degenerate { index: 0 })) };
         let u = from_array(&normal);
         let (h, w) = space.support(&u);
         let b = &mut per_task[j];
@@ -249,7 +249,7 @@ pub fn task_quality<S: Support>(space: &S, initial: Vec<Wrench>, tasks: &[Wrench
             done[j] = true;
             continue;
         }
-        match hull.add_point(to_array(&w)) {
+        match hull.add_point_near(to_array(&w), Some(exit_id)) {
             Ok(Insertion::Added { .. }) => {}
             Ok(Insertion::Inside) | Err(HullError::Degenerate { .. }) => done[j] = true,
             Err(e) => return Err(Error::Hull(e)),
