@@ -106,6 +106,7 @@ struct Facet<const D: usize> {
     visit: u32,
     visible: bool,
     dist: f64,
+    horizon: [u32; D],
     outside: Vec<usize>,
 }
 
@@ -151,28 +152,14 @@ struct Pending<const D: usize> {
 struct Scratch<const D: usize> {
     visible: Vec<FacetId>,
     pending: Vec<Pending<D>>,
-    table: Vec<(u64, u32, u8)>,
     new_ids: Vec<FacetId>,
     orphans: Vec<usize>,
 }
 
 impl<const D: usize> Default for Scratch<D> {
     fn default() -> Self {
-        Self { visible: Vec::new(), pending: Vec::new(), table: Vec::new(), new_ids: Vec::new(), orphans: Vec::new() }
+        Self { visible: Vec::new(), pending: Vec::new(), new_ids: Vec::new(), orphans: Vec::new() }
     }
-}
-
-/// A 64-bit mixer (splitmix64's finaliser) for order-independent set hashes.
-fn mix(mut x: u64) -> u64 {
-    x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    x ^ (x >> 31)
-}
-
-/// Do two facets' vertex sets, less the slots `sa`/`sb` and their apexes, agree?
-fn same_subridge<const D: usize>(a: &[usize; D], sa: usize, aa: usize, b: &[usize; D], sb: usize, ab: usize) -> bool {
-    (0..D).filter(|&k| k != sa && k != aa).all(|k| (0..D).any(|j| j != sb && j != ab && b[j] == a[k]))
 }
 
 /// A triangulated convex hull of points in `D` dimensions.
@@ -329,6 +316,7 @@ impl<const D: usize> ConvexHull<D> {
                 visit: 0,
                 visible: false,
                 dist: 0.0,
+                horizon: [u32::MAX; D],
                 outside: Vec::new(),
             });
             self.facets.len() - 1
@@ -458,51 +446,52 @@ impl<const D: usize> ConvexHull<D> {
                 if !ok {
                     (normal, offset) = self.hyperplane(&vertices).ok_or(HullError::Degenerate { index: q })?;
                 }
+                self.facets[f].horizon[slot] = s.pending.len() as u32;
                 s.pending.push(Pending { vertices, across: g, replaced: f, apex_slot: slot, normal, offset, neighbors: [usize::MAX; D] });
             }
         }
-        // Pair the new facets along their shared sub-ridges (ridges through q), with an
-        // open-addressing table keyed by an order-independent hash of the vertex set.
-        let n_keys = s.pending.len() * (D - 1);
-        let cap = (2 * n_keys).next_power_of_two().max(16);
-        s.table.clear();
-        s.table.resize(cap, (0, u32::MAX, 0));
-        let mut unmatched = 0usize;
+        // Link the new facets along their shared sub-ridges (through q): walk around the
+        // (D−2)-face that two of them share, through visible facets, to the next horizon
+        // ridge.
+        let bound = s.visible.len() + 2;
         for idx in 0..s.pending.len() {
-            let apex = s.pending[idx].apex_slot;
-            for slot in (0..D).filter(|&x| x != apex) {
-                let verts = &s.pending[idx].vertices;
-                let mut h = 0u64;
-                for (k, &v) in verts.iter().enumerate() {
-                    if k != slot && k != apex {
-                        h = h.wrapping_add(mix(v as u64));
-                    }
+            let (f, apex) = (s.pending[idx].replaced, s.pending[idx].apex_slot);
+            for j in 0..D {
+                if j == apex || s.pending[idx].neighbors[j] != usize::MAX {
+                    continue;
                 }
-                let mut pos = (h as usize) & (cap - 1);
-                loop {
-                    let (eh, eidx, eslot) = s.table[pos];
-                    if eidx == u32::MAX {
-                        s.table[pos] = (h, idx as u32, slot as u8);
-                        unmatched += 1;
-                        break;
+                let fv = &self.facets[f].vertices;
+                let (mut cur, mut x, mut y) = (f, fv[j], fv[apex]);
+                let mut steps = 0;
+                let (other, other_slot) = loop {
+                    steps += 1;
+                    if steps > bound {
+                        return Err(HullError::Degenerate { index: q });
                     }
-                    if eidx != u32::MAX - 1 && eh == h {
-                        let other = &s.pending[eidx as usize];
-                        if same_subridge(verts, slot, apex, &other.vertices, eslot as usize, other.apex_slot) {
-                            s.pending[idx].neighbors[slot] = eidx as usize;
-                            s.pending[eidx as usize].neighbors[eslot as usize] = idx;
-                            // A tombstone keeps later probes going past this slot.
-                            s.table[pos] = (h, u32::MAX - 1, 0);
-                            unmatched -= 1;
-                            break;
-                        }
+                    let c = &self.facets[cur];
+                    let Some(sx) = c.vertices.iter().position(|&v| v == x) else {
+                        return Err(HullError::Degenerate { index: q });
+                    };
+                    let next = c.neighbors[sx];
+                    let nf = &self.facets[next];
+                    if !(nf.visit == epoch && nf.visible) {
+                        let Some(sy) = c.vertices.iter().position(|&v| v == y) else {
+                            return Err(HullError::Degenerate { index: q });
+                        };
+                        break (c.horizon[sx] as usize, sy);
                     }
-                    pos = (pos + 1) & (cap - 1);
+                    let Some(k) = nf.neighbors.iter().position(|&g| g == cur) else {
+                        return Err(HullError::Degenerate { index: q });
+                    };
+                    (x, y) = (y, nf.vertices[k]);
+                    cur = next;
+                };
+                if other >= s.pending.len() {
+                    return Err(HullError::Degenerate { index: q });
                 }
+                s.pending[idx].neighbors[j] = other;
+                s.pending[other].neighbors[other_slot] = idx;
             }
-        }
-        if unmatched != 0 {
-            return Err(HullError::Degenerate { index: q });
         }
         // Commit: kill the visible facets, then create the new ones.
         for &f in &s.visible {

@@ -97,6 +97,27 @@ impl Support for LinearizedGws {
     }
 }
 
+/// The linearised GWS of the L1 model, `conv({0} ∪ ⋃_i {w_i1 … w_im})`: the fingers'
+/// forces sum to at most 1 N (eq. 6.9 with the zero wrench, which changes ε only for
+/// grasps that are not force closure, and makes ray shooting from the origin valid).
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnionGws {
+    points: Vec<Wrench>,
+}
+
+impl UnionGws {
+    /// The L1 set with `m ≥ 3` edges per cone.
+    pub fn new(gws: &GraspWrenchSpace, m: usize, convention: EdgeConvention) -> Result<Self, Error> {
+        Ok(Self { points: union_points(gws, m, convention)? })
+    }
+}
+
+impl Support for UnionGws {
+    fn support(&self, u: &Wrench) -> (f64, Wrench) {
+        self.points.iter().map(|w| (u.dot(w), *w)).fold((0.0, Wrench::zeros()), |acc, x| if x.0 > acc.0 { x } else { acc })
+    }
+}
+
 pub(crate) fn check_edges(m: usize) -> Result<(), Error> {
     if m < 3 { Err(Error::EdgeCount { edges: m }) } else { Ok(()) }
 }

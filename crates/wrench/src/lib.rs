@@ -26,7 +26,7 @@ pub mod gws;
 pub mod quality;
 
 pub use cone::{ConeSupport, ContactCone, EdgeConvention, ProjectionCase, tangent_basis};
-pub use gws::{GraspWrenchSpace, LinearizedGws, MAX_MINKOWSKI_POINTS, Support, minkowski_points, union_points};
+pub use gws::{GraspWrenchSpace, LinearizedGws, UnionGws, MAX_MINKOWSKI_POINTS, Support, minkowski_points, union_points};
 pub use quality::{QualityConfig, TaskQuality, full_hull_quality, sphere_quality, task_quality};
 
 use grasp::{Bounds, Friction, Grasp, Quality, QualityEvaluator, QualityReport, TorqueReference, Wrench};

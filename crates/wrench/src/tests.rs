@@ -148,15 +148,19 @@ fn q1_uses_the_union_hull() {
     }
 }
 
-/// One degenerate grasp: the verdict must be NotForceClosure with a valid witness.
+/// One degenerate grasp: the verdict must be NotForceClosure with a witness that holds
+/// for the method's own wrench space.
 fn check_not_fc(name: &str, grasp: Grasp) {
     let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
-    for method in [Method::Exact, Method::L1 { edges: 8, convention: EdgeConvention::UnitNorm }, Method::Linf { edges: 8, convention: EdgeConvention::UnitNorm }] {
+    let conv = EdgeConvention::UnitNorm;
+    let l1 = UnionGws::new(&gws, 8, conv).unwrap();
+    let linf = LinearizedGws::new(&gws, 8, conv).unwrap();
+    let sets: [(Method, &dyn Support); 3] = [(Method::Exact, &gws), (Method::L1 { edges: 8, convention: conv }, &l1), (Method::Linf { edges: 8, convention: conv }, &linf)];
+    for (method, set) in sets {
         let q = SphereEvaluator::new(mu(0.5), reference(), method).unwrap().try_quality(&grasp).unwrap().quality;
         let Quality::NotForceClosure(Witness { direction, support }) = q else { panic!("{name} {method:?}: {q:?}") };
         assert!((direction.norm() - 1.0).abs() < 1e-9, "{name}");
-        // The witness is real: the exact GWS does not reach past it.
-        let (h, _) = gws.support(&direction);
+        let (h, _) = set.support(&direction);
         assert!(h <= 1e-9, "{name} {method:?}: support {h} along the witness");
         assert!(support <= 1e-9);
     }
