@@ -1,0 +1,3 @@
+//! Workspace tests, by topic. They read only `hands/` and `objects/` and use fixed seeds.
+
+mod cli_quality;
