@@ -1,1 +1,163 @@
-fn main() {}
+//! Project tasks: `cargo xtask` lists them.
+
+use grasp::{Contact, Friction, Grasp, Quality, QualityEvaluator, TorqueReference};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::time::Instant;
+use wrench::{EdgeConvention, Method, QualityConfig, SphereEvaluator};
+
+const TASKS: &[(&str, &str)] = &[
+    ("q2-error [--grasps N] [--seed S]", "error of Q1(m) and Q2(m) against the exact Q, m = 4…64 (docs/benchmarks.md)"),
+    ("bench-quality [--grasps N] [--seed S]", "per-grasp time of exact, L∞ and L1 quality, k = 3, 4, 5 (docs/benchmarks.md)"),
+];
+
+/// Sphere radius of the benchmark grasps, in m; also the torque length λ.
+const RADIUS: f64 = 0.05;
+const MU: f64 = 0.5;
+
+fn usage() {
+    eprintln!("usage: cargo xtask <task> [options]\n\ntasks:");
+    for (name, what) in TASKS {
+        eprintln!("  {name:42} {what}");
+    }
+}
+
+fn option(args: &[String], name: &str, default: u64) -> Result<u64, String> {
+    match args.iter().position(|a| a == name) {
+        None => Ok(default),
+        Some(i) => args.get(i + 1).and_then(|v| v.parse().ok()).ok_or(format!("{name} needs a whole number")),
+    }
+}
+
+fn main() -> std::process::ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("q2-error") => q2_error(&args[1..]),
+        Some("bench-quality") => bench_quality(&args[1..]),
+        Some(other) => Err(format!("unknown task {other:?}")),
+        None => {
+            usage();
+            return std::process::ExitCode::SUCCESS;
+        }
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            usage();
+            std::process::ExitCode::from(2)
+        }
+    }
+}
+
+/// `k` contacts uniform on the sphere, outward normals.
+fn sphere_grasp(rng: &mut ChaCha8Rng, k: usize) -> Grasp {
+    let contacts = (0..k)
+        .map(|_| loop {
+            let v: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+            let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if n > 0.1 && n <= 1.0 {
+                let d = v.map(|x| x / n);
+                break Contact::new(d.map(|x| x * RADIUS), d).expect("finite");
+            }
+        })
+        .collect();
+    Grasp::new(contacts).expect("non-empty")
+}
+
+fn evaluator(method: Method) -> SphereEvaluator {
+    let r = TorqueReference::new([0.0; 3], RADIUS).expect("valid");
+    SphereEvaluator::new(Friction::new(MU).expect("valid"), r, method).expect("valid")
+}
+
+fn fc_grasps(rng: &mut ChaCha8Rng, k: usize, n: usize, exact: &SphereEvaluator) -> Vec<(Grasp, f64)> {
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        let g = sphere_grasp(rng, k);
+        if let Quality::ForceClosure(b) = exact.quality(&g).quality {
+            out.push((g, b.mid()));
+        }
+    }
+    out
+}
+
+fn value(q: Quality) -> f64 {
+    match q {
+        Quality::ForceClosure(b) => b.mid(),
+        _ => 0.0,
+    }
+}
+
+fn quantile(sorted: &[f64], p: f64) -> f64 {
+    sorted[((sorted.len() - 1) as f64 * p).round() as usize]
+}
+
+fn q2_error(args: &[String]) -> Result<(), String> {
+    let n = option(args, "--grasps", 200)? as usize;
+    let seed = option(args, "--seed", 1)?;
+    println!("Relative error (Q_exact − Q_m)/Q_exact over {n} random force-closure grasps per k on a sphere of radius {RADIUS} m, μ = {MU}, λ = {RADIUS} m, seed {seed}; the exact Q to rel. 1e-6.");
+    println!("Negative errors mean the linearisation overestimates (unit normal component edges).\n");
+    println!("| k | m | Q2 unit-norm: median | max | Q1 unit-norm: median | max | Q2 unit-normal: median | min |");
+    println!("|---|---|---|---|---|---|---|---|");
+    let exact = evaluator(Method::Exact).with_config(QualityConfig { rel_tol: 1e-6, ..QualityConfig::default() });
+    for k in [3, 4, 5] {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed + k as u64);
+        let grasps = fc_grasps(&mut rng, k, n, &exact);
+        for m in [4, 8, 16, 32, 64] {
+            let err = |method: Method| {
+                let eval = evaluator(method);
+                let mut e: Vec<f64> = grasps.iter().map(|(g, q)| (q - value(eval.quality(g).quality)) / q).collect();
+                e.sort_by(f64::total_cmp);
+                e
+            };
+            let q2 = err(Method::Linf { edges: m, convention: EdgeConvention::UnitNorm });
+            let q1 = err(Method::L1 { edges: m, convention: EdgeConvention::UnitNorm });
+            let q2n = err(Method::Linf { edges: m, convention: EdgeConvention::UnitNormal });
+            println!(
+                "| {k} | {m} | {:.2} % | {:.2} % | {:.1} % | {:.1} % | {:.2} % | {:.2} % |",
+                100.0 * quantile(&q2, 0.5),
+                100.0 * q2[q2.len() - 1],
+                100.0 * quantile(&q1, 0.5),
+                100.0 * q1[q1.len() - 1],
+                100.0 * quantile(&q2n, 0.5),
+                100.0 * q2n[0]
+            );
+        }
+    }
+    Ok(())
+}
+
+fn bench_quality(args: &[String]) -> Result<(), String> {
+    let n = option(args, "--grasps", 1000)? as usize;
+    let seed = option(args, "--seed", 1)?;
+    println!("Per-grasp wall time in µs over {n} random force-closure grasps per k on a sphere of radius {RADIUS} m, μ = {MU}, λ = {RADIUS} m, seed {seed}; one thread.\n");
+    println!("| method | k | median µs | p90 µs | mean iterations | mean facets |");
+    println!("|---|---|---|---|---|---|");
+    let exact = evaluator(Method::Exact);
+    let conv = EdgeConvention::UnitNorm;
+    for k in [3, 4, 5] {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed + k as u64);
+        let grasps = fc_grasps(&mut rng, k, n, &exact);
+        for (name, method) in [("exact, rel 1e-3", Method::Exact), ("L∞ m = 8", Method::Linf { edges: 8, convention: conv }), ("L1 m = 8", Method::L1 { edges: 8, convention: conv })] {
+            let eval = evaluator(method);
+            let mut times = Vec::with_capacity(n);
+            let (mut iterations, mut facets) = (0usize, 0usize);
+            for (g, _) in &grasps {
+                let t = Instant::now();
+                let r = eval.quality(g);
+                times.push(t.elapsed().as_secs_f64() * 1e6);
+                iterations += r.iterations;
+                facets += r.n_facets;
+            }
+            times.sort_by(f64::total_cmp);
+            println!(
+                "| {name} | {k} | {:.0} | {:.0} | {:.1} | {:.0} |",
+                quantile(&times, 0.5),
+                quantile(&times, 0.9),
+                iterations as f64 / n as f64,
+                facets as f64 / n as f64
+            );
+        }
+    }
+    Ok(())
+}
