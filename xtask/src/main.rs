@@ -7,8 +7,14 @@ use std::time::Instant;
 use wrench::{EdgeConvention, Method, QualityConfig, SphereEvaluator};
 
 const TASKS: &[(&str, &str)] = &[
-    ("q2-error [--grasps N] [--seed S]", "error of Q1(m) and Q2(m) against the exact Q, m = 4…64 (docs/benchmarks.md)"),
-    ("bench-quality [--grasps N] [--seed S]", "per-grasp time of exact, L∞ and L1 quality, k = 3, 4, 5 (docs/benchmarks.md)"),
+    (
+        "q2-error [--grasps N] [--seed S]",
+        "error of Q1(m) and Q2(m) against the exact Q, m = 4…64 (docs/benchmarks.md)",
+    ),
+    (
+        "bench-quality [--grasps N] [--seed S]",
+        "per-grasp time of exact, L∞ and L1 quality, k = 3, 4, 5 (docs/benchmarks.md)",
+    ),
 ];
 
 /// Sphere radius of the benchmark grasps, in m; also the torque length λ.
@@ -25,7 +31,10 @@ fn usage() {
 fn option(args: &[String], name: &str, default: u64) -> Result<u64, String> {
     match args.iter().position(|a| a == name) {
         None => Ok(default),
-        Some(i) => args.get(i + 1).and_then(|v| v.parse().ok()).ok_or(format!("{name} needs a whole number")),
+        Some(i) => args
+            .get(i + 1)
+            .and_then(|v| v.parse().ok())
+            .ok_or(format!("{name} needs a whole number")),
     }
 }
 
@@ -53,12 +62,14 @@ fn main() -> std::process::ExitCode {
 /// `k` contacts uniform on the sphere, outward normals.
 fn sphere_grasp(rng: &mut ChaCha8Rng, k: usize) -> Grasp {
     let contacts = (0..k)
-        .map(|_| loop {
-            let v: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
-            let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if n > 0.1 && n <= 1.0 {
-                let d = v.map(|x| x / n);
-                break Contact::new(d.map(|x| x * RADIUS), d).expect("finite");
+        .map(|_| {
+            loop {
+                let v: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+                let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                if n > 0.1 && n <= 1.0 {
+                    let d = v.map(|x| x / n);
+                    break Contact::new(d.map(|x| x * RADIUS), d).expect("finite");
+                }
             }
         })
         .collect();
@@ -70,7 +81,12 @@ fn evaluator(method: Method) -> SphereEvaluator {
     SphereEvaluator::new(Friction::new(MU).expect("valid"), r, method).expect("valid")
 }
 
-fn fc_grasps(rng: &mut ChaCha8Rng, k: usize, n: usize, exact: &SphereEvaluator) -> Vec<(Grasp, f64)> {
+fn fc_grasps(
+    rng: &mut ChaCha8Rng,
+    k: usize,
+    n: usize,
+    exact: &SphereEvaluator,
+) -> Vec<(Grasp, f64)> {
     let mut out = Vec::with_capacity(n);
     while out.len() < n {
         let g = sphere_grasp(rng, k);
@@ -95,24 +111,45 @@ fn quantile(sorted: &[f64], p: f64) -> f64 {
 fn q2_error(args: &[String]) -> Result<(), String> {
     let n = option(args, "--grasps", 200)? as usize;
     let seed = option(args, "--seed", 1)?;
-    println!("Relative error (Q_exact − Q_m)/Q_exact over {n} random force-closure grasps per k on a sphere of radius {RADIUS} m, μ = {MU}, λ = {RADIUS} m, seed {seed}; the exact Q to rel. 1e-6.");
-    println!("Negative errors mean the linearisation overestimates (unit normal component edges).\n");
-    println!("| k | m | Q2 unit-norm: median | max | Q1 unit-norm: median | max | Q2 unit-normal: median | min |");
+    println!(
+        "Relative error (Q_exact − Q_m)/Q_exact over {n} random force-closure grasps per k on a sphere of radius {RADIUS} m, μ = {MU}, λ = {RADIUS} m, seed {seed}; the exact Q to rel. 1e-6."
+    );
+    println!(
+        "Negative errors mean the linearisation overestimates (unit normal component edges).\n"
+    );
+    println!(
+        "| k | m | Q2 unit-norm: median | max | Q1 unit-norm: median | max | Q2 unit-normal: median | min |"
+    );
     println!("|---|---|---|---|---|---|---|---|");
-    let exact = evaluator(Method::Exact).with_config(QualityConfig { rel_tol: 1e-6, ..QualityConfig::default() });
+    let exact = evaluator(Method::Exact).with_config(QualityConfig {
+        rel_tol: 1e-6,
+        ..QualityConfig::default()
+    });
     for k in [3, 4, 5] {
         let mut rng = ChaCha8Rng::seed_from_u64(seed + k as u64);
         let grasps = fc_grasps(&mut rng, k, n, &exact);
         for m in [4, 8, 16, 32, 64] {
             let err = |method: Method| {
                 let eval = evaluator(method);
-                let mut e: Vec<f64> = grasps.iter().map(|(g, q)| (q - value(eval.quality(g).quality)) / q).collect();
+                let mut e: Vec<f64> = grasps
+                    .iter()
+                    .map(|(g, q)| (q - value(eval.quality(g).quality)) / q)
+                    .collect();
                 e.sort_by(f64::total_cmp);
                 e
             };
-            let q2 = err(Method::Linf { edges: m, convention: EdgeConvention::UnitNorm });
-            let q1 = err(Method::L1 { edges: m, convention: EdgeConvention::UnitNorm });
-            let q2n = err(Method::Linf { edges: m, convention: EdgeConvention::UnitNormal });
+            let q2 = err(Method::Linf {
+                edges: m,
+                convention: EdgeConvention::UnitNorm,
+            });
+            let q1 = err(Method::L1 {
+                edges: m,
+                convention: EdgeConvention::UnitNorm,
+            });
+            let q2n = err(Method::Linf {
+                edges: m,
+                convention: EdgeConvention::UnitNormal,
+            });
             println!(
                 "| {k} | {m} | {:.2} % | {:.2} % | {:.1} % | {:.1} % | {:.2} % | {:.2} % |",
                 100.0 * quantile(&q2, 0.5),
@@ -130,7 +167,9 @@ fn q2_error(args: &[String]) -> Result<(), String> {
 fn bench_quality(args: &[String]) -> Result<(), String> {
     let n = option(args, "--grasps", 1000)? as usize;
     let seed = option(args, "--seed", 1)?;
-    println!("Per-grasp wall time in µs over {n} random force-closure grasps per k on a sphere of radius {RADIUS} m, μ = {MU}, λ = {RADIUS} m, seed {seed}; one thread.\n");
+    println!(
+        "Per-grasp wall time in µs over {n} random force-closure grasps per k on a sphere of radius {RADIUS} m, μ = {MU}, λ = {RADIUS} m, seed {seed}; one thread.\n"
+    );
     println!("| method | k | median µs | p90 µs | mean iterations | mean facets |");
     println!("|---|---|---|---|---|---|");
     let exact = evaluator(Method::Exact);
@@ -138,7 +177,23 @@ fn bench_quality(args: &[String]) -> Result<(), String> {
     for k in [3, 4, 5] {
         let mut rng = ChaCha8Rng::seed_from_u64(seed + k as u64);
         let grasps = fc_grasps(&mut rng, k, n, &exact);
-        for (name, method) in [("exact, rel 1e-3", Method::Exact), ("L∞ m = 8", Method::Linf { edges: 8, convention: conv }), ("L1 m = 8", Method::L1 { edges: 8, convention: conv })] {
+        for (name, method) in [
+            ("exact, rel 1e-3", Method::Exact),
+            (
+                "L∞ m = 8",
+                Method::Linf {
+                    edges: 8,
+                    convention: conv,
+                },
+            ),
+            (
+                "L1 m = 8",
+                Method::L1 {
+                    edges: 8,
+                    convention: conv,
+                },
+            ),
+        ] {
             let eval = evaluator(method);
             let mut times = Vec::with_capacity(n);
             let (mut iterations, mut facets) = (0usize, 0usize);

@@ -27,10 +27,17 @@ pub enum Error {
     Json(#[from] serde_json::Error),
     /// A file could not be read.
     #[error("cannot read {path}: {source}")]
-    Io { path: String, source: std::io::Error },
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
     /// A value in grasp `grasp` was invalid.
     #[error("grasp {grasp}, {field}: {source}")]
-    Value { grasp: usize, field: String, source: grasp::Error },
+    Value {
+        grasp: usize,
+        field: String,
+        source: grasp::Error,
+    },
     /// No friction coefficient for a grasp.
     #[error("grasp {grasp}: no \"mu\" given, neither in the grasp nor at the top level")]
     MissingMu { grasp: usize },
@@ -101,7 +108,10 @@ impl QualityInput {
 
     /// Reads and parses a grasp file.
     pub fn read(path: &str) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_string(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_string(),
+            source,
+        })?;
         Self::parse(&text)
     }
 }
@@ -120,12 +130,22 @@ pub struct Prepared {
 /// Validates grasp `index` of `input`, naming the bad field on error.
 pub fn prepare(input: &QualityInput, index: usize) -> Result<Prepared, Error> {
     let spec = &input.grasps[index];
-    let value = |field: String| move |source| Error::Value { grasp: index, field, source };
-    let mu = spec.mu.or(input.mu).ok_or(Error::MissingMu { grasp: index })?;
+    let value = |field: String| {
+        move |source| Error::Value {
+            grasp: index,
+            field,
+            source,
+        }
+    };
+    let mu = spec
+        .mu
+        .or(input.mu)
+        .ok_or(Error::MissingMu { grasp: index })?;
     let friction = Friction::new(mu).map_err(value("mu".into()))?;
     let length = spec.torque_length.or(input.torque_length).unwrap_or(1.0);
     let origin = spec.reference.or(input.reference).unwrap_or([0.0; 3]);
-    let reference = TorqueReference::new(origin, length).map_err(value("reference/torque_length".into()))?;
+    let reference =
+        TorqueReference::new(origin, length).map_err(value("reference/torque_length".into()))?;
     let contacts = spec
         .contacts
         .iter()
@@ -133,7 +153,11 @@ pub fn prepare(input: &QualityInput, index: usize) -> Result<Prepared, Error> {
         .map(|(i, c)| Contact::new(c.point, c.normal).map_err(value(format!("contact {i}"))))
         .collect::<Result<Vec<_>, _>>()?;
     let grasp = Grasp::new(contacts).map_err(value("contacts".into()))?;
-    Ok(Prepared { grasp, friction, reference })
+    Ok(Prepared {
+        grasp,
+        friction,
+        reference,
+    })
 }
 
 /// Which task wrench space to measure against.
@@ -159,7 +183,11 @@ pub struct QualityOptions {
 
 impl Default for QualityOptions {
     fn default() -> Self {
-        Self { method: Method::Exact, tws: Tws::Sphere, config: QualityConfig::default() }
+        Self {
+            method: Method::Exact,
+            tws: Tws::Sphere,
+            config: QualityConfig::default(),
+        }
     }
 }
 
@@ -197,18 +225,38 @@ pub fn evaluate(input: &QualityInput, options: &QualityOptions) -> Result<Vec<Qu
     }
     let tasks: Option<Vec<Wrench>> = match options.tws {
         Tws::Sphere => None,
-        Tws::Wrenches => Some(input.task_wrenches.as_ref().ok_or(Error::MissingTasks)?.iter().map(|t| Wrench::from_column_slice(t)).collect()),
+        Tws::Wrenches => Some(
+            input
+                .task_wrenches
+                .as_ref()
+                .ok_or(Error::MissingTasks)?
+                .iter()
+                .map(|t| Wrench::from_column_slice(t))
+                .collect(),
+        ),
     };
-    (0..input.grasps.len()).map(|i| evaluate_one(input, i, options, tasks.as_deref())).collect()
+    (0..input.grasps.len())
+        .map(|i| evaluate_one(input, i, options, tasks.as_deref()))
+        .collect()
 }
 
-fn evaluate_one(input: &QualityInput, index: usize, options: &QualityOptions, tasks: Option<&[Wrench]>) -> Result<QualityLine, Error> {
+fn evaluate_one(
+    input: &QualityInput,
+    index: usize,
+    options: &QualityOptions,
+    tasks: Option<&[Wrench]>,
+) -> Result<QualityLine, Error> {
     let p = prepare(input, index)?;
-    let wrench_err = |source| Error::Wrench { grasp: index, source };
+    let wrench_err = |source| Error::Wrench {
+        grasp: index,
+        source,
+    };
     let start = Instant::now();
     let line = match tasks {
         None => {
-            let eval = SphereEvaluator::new(p.friction, p.reference, options.method).map_err(wrench_err)?.with_config(options.config);
+            let eval = SphereEvaluator::new(p.friction, p.reference, options.method)
+                .map_err(wrench_err)?
+                .with_config(options.config);
             let r = eval.try_quality(&p.grasp).map_err(wrench_err)?;
             let b = r.quality.bounds();
             let verdict = match r.quality {
@@ -232,22 +280,57 @@ fn evaluate_one(input: &QualityInput, index: usize, options: &QualityOptions, ta
         Some(tasks) => {
             // Task wrenches are given in N and N·m: scale torques by 1/λ like the GWS.
             let lambda = p.reference.length();
-            let scaled: Vec<Wrench> = tasks.iter().map(|t| Wrench::new(t[0], t[1], t[2], t[3] / lambda, t[4] / lambda, t[5] / lambda)).collect();
+            let scaled: Vec<Wrench> = tasks
+                .iter()
+                .map(|t| {
+                    Wrench::new(
+                        t[0],
+                        t[1],
+                        t[2],
+                        t[3] / lambda,
+                        t[4] / lambda,
+                        t[5] / lambda,
+                    )
+                })
+                .collect();
             let gws = GraspWrenchSpace::new(&p.grasp, p.friction, &p.reference);
             let tq = match options.method {
-                Method::Exact => wrench::task_quality(&gws, gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm), &scaled, &options.config),
+                Method::Exact => wrench::task_quality(
+                    &gws,
+                    gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm),
+                    &scaled,
+                    &options.config,
+                ),
                 Method::Linf { edges, convention } => {
-                    let lin = wrench::LinearizedGws::new(&gws, edges, convention).map_err(wrench_err)?;
-                    wrench::task_quality(&lin, gws.edge_wrenches(edges, convention), &scaled, &polytope(options.config))
+                    let lin =
+                        wrench::LinearizedGws::new(&gws, edges, convention).map_err(wrench_err)?;
+                    wrench::task_quality(
+                        &lin,
+                        gws.edge_wrenches(edges, convention),
+                        &scaled,
+                        &polytope(options.config),
+                    )
                 }
                 Method::L1 { edges, convention } => {
-                    let union = wrench::UnionGws::new(&gws, edges, convention).map_err(wrench_err)?;
-                    wrench::task_quality(&union, gws.edge_wrenches(edges, convention), &scaled, &polytope(options.config))
+                    let union =
+                        wrench::UnionGws::new(&gws, edges, convention).map_err(wrench_err)?;
+                    wrench::task_quality(
+                        &union,
+                        gws.edge_wrenches(edges, convention),
+                        &scaled,
+                        &polytope(options.config),
+                    )
                 }
             }
             .map_err(wrench_err)?;
             let resists = tq.bounds.lower > 0.0;
-            let verdict = if resists { "force_closure" } else if tq.bounds.upper <= 0.0 { "not_force_closure" } else { "undecided" };
+            let verdict = if resists {
+                "force_closure"
+            } else if tq.bounds.upper <= 0.0 {
+                "not_force_closure"
+            } else {
+                "undecided"
+            };
             QualityLine {
                 index,
                 force_closure: resists,
@@ -262,12 +345,19 @@ fn evaluate_one(input: &QualityInput, index: usize, options: &QualityOptions, ta
             }
         }
     };
-    Ok(QualityLine { micros: start.elapsed().as_secs_f64() * 1e6, ..line })
+    Ok(QualityLine {
+        micros: start.elapsed().as_secs_f64() * 1e6,
+        ..line
+    })
 }
 
 /// A polytope has finitely many vertices: refine to the hull's own tolerance.
 fn polytope(config: QualityConfig) -> QualityConfig {
-    QualityConfig { rel_tol: 1e-12, abs_tol: 1e-12, ..config }
+    QualityConfig {
+        rel_tol: 1e-12,
+        abs_tol: 1e-12,
+        ..config
+    }
 }
 
 /// Parses a method name and edge count as the command line gives them.

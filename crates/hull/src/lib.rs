@@ -19,6 +19,9 @@
 //! # Ok::<(), hull::HullError>(())
 //! ```
 
+// Index loops over `D` coordinates read like the linear algebra they implement.
+#![allow(clippy::needless_range_loop)]
+
 mod affine;
 
 pub use affine::{AffineHull, affine_hull};
@@ -43,7 +46,9 @@ pub struct HullConfig {
 
 impl Default for HullConfig {
     fn default() -> Self {
-        Self { relative_tolerance: DEFAULT_RELATIVE_TOLERANCE }
+        Self {
+            relative_tolerance: DEFAULT_RELATIVE_TOLERANCE,
+        }
     }
 }
 
@@ -53,7 +58,11 @@ impl Default for HullConfig {
 pub enum HullError {
     /// A coordinate was NaN or infinite.
     #[error("point {index} has a non-finite coordinate {coordinate}: {value}")]
-    NonFinite { index: usize, coordinate: usize, value: f64 },
+    NonFinite {
+        index: usize,
+        coordinate: usize,
+        value: f64,
+    },
     /// Fewer points than a full-dimensional hull needs.
     #[error("{got} points cannot span {dim} dimensions: at least {need} are needed")]
     TooFewPoints { got: usize, need: usize, dim: usize },
@@ -131,7 +140,10 @@ impl PartialOrd for HeapEntry {
 impl Ord for HeapEntry {
     // BinaryHeap is a max-heap: reverse so that the smallest offset is on top.
     fn cmp(&self, other: &Self) -> Ordering {
-        other.offset.total_cmp(&self.offset).then_with(|| other.id.cmp(&self.id))
+        other
+            .offset
+            .total_cmp(&self.offset)
+            .then_with(|| other.id.cmp(&self.id))
     }
 }
 
@@ -158,7 +170,12 @@ struct Scratch<const D: usize> {
 
 impl<const D: usize> Default for Scratch<D> {
     fn default() -> Self {
-        Self { visible: Vec::new(), pending: Vec::new(), new_ids: Vec::new(), orphans: Vec::new() }
+        Self {
+            visible: Vec::new(),
+            pending: Vec::new(),
+            new_ids: Vec::new(),
+            orphans: Vec::new(),
+        }
     }
 }
 
@@ -187,7 +204,11 @@ fn dot<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
 pub(crate) fn check_finite<const D: usize>(points: &[[f64; D]]) -> Result<(), HullError> {
     for (index, p) in points.iter().enumerate() {
         if let Some((coordinate, &value)) = p.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(HullError::NonFinite { index, coordinate, value });
+            return Err(HullError::NonFinite {
+                index,
+                coordinate,
+                value,
+            });
         }
     }
     Ok(())
@@ -205,13 +226,23 @@ impl<const D: usize> ConvexHull<D> {
         }
         check_finite(points)?;
         if points.len() < D + 1 {
-            return Err(HullError::TooFewPoints { got: points.len(), need: D + 1, dim: D });
+            return Err(HullError::TooFewPoints {
+                got: points.len(),
+                need: D + 1,
+                dim: D,
+            });
         }
-        let scale = points.iter().flat_map(|p| p.iter()).fold(0.0f64, |m, x| m.max(x.abs()));
+        let scale = points
+            .iter()
+            .flat_map(|p| p.iter())
+            .fold(0.0f64, |m, x| m.max(x.abs()));
         let tolerance = rel * scale.max(f64::MIN_POSITIVE);
         let affine = affine_hull(points, tolerance);
         if affine.dim() < D {
-            return Err(HullError::LowerDimensional { affine_dim: affine.dim(), dim: D });
+            return Err(HullError::LowerDimensional {
+                affine_dim: affine.dim(),
+                dim: D,
+            });
         }
         let simplex = affine.spanning_indices().to_vec();
         let mut interior = [0.0; D];
@@ -264,7 +295,11 @@ impl<const D: usize> ConvexHull<D> {
             for &q in orphans.iter().filter(|&&q| q != far) {
                 hull.assign(q, &new);
             }
-            stack.extend(new.iter().copied().filter(|&g| !hull.facets[g].outside.is_empty()));
+            stack.extend(
+                new.iter()
+                    .copied()
+                    .filter(|&g| !hull.facets[g].outside.is_empty()),
+            );
             hull.scratch.new_ids = new;
             hull.scratch.orphans = orphans;
         }
@@ -287,13 +322,23 @@ impl<const D: usize> ConvexHull<D> {
                 }
             }
             let (normal, offset) =
-                self.hyperplane(&vertices).ok_or(HullError::LowerDimensional { affine_dim: D - 1, dim: D })?;
+                self.hyperplane(&vertices)
+                    .ok_or(HullError::LowerDimensional {
+                        affine_dim: D - 1,
+                        dim: D,
+                    })?;
             self.push_facet(vertices, neighbors, normal, offset);
         }
         Ok(())
     }
 
-    fn push_facet(&mut self, vertices: [usize; D], neighbors: [FacetId; D], normal: [f64; D], offset: f64) -> FacetId {
+    fn push_facet(
+        &mut self,
+        vertices: [usize; D],
+        neighbors: [FacetId; D],
+        normal: [f64; D],
+        offset: f64,
+    ) -> FacetId {
         let id = if let Some(id) = self.free.pop() {
             let f = &mut self.facets[id];
             f.vertices = vertices;
@@ -323,7 +368,11 @@ impl<const D: usize> ConvexHull<D> {
         };
         self.n_alive += 1;
         let generation = self.facets[id].generation;
-        self.heap.push(HeapEntry { offset, id, generation });
+        self.heap.push(HeapEntry {
+            offset,
+            id,
+            generation,
+        });
         id
     }
 
@@ -389,7 +438,13 @@ impl<const D: usize> ConvexHull<D> {
         result
     }
 
-    fn insert_with(&mut self, q: usize, start: FacetId, epoch: u32, s: &mut Scratch<D>) -> Result<(), HullError> {
+    fn insert_with(
+        &mut self,
+        q: usize,
+        start: FacetId,
+        epoch: u32,
+        s: &mut Scratch<D>,
+    ) -> Result<(), HullError> {
         let d_start = self.distance(start, q);
         let f0 = &mut self.facets[start];
         f0.visit = epoch;
@@ -440,14 +495,26 @@ impl<const D: usize> ConvexHull<D> {
                         *x /= norm;
                     }
                     offset /= norm;
-                    ok = vertices.iter().all(|&v| (dot(&normal, &self.points[v]) - offset).abs() <= check)
+                    ok = vertices
+                        .iter()
+                        .all(|&v| (dot(&normal, &self.points[v]) - offset).abs() <= check)
                         && dot(&normal, &self.interior) < offset;
                 }
                 if !ok {
-                    (normal, offset) = self.hyperplane(&vertices).ok_or(HullError::Degenerate { index: q })?;
+                    (normal, offset) = self
+                        .hyperplane(&vertices)
+                        .ok_or(HullError::Degenerate { index: q })?;
                 }
                 self.facets[f].horizon[slot] = s.pending.len() as u32;
-                s.pending.push(Pending { vertices, across: g, replaced: f, apex_slot: slot, normal, offset, neighbors: [usize::MAX; D] });
+                s.pending.push(Pending {
+                    vertices,
+                    across: g,
+                    replaced: f,
+                    apex_slot: slot,
+                    normal,
+                    offset,
+                    neighbors: [usize::MAX; D],
+                });
             }
         }
         // Link the new facets along their shared sub-ridges (through q): walk around the
@@ -508,7 +575,11 @@ impl<const D: usize> ConvexHull<D> {
         for (p, &id) in s.pending.iter().zip(&s.new_ids) {
             let mut neighbors = [0; D];
             for slot in 0..D {
-                neighbors[slot] = if slot == p.apex_slot { p.across } else { s.new_ids[p.neighbors[slot]] };
+                neighbors[slot] = if slot == p.apex_slot {
+                    p.across
+                } else {
+                    s.new_ids[p.neighbors[slot]]
+                };
             }
             self.facets[id].neighbors = neighbors;
             let across = &mut self.facets[p.across];
@@ -531,7 +602,8 @@ impl<const D: usize> ConvexHull<D> {
         // outnumber the live ones so the heap does not grow without bound.
         if self.heap.len() > 4 * self.n_alive + 64 {
             let facets = &self.facets;
-            self.heap.retain(|e| facets[e.id].alive && facets[e.id].generation == e.generation);
+            self.heap
+                .retain(|e| facets[e.id].alive && facets[e.id].generation == e.generation);
         }
     }
 
@@ -544,14 +616,28 @@ impl<const D: usize> ConvexHull<D> {
 
     /// [`add_point`](Self::add_point) for a point thought to lie beyond facet `hint`,
     /// which saves the scan for a visible facet when it does.
-    pub fn add_point_near(&mut self, point: [f64; D], hint: Option<FacetId>) -> Result<Insertion, HullError> {
+    pub fn add_point_near(
+        &mut self,
+        point: [f64; D],
+        hint: Option<FacetId>,
+    ) -> Result<Insertion, HullError> {
         let index = self.points.len();
         check_finite(std::slice::from_ref(&point)).map_err(|e| match e {
-            HullError::NonFinite { coordinate, value, .. } => HullError::NonFinite { index, coordinate, value },
+            HullError::NonFinite {
+                coordinate, value, ..
+            } => HullError::NonFinite {
+                index,
+                coordinate,
+                value,
+            },
             other => other,
         })?;
         let beyond = |f: &Facet<D>| dot(&f.normal, &point) - f.offset;
-        let hinted = hint.filter(|&h| h < self.facets.len() && self.facets[h].alive && beyond(&self.facets[h]) > self.tolerance);
+        let hinted = hint.filter(|&h| {
+            h < self.facets.len()
+                && self.facets[h].alive
+                && beyond(&self.facets[h]) > self.tolerance
+        });
         let start = hinted.or_else(|| {
             let mut best = None;
             let mut best_d = self.tolerance;
@@ -566,12 +652,16 @@ impl<const D: usize> ConvexHull<D> {
             }
             best
         });
-        let Some(start) = start else { return Ok(Insertion::Inside) };
+        let Some(start) = start else {
+            return Ok(Insertion::Inside);
+        };
         self.points.push(point);
         match self.insert(index, start) {
             Ok(()) => {
                 self.clean_heap();
-                Ok(Insertion::Added { new_facets: self.scratch.new_ids.len() })
+                Ok(Insertion::Added {
+                    new_facets: self.scratch.new_ids.len(),
+                })
             }
             Err(e) => {
                 self.points.pop();
@@ -592,12 +682,16 @@ impl<const D: usize> ConvexHull<D> {
 
     /// The alive facets.
     pub fn facets(&self) -> impl Iterator<Item = FacetRef<'_, D>> {
-        self.facets.iter().enumerate().filter(|(_, f)| f.alive).map(|(id, f)| FacetRef {
-            id,
-            normal: &f.normal,
-            offset: f.offset,
-            vertices: &f.vertices,
-        })
+        self.facets
+            .iter()
+            .enumerate()
+            .filter(|(_, f)| f.alive)
+            .map(|(id, f)| FacetRef {
+                id,
+                normal: &f.normal,
+                offset: f.offset,
+                vertices: &f.vertices,
+            })
     }
 
     /// The facet with the smallest offset: for a hull that contains the origin, the facet
@@ -605,7 +699,12 @@ impl<const D: usize> ConvexHull<D> {
     pub fn nearest_facet(&self) -> FacetRef<'_, D> {
         let top = self.heap.peek().expect("a hull has facets");
         let f = &self.facets[top.id];
-        FacetRef { id: top.id, normal: &f.normal, offset: f.offset, vertices: &f.vertices }
+        FacetRef {
+            id: top.id,
+            normal: &f.normal,
+            offset: f.offset,
+            vertices: &f.vertices,
+        }
     }
 
     /// The number of (simplicial) facets.
@@ -626,7 +725,9 @@ impl<const D: usize> ConvexHull<D> {
 
     /// How far `point` is outside the hull's farthest facet plane (negative inside).
     pub fn max_violation(&self, point: &[f64; D]) -> f64 {
-        self.facets().map(|f| dot(f.normal, point) - f.offset).fold(f64::NEG_INFINITY, f64::max)
+        self.facets()
+            .map(|f| dot(f.normal, point) - f.offset)
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// True when `point` is inside or within the tolerance of the hull.
@@ -651,7 +752,9 @@ impl<const D: usize> ConvexHull<D> {
         for &f in &ids {
             for &g in &self.facets[f].neighbors {
                 let (a, b) = (&self.facets[f], &self.facets[g]);
-                if dot(&a.normal, &b.normal) >= cos_tol && (a.offset - b.offset).abs() <= self.tolerance.max(1e-12) {
+                if dot(&a.normal, &b.normal) >= cos_tol
+                    && (a.offset - b.offset).abs() <= self.tolerance.max(1e-12)
+                {
                     let (rf, rg) = (find(&mut parent, f), find(&mut parent, g));
                     parent[rf] = rg;
                 }
@@ -677,9 +780,16 @@ impl<const D: usize> ConvexHull<D> {
                 if !other.neighbors.contains(&f.id) {
                     return Err(format!("facet {} -> {g} is not mutual", f.id));
                 }
-                let shared = facet.vertices.iter().filter(|v| other.vertices.contains(v)).count();
+                let shared = facet
+                    .vertices
+                    .iter()
+                    .filter(|v| other.vertices.contains(v))
+                    .count();
                 if shared != D - 1 || other.vertices.contains(&facet.vertices[slot]) {
-                    return Err(format!("facets {} and {g} do not share the right ridge", f.id));
+                    return Err(format!(
+                        "facets {} and {g} do not share the right ridge",
+                        f.id
+                    ));
                 }
             }
             if dot(f.normal, &self.interior) - f.offset >= 0.0 {

@@ -15,12 +15,14 @@ const RADIUS: f64 = 0.05;
 
 fn random_grasp(rng: &mut ChaCha8Rng, k: usize) -> Grasp {
     let contacts = (0..k)
-        .map(|_| loop {
-            let v: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
-            let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if n > 0.1 && n <= 1.0 {
-                let d = v.map(|x| x / n);
-                break Contact::new(d.map(|x| x * RADIUS), d).unwrap();
+        .map(|_| {
+            loop {
+                let v: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+                let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                if n > 0.1 && n <= 1.0 {
+                    let d = v.map(|x| x / n);
+                    break Contact::new(d.map(|x| x * RADIUS), d).unwrap();
+                }
             }
         })
         .collect();
@@ -32,8 +34,24 @@ fn bench(c: &mut Criterion) {
     let r = TorqueReference::new([0.0; 3], RADIUS).unwrap();
     let exact = SphereEvaluator::new(mu, r, Method::Exact).unwrap();
     let conv = EdgeConvention::UnitNorm;
-    let linf = SphereEvaluator::new(mu, r, Method::Linf { edges: 8, convention: conv }).unwrap();
-    let l1 = SphereEvaluator::new(mu, r, Method::L1 { edges: 8, convention: conv }).unwrap();
+    let linf = SphereEvaluator::new(
+        mu,
+        r,
+        Method::Linf {
+            edges: 8,
+            convention: conv,
+        },
+    )
+    .unwrap();
+    let l1 = SphereEvaluator::new(
+        mu,
+        r,
+        Method::L1 {
+            edges: 8,
+            convention: conv,
+        },
+    )
+    .unwrap();
     for k in [3, 4, 5] {
         let mut rng = ChaCha8Rng::seed_from_u64(k as u64);
         let mut grasps = Vec::new();

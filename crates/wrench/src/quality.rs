@@ -72,21 +72,34 @@ fn null_direction(points: &[Wrench], rank_tol: f64) -> Option<Wrench> {
         gram += w * w.transpose();
     }
     let eig = SymmetricEigen::new(gram);
-    let (imin, &min) = eig.eigenvalues.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1))?;
+    let (imin, &min) = eig
+        .eigenvalues
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(b.1))?;
     let max = eig.eigenvalues.max();
     (min <= rank_tol * max).then(|| eig.eigenvectors.column(imin).into_owned())
 }
 
 /// Builds a full-dimensional hull of `points`; where they lie in a hyperplane, adds the
 /// set's support points along its normals until they span R⁶.
-fn initial_hull<S: Support>(space: &S, mut points: Vec<Wrench>, config: &QualityConfig) -> Result<ConvexHull<6>, Error> {
+fn initial_hull<S: Support>(
+    space: &S,
+    mut points: Vec<Wrench>,
+    config: &QualityConfig,
+) -> Result<ConvexHull<6>, Error> {
     for _ in 0..6 {
         let arrays: Vec<[f64; 6]> = points.iter().map(to_array).collect();
         match ConvexHull::<6>::new(&arrays, config.hull) {
             Ok(h) => return Ok(h),
             Err(HullError::LowerDimensional { .. }) | Err(HullError::TooFewPoints { .. }) => {
-                let scale = arrays.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs())).max(f64::MIN_POSITIVE);
-                let normals = affine_hull(&arrays, config.hull.relative_tolerance * scale).normals();
+                let scale = arrays
+                    .iter()
+                    .flatten()
+                    .fold(0.0f64, |m, x| m.max(x.abs()))
+                    .max(f64::MIN_POSITIVE);
+                let normals =
+                    affine_hull(&arrays, config.hull.relative_tolerance * scale).normals();
                 for n in normals {
                     let n = from_array(&n);
                     points.push(space.support(&n).1);
@@ -116,14 +129,22 @@ fn report(quality: Quality, iterations: usize, hull: Option<&ConvexHull<6>>) -> 
 /// edge wrenches per contact). Every hull vertex is a true point of the set, so
 /// `lower` (the smallest facet distance once the origin is inside) is certified; every
 /// support value is an upper bound, and the smallest seen is `upper`.
-pub fn sphere_quality<S: Support>(space: &S, initial: Vec<Wrench>, config: &QualityConfig) -> Result<QualityReport, Error> {
+pub fn sphere_quality<S: Support>(
+    space: &S,
+    initial: Vec<Wrench>,
+    config: &QualityConfig,
+) -> Result<QualityReport, Error> {
     if let Some(u) = null_direction(&initial, config.rank_tol) {
         // The set lies in the hyperplane u·w = 0 (it contains the origin), so no wrench
         // along ±u can be resisted.
         let (hp, _) = space.support(&u);
         let (hm, _) = space.support(&-u);
         let (direction, support) = if hp <= hm { (u, hp) } else { (-u, hm) };
-        return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+        return Ok(report(
+            Quality::NotForceClosure(Witness { direction, support }),
+            0,
+            None,
+        ));
     }
     let mut hull = initial_hull(space, initial, config)?;
     let mut upper = f64::INFINITY;
@@ -135,12 +156,23 @@ pub fn sphere_quality<S: Support>(space: &S, initial: Vec<Wrench>, config: &Qual
         let (h, w) = space.support(&u);
         upper = upper.min(h);
         if h <= config.zero_support {
-            return Ok(report(Quality::NotForceClosure(Witness { direction: u, support: h }), iteration, Some(&hull)));
+            return Ok(report(
+                Quality::NotForceClosure(Witness {
+                    direction: u,
+                    support: h,
+                }),
+                iteration,
+                Some(&hull),
+            ));
         }
         if b > 0.0 {
             lower = lower.max(b);
             if config.converged(lower, upper) {
-                return Ok(report(Quality::ForceClosure(Bounds { lower, upper }), iteration, Some(&hull)));
+                return Ok(report(
+                    Quality::ForceClosure(Bounds { lower, upper }),
+                    iteration,
+                    Some(&hull),
+                ));
             }
         }
         if iteration == config.max_iterations {
@@ -152,14 +184,22 @@ pub fn sphere_quality<S: Support>(space: &S, initial: Vec<Wrench>, config: &Qual
             // as far out as the set reaches, to rounding.
             Ok(Insertion::Inside) | Err(HullError::Degenerate { .. }) => {
                 let bounds = Bounds { lower, upper };
-                let q = if b > 0.0 { Quality::ForceClosure(bounds) } else { Quality::Undecided(bounds) };
+                let q = if b > 0.0 {
+                    Quality::ForceClosure(bounds)
+                } else {
+                    Quality::Undecided(bounds)
+                };
                 return Ok(report(q, iteration, Some(&hull)));
             }
             Err(e) => return Err(Error::Hull(e)),
         }
     }
     let bounds = Bounds { lower, upper };
-    let q = if lower > 0.0 { Quality::ForceClosure(bounds) } else { Quality::Undecided(bounds) };
+    let q = if lower > 0.0 {
+        Quality::ForceClosure(bounds)
+    } else {
+        Quality::Undecided(bounds)
+    };
     Ok(report(q, config.max_iterations, Some(&hull)))
 }
 
@@ -184,7 +224,12 @@ pub struct TaskQuality {
 /// Computes [`TaskQuality`] by ray shooting against the inner hull, refining the ray of
 /// the currently weakest task wrench. The origin belongs to the GWS (every finger may
 /// push with zero force), so it is added to the inner hull.
-pub fn task_quality<S: Support>(space: &S, initial: Vec<Wrench>, tasks: &[Wrench], config: &QualityConfig) -> Result<TaskQuality, Error> {
+pub fn task_quality<S: Support>(
+    space: &S,
+    initial: Vec<Wrench>,
+    tasks: &[Wrench],
+    config: &QualityConfig,
+) -> Result<TaskQuality, Error> {
     if tasks.is_empty() {
         return Err(Error::EmptyTask);
     }
@@ -197,7 +242,13 @@ pub fn task_quality<S: Support>(space: &S, initial: Vec<Wrench>, tasks: &[Wrench
         }
     }
     let n = tasks.len();
-    let mut per_task = vec![Bounds { lower: 0.0, upper: f64::INFINITY }; n];
+    let mut per_task = vec![
+        Bounds {
+            lower: 0.0,
+            upper: f64::INFINITY
+        };
+        n
+    ];
     if let Some(u) = null_direction(&initial, config.rank_tol) {
         // The set lies in the hyperplane u·w = 0: a task wrench off it scales by 0 only.
         for (b, t) in per_task.iter_mut().zip(tasks) {
@@ -212,13 +263,22 @@ pub fn task_quality<S: Support>(space: &S, initial: Vec<Wrench>, tasks: &[Wrench
     let mut hull = initial_hull(space, points, config)?;
     let mut done = vec![false; n];
     for iteration in 0..config.max_iterations {
-        let lower = per_task.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
-        let upper = per_task.iter().map(|b| b.upper).fold(f64::INFINITY, f64::min);
+        let lower = per_task
+            .iter()
+            .map(|b| b.lower)
+            .fold(f64::INFINITY, f64::min);
+        let upper = per_task
+            .iter()
+            .map(|b| b.upper)
+            .fold(f64::INFINITY, f64::min);
         if upper.is_finite() && config.converged(lower, upper) {
             return Ok(finish_task(per_task, iteration, Some(&hull)));
         }
         // Refine the task wrench with the smallest lower bound that can still improve.
-        let Some(j) = (0..n).filter(|&j| !done[j]).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower)) else {
+        let Some(j) = (0..n)
+            .filter(|&j| !done[j])
+            .min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower))
+        else {
             return Ok(finish_task(per_task, iteration, Some(&hull)));
         };
         let t = to_array(&tasks[j]);
@@ -235,7 +295,9 @@ pub fn task_quality<S: Support>(space: &S, initial: Vec<Wrench>, tasks: &[Wrench
                 }
             }
         }
-        let Some((normal, exit_id)) = exit else { return Err(Error::Hull(HullError::Degenerate { index: 0 })) };
+        let Some((normal, exit_id)) = exit else {
+            return Err(Error::Hull(HullError::Degenerate { index: 0 }));
+        };
         let u = from_array(&normal);
         let (h, w) = space.support(&u);
         let b = &mut per_task[j];
@@ -258,10 +320,22 @@ pub fn task_quality<S: Support>(space: &S, initial: Vec<Wrench>, tasks: &[Wrench
     Ok(finish_task(per_task, config.max_iterations, Some(&hull)))
 }
 
-fn finish_task(per_task: Vec<Bounds>, iterations: usize, hull: Option<&ConvexHull<6>>) -> TaskQuality {
-    let worst = (0..per_task.len()).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower)).unwrap_or(0);
-    let lower = per_task.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
-    let upper = per_task.iter().map(|b| b.upper).fold(f64::INFINITY, f64::min);
+fn finish_task(
+    per_task: Vec<Bounds>,
+    iterations: usize,
+    hull: Option<&ConvexHull<6>>,
+) -> TaskQuality {
+    let worst = (0..per_task.len())
+        .min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower))
+        .unwrap_or(0);
+    let lower = per_task
+        .iter()
+        .map(|b| b.lower)
+        .fold(f64::INFINITY, f64::min);
+    let upper = per_task
+        .iter()
+        .map(|b| b.upper)
+        .fold(f64::INFINITY, f64::min);
     TaskQuality {
         bounds: Bounds { lower, upper },
         worst,
@@ -276,12 +350,29 @@ fn finish_task(per_task: Vec<Bounds>, iterations: usize, hull: Option<&ConvexHul
 /// the full hull when it holds the origin in its interior.
 ///
 /// `zero_support` plays the role it has in [`QualityConfig`].
-pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<QualityReport, Error> {
+pub fn full_hull_quality(
+    points: &[Wrench],
+    config: &QualityConfig,
+) -> Result<QualityReport, Error> {
     if let Some(u) = null_direction(points, config.rank_tol) {
-        let support = points.iter().map(|w| u.dot(w)).fold(f64::NEG_INFINITY, f64::max);
-        let minus = points.iter().map(|w| -u.dot(w)).fold(f64::NEG_INFINITY, f64::max);
-        let (direction, support) = if support <= minus { (u, support) } else { (-u, minus) };
-        return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+        let support = points
+            .iter()
+            .map(|w| u.dot(w))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let minus = points
+            .iter()
+            .map(|w| -u.dot(w))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let (direction, support) = if support <= minus {
+            (u, support)
+        } else {
+            (-u, minus)
+        };
+        return Ok(report(
+            Quality::NotForceClosure(Witness { direction, support }),
+            0,
+            None,
+        ));
     }
     let arrays: Vec<[f64; 6]> = points.iter().map(to_array).collect();
     let hull = match ConvexHull::<6>::new(&arrays, config.hull) {
@@ -294,15 +385,25 @@ pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<Qu
             let u = from_array(&normal);
             let c = u.dot(&points[0]);
             let (direction, support) = if c <= 0.0 { (u, c) } else { (-u, -c) };
-            return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+            return Ok(report(
+                Quality::NotForceClosure(Witness { direction, support }),
+                0,
+                None,
+            ));
         }
         Err(e) => return Err(Error::Hull(e)),
     };
     let facet = hull.nearest_facet();
     let q = if facet.offset > config.zero_support {
-        Quality::ForceClosure(Bounds { lower: facet.offset, upper: facet.offset })
+        Quality::ForceClosure(Bounds {
+            lower: facet.offset,
+            upper: facet.offset,
+        })
     } else {
-        Quality::NotForceClosure(Witness { direction: from_array(facet.normal), support: facet.offset })
+        Quality::NotForceClosure(Witness {
+            direction: from_array(facet.normal),
+            support: facet.offset,
+        })
     };
     Ok(report(q, 0, Some(&hull)))
 }

@@ -29,18 +29,30 @@ fn unit(rng: &mut ChaCha8Rng) -> [f64; 3] {
 
 /// `k` contacts uniform on a sphere of radius 5 cm with outward normals.
 fn sphere_grasp(rng: &mut ChaCha8Rng, k: usize) -> Grasp {
-    Grasp::new((0..k).map(|_| {
-        let d = unit(rng);
-        Contact::new(d.map(|x| x * RADIUS), d).unwrap()
-    }).collect()).unwrap()
+    Grasp::new(
+        (0..k)
+            .map(|_| {
+                let d = unit(rng);
+                Contact::new(d.map(|x| x * RADIUS), d).unwrap()
+            })
+            .collect(),
+    )
+    .unwrap()
 }
 
 fn exact(grasp: &Grasp, friction: Friction, r: TorqueReference) -> QualityReport {
-    SphereEvaluator::new(friction, r, Method::Exact).unwrap().try_quality(grasp).unwrap()
+    SphereEvaluator::new(friction, r, Method::Exact)
+        .unwrap()
+        .try_quality(grasp)
+        .unwrap()
 }
 
 fn value(method: Method, grasp: &Grasp, friction: Friction) -> f64 {
-    let q = SphereEvaluator::new(friction, reference(), method).unwrap().try_quality(grasp).unwrap().quality;
+    let q = SphereEvaluator::new(friction, reference(), method)
+        .unwrap()
+        .try_quality(grasp)
+        .unwrap()
+        .quality;
     match q {
         Quality::ForceClosure(b) => b.lower,
         _ => 0.0,
@@ -65,7 +77,8 @@ fn sampled_upper(gws: &GraspWrenchSpace, rng: &mut ChaCha8Rng, samples: usize) -
         while step > 1e-7 {
             let mut improved = false;
             for _ in 0..150 {
-                let cand = (u.normalize() + Wrench::from_fn(|_, _| rng.random_range(-step..step))).normalize();
+                let cand = (u.normalize() + Wrench::from_fn(|_, _| rng.random_range(-step..step)))
+                    .normalize();
                 let hv = h(&cand);
                 if hv < v {
                     v = hv;
@@ -90,19 +103,37 @@ fn bounds_bracket_independent_references() {
         let grasp = sphere_grasp(&mut rng, 3);
         let f = mu(0.5);
         let report = exact(&grasp, f, reference());
-        let Quality::ForceClosure(b) = report.quality else { continue };
+        let Quality::ForceClosure(b) = report.quality else {
+            continue;
+        };
         checked += 1;
         let gws = GraspWrenchSpace::new(&grasp, f, &reference());
         // From below: a dense DGWS_Q2 with 16 unit-norm edges is inside the exact GWS.
-        let below = full_hull_quality(&minkowski_points(&gws, 16, EdgeConvention::UnitNorm).unwrap(), &QualityConfig::default()).unwrap();
+        let below = full_hull_quality(
+            &minkowski_points(&gws, 16, EdgeConvention::UnitNorm).unwrap(),
+            &QualityConfig::default(),
+        )
+        .unwrap();
         let below = below.quality.bounds().lower;
-        assert!(below <= b.upper * (1.0 + 1e-9), "dense Q2 {below} above upper {}", b.upper);
+        assert!(
+            below <= b.upper * (1.0 + 1e-9),
+            "dense Q2 {below} above upper {}",
+            b.upper
+        );
         // From above: sampled supports are at least the true value.
         let above = sampled_upper(&gws, &mut rng, 20000);
-        assert!(b.lower <= above * (1.0 + 1e-9), "lower {} above sampled {above}", b.lower);
+        assert!(
+            b.lower <= above * (1.0 + 1e-9),
+            "lower {} above sampled {above}",
+            b.lower
+        );
         // And sampling pins the value from above to within 3 %. (The dense hull can be
         // far below on nearly degenerate grasps: that is the linearisation error.)
-        assert!(above <= 1.03 * b.upper, "sampled {above} far above {}", b.upper);
+        assert!(
+            above <= 1.03 * b.upper,
+            "sampled {above} far above {}",
+            b.upper
+        );
         assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9);
     }
     assert!(checked >= 5, "only {checked} force-closure grasps");
@@ -117,14 +148,28 @@ fn linf_incremental_equals_full_minkowski_hull() {
         let grasp = sphere_grasp(&mut rng, k);
         for conv in [EdgeConvention::UnitNorm, EdgeConvention::UnitNormal] {
             let m = 6;
-            let incremental = value(Method::Linf { edges: m, convention: conv }, &grasp, mu(0.5));
+            let incremental = value(
+                Method::Linf {
+                    edges: m,
+                    convention: conv,
+                },
+                &grasp,
+                mu(0.5),
+            );
             let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
-            let full = full_hull_quality(&minkowski_points(&gws, m, conv).unwrap(), &QualityConfig::default()).unwrap();
+            let full = full_hull_quality(
+                &minkowski_points(&gws, m, conv).unwrap(),
+                &QualityConfig::default(),
+            )
+            .unwrap();
             let full = match full.quality {
                 Quality::ForceClosure(b) => b.lower,
                 _ => 0.0,
             };
-            assert!((incremental - full).abs() <= 1e-9 * full.max(1e-3), "k {k} {conv:?}: {incremental} vs {full}");
+            assert!(
+                (incremental - full).abs() <= 1e-9 * full.max(1e-3),
+                "k {k} {conv:?}: {incremental} vs {full}"
+            );
             if full > 0.0 {
                 checked += 1;
             }
@@ -140,10 +185,21 @@ fn q1_uses_the_union_hull() {
     for _ in 0..20 {
         let grasp = sphere_grasp(&mut rng, 4);
         let gws = GraspWrenchSpace::new(&grasp, mu(0.4), &reference());
-        let points: Vec<[f64; 6]> = union_points(&gws, 8, EdgeConvention::UnitNorm).unwrap().iter().map(|w| std::array::from_fn(|i| w[i])).collect();
+        let points: Vec<[f64; 6]> = union_points(&gws, 8, EdgeConvention::UnitNorm)
+            .unwrap()
+            .iter()
+            .map(|w| std::array::from_fn(|i| w[i]))
+            .collect();
         let h = hull::ConvexHull::<6>::new(&points, hull::HullConfig::default()).unwrap();
         let eps = h.facets().map(|f| f.offset).fold(f64::INFINITY, f64::min);
-        let q1 = value(Method::L1 { edges: 8, convention: EdgeConvention::UnitNorm }, &grasp, mu(0.4));
+        let q1 = value(
+            Method::L1 {
+                edges: 8,
+                convention: EdgeConvention::UnitNorm,
+            },
+            &grasp,
+            mu(0.4),
+        );
         assert!((q1 - eps.max(0.0)).abs() < 1e-12 || (eps <= 0.0 && q1 == 0.0));
     }
 }
@@ -155,13 +211,38 @@ fn check_not_fc(name: &str, grasp: Grasp) {
     let conv = EdgeConvention::UnitNorm;
     let l1 = UnionGws::new(&gws, 8, conv).unwrap();
     let linf = LinearizedGws::new(&gws, 8, conv).unwrap();
-    let sets: [(Method, &dyn Support); 3] = [(Method::Exact, &gws), (Method::L1 { edges: 8, convention: conv }, &l1), (Method::Linf { edges: 8, convention: conv }, &linf)];
+    let sets: [(Method, &dyn Support); 3] = [
+        (Method::Exact, &gws),
+        (
+            Method::L1 {
+                edges: 8,
+                convention: conv,
+            },
+            &l1,
+        ),
+        (
+            Method::Linf {
+                edges: 8,
+                convention: conv,
+            },
+            &linf,
+        ),
+    ];
     for (method, set) in sets {
-        let q = SphereEvaluator::new(mu(0.5), reference(), method).unwrap().try_quality(&grasp).unwrap().quality;
-        let Quality::NotForceClosure(Witness { direction, support }) = q else { panic!("{name} {method:?}: {q:?}") };
+        let q = SphereEvaluator::new(mu(0.5), reference(), method)
+            .unwrap()
+            .try_quality(&grasp)
+            .unwrap()
+            .quality;
+        let Quality::NotForceClosure(Witness { direction, support }) = q else {
+            panic!("{name} {method:?}: {q:?}")
+        };
         assert!((direction.norm() - 1.0).abs() < 1e-9, "{name}");
         let (h, _) = set.support(&direction);
-        assert!(h <= 1e-9, "{name} {method:?}: support {h} along the witness");
+        assert!(
+            h <= 1e-9,
+            "{name} {method:?}: support {h} along the witness"
+        );
         assert!(support <= 1e-9);
     }
 }
@@ -173,40 +254,110 @@ fn c(p: [f64; 3], n: [f64; 3]) -> Contact {
 #[test]
 fn degenerate_grasps_are_not_force_closure() {
     let r = RADIUS;
-    check_not_fc("one contact", Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0])]).unwrap());
-    check_not_fc("two antipodal contacts", Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]), c([0.0, 0.0, -r], [0.0, 0.0, -1.0])]).unwrap());
-    check_not_fc("two skew contacts", Grasp::new(vec![c([r, 0.0, 0.0], [1.0, 0.0, 0.0]), c([0.0, r, 0.0], [0.0, 1.0, 0.0])]).unwrap());
+    check_not_fc(
+        "one contact",
+        Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0])]).unwrap(),
+    );
+    check_not_fc(
+        "two antipodal contacts",
+        Grasp::new(vec![
+            c([0.0, 0.0, r], [0.0, 0.0, 1.0]),
+            c([0.0, 0.0, -r], [0.0, 0.0, -1.0]),
+        ])
+        .unwrap(),
+    );
+    check_not_fc(
+        "two skew contacts",
+        Grasp::new(vec![
+            c([r, 0.0, 0.0], [1.0, 0.0, 0.0]),
+            c([0.0, r, 0.0], [0.0, 1.0, 0.0]),
+        ])
+        .unwrap(),
+    );
     check_not_fc(
         "parallel normals",
-        Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]), c([0.01, 0.0, r], [0.0, 0.0, 1.0]), c([0.0, 0.01, r], [0.0, 0.0, 1.0]), c([-0.01, -0.01, r], [0.0, 0.0, 1.0])]).unwrap(),
+        Grasp::new(vec![
+            c([0.0, 0.0, r], [0.0, 0.0, 1.0]),
+            c([0.01, 0.0, r], [0.0, 0.0, 1.0]),
+            c([0.0, 0.01, r], [0.0, 0.0, 1.0]),
+            c([-0.01, -0.01, r], [0.0, 0.0, 1.0]),
+        ])
+        .unwrap(),
     );
-    check_not_fc("coincident points", Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]); 4]).unwrap());
+    check_not_fc(
+        "coincident points",
+        Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]); 4]).unwrap(),
+    );
     check_not_fc(
         "coincident points, different normals",
-        Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]), c([0.0, 0.0, r], [0.0, 1.0, 1.0]), c([0.0, 0.0, r], [1.0, 0.0, 1.0])]).unwrap(),
+        Grasp::new(vec![
+            c([0.0, 0.0, r], [0.0, 0.0, 1.0]),
+            c([0.0, 0.0, r], [0.0, 1.0, 1.0]),
+            c([0.0, 0.0, r], [1.0, 0.0, 1.0]),
+        ])
+        .unwrap(),
     );
     check_not_fc(
         "one hemisphere",
-        Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]), c([r, 0.0, 0.0], [1.0, 0.0, 0.0]), c([0.0, r, 0.0], [0.0, 1.0, 0.0]), c([0.03, 0.03, 0.0244], [0.6, 0.6, 0.4879])]).unwrap(),
+        Grasp::new(vec![
+            c([0.0, 0.0, r], [0.0, 0.0, 1.0]),
+            c([r, 0.0, 0.0], [1.0, 0.0, 0.0]),
+            c([0.0, r, 0.0], [0.0, 1.0, 0.0]),
+            c([0.03, 0.03, 0.0244], [0.6, 0.6, 0.4879]),
+        ])
+        .unwrap(),
     );
 }
 
 #[test]
 fn bad_values_are_typed_errors() {
-    assert!(matches!(Contact::new([f64::NAN, 0.0, 0.0], [0.0, 0.0, 1.0]), Err(grasp::Error::NonFinite { .. })));
-    assert!(matches!(Contact::new([0.0; 3], [0.0; 3]), Err(grasp::Error::ZeroNormal { .. })));
-    assert!(matches!(Friction::new(-0.1), Err(grasp::Error::Friction { .. })));
-    assert_eq!(SphereEvaluator::new(mu(0.5), reference(), Method::L1 { edges: 2, convention: EdgeConvention::UnitNorm }).unwrap_err(), Error::EdgeCount { edges: 2 });
+    assert!(matches!(
+        Contact::new([f64::NAN, 0.0, 0.0], [0.0, 0.0, 1.0]),
+        Err(grasp::Error::NonFinite { .. })
+    ));
+    assert!(matches!(
+        Contact::new([0.0; 3], [0.0; 3]),
+        Err(grasp::Error::ZeroNormal { .. })
+    ));
+    assert!(matches!(
+        Friction::new(-0.1),
+        Err(grasp::Error::Friction { .. })
+    ));
+    assert_eq!(
+        SphereEvaluator::new(
+            mu(0.5),
+            reference(),
+            Method::L1 {
+                edges: 2,
+                convention: EdgeConvention::UnitNorm
+            }
+        )
+        .unwrap_err(),
+        Error::EdgeCount { edges: 2 }
+    );
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let grasp = sphere_grasp(&mut rng, 4);
     let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
     let initial = gws.edge_wrenches(4, EdgeConvention::UnitNorm);
     let cfg = QualityConfig::default();
-    assert_eq!(task_quality(&gws, initial.clone(), &[], &cfg).unwrap_err(), Error::EmptyTask);
-    assert_eq!(task_quality(&gws, initial.clone(), &[Wrench::zeros()], &cfg).unwrap_err(), Error::ZeroTask { index: 0 });
+    assert_eq!(
+        task_quality(&gws, initial.clone(), &[], &cfg).unwrap_err(),
+        Error::EmptyTask
+    );
+    assert_eq!(
+        task_quality(&gws, initial.clone(), &[Wrench::zeros()], &cfg).unwrap_err(),
+        Error::ZeroTask { index: 0 }
+    );
     let nan = Wrench::new(1.0, f64::NAN, 0.0, 0.0, 0.0, 0.0);
-    assert!(matches!(task_quality(&gws, initial, &[Wrench::x(), nan], &cfg), Err(Error::NonFiniteTask { index: 1, .. })));
-    let too_many = minkowski_points(&GraspWrenchSpace::new(&sphere_grasp(&mut rng, 8), mu(0.5), &reference()), 16, EdgeConvention::UnitNorm);
+    assert!(matches!(
+        task_quality(&gws, initial, &[Wrench::x(), nan], &cfg),
+        Err(Error::NonFiniteTask { index: 1, .. })
+    ));
+    let too_many = minkowski_points(
+        &GraspWrenchSpace::new(&sphere_grasp(&mut rng, 8), mu(0.5), &reference()),
+        16,
+        EdgeConvention::UnitNorm,
+    );
     assert!(matches!(too_many, Err(Error::TooManyPoints { .. })));
 }
 
@@ -215,7 +366,12 @@ fn tetrahedral_grasp_has_a_symmetric_value() {
     // Four contacts at the vertices of a regular tetrahedron, μ = 0.5: the value is
     // known only numerically, so check it against the dense references.
     let s = RADIUS / 3f64.sqrt();
-    let dirs = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]];
+    let dirs = [
+        [1.0, 1.0, 1.0],
+        [1.0, -1.0, -1.0],
+        [-1.0, 1.0, -1.0],
+        [-1.0, -1.0, 1.0],
+    ];
     let grasp = Grasp::new(dirs.iter().map(|d| c(d.map(|x| x * s), *d)).collect()).unwrap();
     let report = exact(&grasp, mu(0.5), reference());
     let b = report.quality.bounds();
@@ -234,8 +390,16 @@ fn task_wrenches_against_references() {
         let grasp = sphere_grasp(&mut rng, 4);
         let f = mu(0.5);
         let gws = GraspWrenchSpace::new(&grasp, f, &reference());
-        let tasks: Vec<Wrench> = (0..5).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect();
-        let tq = task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &tasks, &QualityConfig::default()).unwrap();
+        let tasks: Vec<Wrench> = (0..5)
+            .map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)))
+            .collect();
+        let tq = task_quality(
+            &gws,
+            gws.edge_wrenches(4, EdgeConvention::UnitNorm),
+            &tasks,
+            &QualityConfig::default(),
+        )
+        .unwrap();
         let b = tq.bounds;
         assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9, "{b:?}");
         // From above: for any u with u·t > 0, s ≤ h(u) / u·t.
@@ -250,14 +414,22 @@ fn task_wrenches_against_references() {
         }
         assert!(b.lower <= above * (1.0 + 1e-9), "{b:?} above {above}");
         // From below: ray shooting against a dense full DGWS_Q2 hull.
-        let points: Vec<[f64; 6]> = minkowski_points(&gws, 8, EdgeConvention::UnitNorm).unwrap().iter().map(|w| std::array::from_fn(|i| w[i])).collect();
+        let points: Vec<[f64; 6]> = minkowski_points(&gws, 8, EdgeConvention::UnitNorm)
+            .unwrap()
+            .iter()
+            .map(|w| std::array::from_fn(|i| w[i]))
+            .collect();
         let h = hull::ConvexHull::<6>::new(&points, hull::HullConfig::default()).unwrap();
         let below = tasks
             .iter()
-            .map(|t| h.facets().filter_map(|fa| {
-                let nt: f64 = (0..6).map(|k| fa.normal[k] * t[k]).sum();
-                (nt > 0.0).then(|| fa.offset.max(0.0) / nt)
-            }).fold(f64::INFINITY, f64::min))
+            .map(|t| {
+                h.facets()
+                    .filter_map(|fa| {
+                        let nt: f64 = (0..6).map(|k| fa.normal[k] * t[k]).sum();
+                        (nt > 0.0).then(|| fa.offset.max(0.0) / nt)
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            })
             .fold(f64::INFINITY, f64::min);
         assert!(below <= b.upper * (1.0 + 1e-9), "{b:?} below {below}");
         if below > 0.0 {
@@ -273,18 +445,36 @@ fn task_quality_of_all_directions_approaches_the_sphere_value() {
     // task wrenches the task value comes down close to it and never below.
     let mut rng = ChaCha8Rng::seed_from_u64(23);
     let s = RADIUS / 3f64.sqrt();
-    let dirs = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]];
+    let dirs = [
+        [1.0, 1.0, 1.0],
+        [1.0, -1.0, -1.0],
+        [-1.0, 1.0, -1.0],
+        [-1.0, -1.0, 1.0],
+    ];
     let grasp = Grasp::new(dirs.iter().map(|d| c(d.map(|x| x * s), *d)).collect()).unwrap();
     let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
     let sphere = exact(&grasp, mu(0.5), reference()).quality.bounds();
-    let tasks: Vec<Wrench> = (0..300).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize()).collect();
-    let tq = task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &tasks, &QualityConfig::default()).unwrap();
+    let tasks: Vec<Wrench> = (0..300)
+        .map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize())
+        .collect();
+    let tq = task_quality(
+        &gws,
+        gws.edge_wrenches(4, EdgeConvention::UnitNorm),
+        &tasks,
+        &QualityConfig::default(),
+    )
+    .unwrap();
     assert!(tq.bounds.upper >= sphere.lower * (1.0 - 1e-9));
-    assert!(tq.bounds.lower <= 1.3 * sphere.upper, "{:?} vs {sphere:?}", tq.bounds);
+    assert!(
+        tq.bounds.lower <= 1.3 * sphere.upper,
+        "{:?} vs {sphere:?}",
+        tq.bounds
+    );
 }
 
 fn arb_rotation() -> impl Strategy<Value = nalgebra::Rotation3<f64>> {
-    (-3.2f64..3.2, -1.6f64..1.6, -3.2f64..3.2).prop_map(|(a, b, c)| nalgebra::Rotation3::from_euler_angles(a, b, c))
+    (-3.2f64..3.2, -1.6f64..1.6, -3.2f64..3.2)
+        .prop_map(|(a, b, c)| nalgebra::Rotation3::from_euler_angles(a, b, c))
 }
 
 proptest! {
