@@ -92,7 +92,7 @@ pub struct FacetRef<'a, const D: usize> {
     /// is `−b`, so for a hull around the origin `b` is the origin's distance to the facet.
     pub offset: f64,
     /// Indices of the facet's vertices into [`ConvexHull::points`].
-    pub vertices: &'a [usize; D],
+    pub vertices: &'a [u32; D],
 }
 
 /// The outcome of [`ConvexHull::add_point`].
@@ -104,19 +104,21 @@ pub enum Insertion {
     Added { new_facets: usize },
 }
 
+/// Vertex and facet indices inside facets: 32 bits keep a 6-D facet in two cache lines.
+type Ix = u32;
+
+/// The hot part of a facet; its outside set and horizon slots live in parallel vectors.
 #[derive(Debug, Clone)]
 struct Facet<const D: usize> {
-    vertices: [usize; D],
-    neighbors: [FacetId; D],
     normal: [f64; D],
     offset: f64,
-    alive: bool,
+    dist: f64,
+    vertices: [Ix; D],
+    neighbors: [Ix; D],
     generation: u32,
     visit: u32,
+    alive: bool,
     visible: bool,
-    dist: f64,
-    horizon: [u32; D],
-    outside: Vec<usize>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -150,19 +152,19 @@ impl Ord for HeapEntry {
 /// A new facet computed before the hull is changed.
 #[derive(Debug, Clone)]
 struct Pending<const D: usize> {
-    vertices: [usize; D],
-    across: FacetId,
-    replaced: FacetId,
-    apex_slot: usize,
     normal: [f64; D],
     offset: f64,
-    neighbors: [usize; D],
+    vertices: [Ix; D],
+    neighbors: [Ix; D],
+    across: Ix,
+    replaced: Ix,
+    apex_slot: u8,
 }
 
 /// Buffers reused across insertions.
 #[derive(Debug, Clone)]
 struct Scratch<const D: usize> {
-    visible: Vec<FacetId>,
+    visible: Vec<Ix>,
     pending: Vec<Pending<D>>,
     new_ids: Vec<FacetId>,
     orphans: Vec<usize>,
@@ -184,6 +186,8 @@ impl<const D: usize> Default for Scratch<D> {
 pub struct ConvexHull<const D: usize> {
     points: Vec<[f64; D]>,
     facets: Vec<Facet<D>>,
+    outside: Vec<Vec<usize>>,
+    horizon: Vec<[Ix; D]>,
     free: Vec<FacetId>,
     n_alive: usize,
     interior: [f64; D],
@@ -218,7 +222,7 @@ impl<const D: usize> ConvexHull<D> {
     /// Builds the hull of `points` by Quickhull.
     ///
     /// Fails with [`HullError::LowerDimensional`] (naming the affine dimension) when the
-    /// points do not span `D` dimensions.
+    /// points do not span `D` dimensions. At most `u32::MAX − 1` points are supported.
     pub fn new(points: &[[f64; D]], config: HullConfig) -> Result<Self, HullError> {
         let rel = config.relative_tolerance;
         if !(rel.is_finite() && rel > 0.0) {
@@ -226,23 +230,13 @@ impl<const D: usize> ConvexHull<D> {
         }
         check_finite(points)?;
         if points.len() < D + 1 {
-            return Err(HullError::TooFewPoints {
-                got: points.len(),
-                need: D + 1,
-                dim: D,
-            });
+            return Err(HullError::TooFewPoints { got: points.len(), need: D + 1, dim: D });
         }
-        let scale = points
-            .iter()
-            .flat_map(|p| p.iter())
-            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let scale = points.iter().flat_map(|p| p.iter()).fold(0.0f64, |m, x| m.max(x.abs()));
         let tolerance = rel * scale.max(f64::MIN_POSITIVE);
         let affine = affine_hull(points, tolerance);
         if affine.dim() < D {
-            return Err(HullError::LowerDimensional {
-                affine_dim: affine.dim(),
-                dim: D,
-            });
+            return Err(HullError::LowerDimensional { affine_dim: affine.dim(), dim: D });
         }
         let simplex = affine.spanning_indices().to_vec();
         let mut interior = [0.0; D];
@@ -254,6 +248,8 @@ impl<const D: usize> ConvexHull<D> {
         let mut hull = Self {
             points: points.to_vec(),
             facets: Vec::with_capacity(8 * D),
+            outside: Vec::new(),
+            horizon: Vec::new(),
             free: Vec::new(),
             n_alive: 0,
             interior,
@@ -264,18 +260,16 @@ impl<const D: usize> ConvexHull<D> {
         };
         hull.init_simplex(&simplex)?;
         // Assign every other point to the facet it is farthest outside of.
-        let in_simplex = |i: usize| simplex.contains(&i);
         let all: Vec<FacetId> = (0..hull.facets.len()).collect();
-        for q in (0..points.len()).filter(|&i| !in_simplex(i)) {
+        for q in (0..points.len()).filter(|i| !simplex.contains(i)) {
             hull.assign(q, &all);
         }
         let mut stack: Vec<FacetId> = all;
         while let Some(f) = stack.pop() {
-            if !hull.facets[f].alive || hull.facets[f].outside.is_empty() {
+            if !hull.facets[f].alive || hull.outside[f].is_empty() {
                 continue;
             }
-            let outside = &hull.facets[f].outside;
-            let far = *outside
+            let far = *hull.outside[f]
                 .iter()
                 .max_by(|&&a, &&b| hull.distance(f, a).total_cmp(&hull.distance(f, b)))
                 .expect("non-empty");
@@ -284,7 +278,7 @@ impl<const D: usize> ConvexHull<D> {
                 Err(HullError::Degenerate { .. }) => {
                     // The farthest point cannot be inserted robustly: it lies within
                     // rounding of the hull; drop it and go on with the rest.
-                    hull.facets[f].outside.retain(|&q| q != far);
+                    hull.outside[f].retain(|&q| q != far);
                     stack.push(f);
                     continue;
                 }
@@ -295,11 +289,7 @@ impl<const D: usize> ConvexHull<D> {
             for &q in orphans.iter().filter(|&&q| q != far) {
                 hull.assign(q, &new);
             }
-            stack.extend(
-                new.iter()
-                    .copied()
-                    .filter(|&g| !hull.facets[g].outside.is_empty()),
-            );
+            stack.extend(new.iter().copied().filter(|&g| !hull.outside[g].is_empty()));
             hull.scratch.new_ids = new;
             hull.scratch.orphans = orphans;
         }
@@ -316,29 +306,19 @@ impl<const D: usize> ConvexHull<D> {
             let mut slot = 0;
             for j in 0..=D {
                 if j != i {
-                    vertices[slot] = simplex[j];
-                    neighbors[slot] = j;
+                    vertices[slot] = simplex[j] as Ix;
+                    neighbors[slot] = j as Ix;
                     slot += 1;
                 }
             }
             let (normal, offset) =
-                self.hyperplane(&vertices)
-                    .ok_or(HullError::LowerDimensional {
-                        affine_dim: D - 1,
-                        dim: D,
-                    })?;
+                self.hyperplane(&vertices).ok_or(HullError::LowerDimensional { affine_dim: D - 1, dim: D })?;
             self.push_facet(vertices, neighbors, normal, offset);
         }
         Ok(())
     }
 
-    fn push_facet(
-        &mut self,
-        vertices: [usize; D],
-        neighbors: [FacetId; D],
-        normal: [f64; D],
-        offset: f64,
-    ) -> FacetId {
+    fn push_facet(&mut self, vertices: [Ix; D], neighbors: [Ix; D], normal: [f64; D], offset: f64) -> FacetId {
         let id = if let Some(id) = self.free.pop() {
             let f = &mut self.facets[id];
             f.vertices = vertices;
@@ -348,31 +328,27 @@ impl<const D: usize> ConvexHull<D> {
             f.alive = true;
             f.generation = f.generation.wrapping_add(1);
             f.visible = false;
-            f.outside.clear();
+            self.outside[id].clear();
             id
         } else {
             self.facets.push(Facet {
-                vertices,
-                neighbors,
                 normal,
                 offset,
-                alive: true,
+                dist: 0.0,
+                vertices,
+                neighbors,
                 generation: 0,
                 visit: 0,
+                alive: true,
                 visible: false,
-                dist: 0.0,
-                horizon: [u32::MAX; D],
-                outside: Vec::new(),
             });
+            self.outside.push(Vec::new());
+            self.horizon.push([Ix::MAX; D]);
             self.facets.len() - 1
         };
         self.n_alive += 1;
         let generation = self.facets[id].generation;
-        self.heap.push(HeapEntry {
-            offset,
-            id,
-            generation,
-        });
+        self.heap.push(HeapEntry { offset, id, generation });
         id
     }
 
@@ -390,7 +366,7 @@ impl<const D: usize> ConvexHull<D> {
             }
         }
         if let Some(f) = best {
-            self.facets[f].outside.push(q);
+            self.outside[f].push(q);
         }
     }
 
@@ -401,18 +377,17 @@ impl<const D: usize> ConvexHull<D> {
 
     /// The outward unit normal and offset of the hyperplane through `vertices`, or
     /// `None` when they are affinely dependent to within the tolerance.
-    fn hyperplane(&self, vertices: &[usize; D]) -> Option<([f64; D], f64)> {
-        let base = self.points[vertices[0]];
+    fn hyperplane(&self, vertices: &[Ix; D]) -> Option<([f64; D], f64)> {
+        let base = self.points[vertices[0] as usize];
         let mut m = [[0.0; D]; D];
         for r in 0..D - 1 {
-            let p = &self.points[vertices[r + 1]];
+            let p = &self.points[vertices[r + 1] as usize];
             for c in 0..D {
                 m[r][c] = p[c] - base[c];
             }
         }
-        let normal = null_vector(&mut m, 1e-2 * self.tolerance)?;
+        let mut normal = null_vector(&mut m, 1e-2 * self.tolerance)?;
         let mut offset = dot(&normal, &base);
-        let mut normal = normal;
         if dot(&normal, &self.interior) > offset {
             for x in normal.iter_mut() {
                 *x = -*x;
@@ -438,31 +413,28 @@ impl<const D: usize> ConvexHull<D> {
         result
     }
 
-    fn insert_with(
-        &mut self,
-        q: usize,
-        start: FacetId,
-        epoch: u32,
-        s: &mut Scratch<D>,
-    ) -> Result<(), HullError> {
-        let d_start = self.distance(start, q);
-        let f0 = &mut self.facets[start];
-        f0.visit = epoch;
-        f0.visible = true;
-        f0.dist = d_start;
-        s.visible.push(start);
+    fn insert_with(&mut self, q: usize, start: FacetId, epoch: u32, s: &mut Scratch<D>) -> Result<(), HullError> {
+        let qi = q as Ix;
+        let point = self.points[q];
+        let tol = self.tolerance;
+        {
+            let f0 = &mut self.facets[start];
+            f0.dist = dot(&f0.normal, &point) - f0.offset;
+            f0.visit = epoch;
+            f0.visible = true;
+        }
+        s.visible.push(start as Ix);
         let mut i = 0;
         while i < s.visible.len() {
-            let f = s.visible[i];
+            let f = s.visible[i] as usize;
             i += 1;
-            for k in 0..D {
-                let g = self.facets[f].neighbors[k];
-                if self.facets[g].visit != epoch {
-                    let d = self.distance(g, q);
-                    let facet = &mut self.facets[g];
+            let neighbors = self.facets[f].neighbors;
+            for g in neighbors {
+                let facet = &mut self.facets[g as usize];
+                if facet.visit != epoch {
                     facet.visit = epoch;
-                    facet.dist = d;
-                    facet.visible = d > self.tolerance;
+                    facet.dist = dot(&facet.normal, &point) - facet.offset;
+                    facet.visible = facet.dist > tol;
                     if facet.visible {
                         s.visible.push(g);
                     }
@@ -472,16 +444,18 @@ impl<const D: usize> ConvexHull<D> {
         // New facets: one per horizon ridge, computed before anything changes. The new
         // hyperplane is in the pencil of the two facets at the ridge; it is checked
         // against its vertices and recomputed from them where rounding shows.
-        let check = 1e-2 * self.tolerance;
-        for &f in &s.visible {
+        let check = 1e-2 * tol;
+        for vi in 0..s.visible.len() {
+            let f = s.visible[vi] as usize;
             for slot in 0..D {
-                let g = self.facets[f].neighbors[slot];
-                let (fa, ga) = (&self.facets[f], &self.facets[g]);
+                let fa = &self.facets[f];
+                let g = fa.neighbors[slot];
+                let ga = &self.facets[g as usize];
                 if ga.visible {
                     continue;
                 }
                 let mut vertices = fa.vertices;
-                vertices[slot] = q;
+                vertices[slot] = qi;
                 let (df, dg) = (fa.dist, ga.dist);
                 let mut normal = [0.0; D];
                 for k in 0..D {
@@ -491,29 +465,26 @@ impl<const D: usize> ConvexHull<D> {
                 let norm = dot(&normal, &normal).sqrt();
                 let mut ok = norm.is_finite() && norm > 0.0;
                 if ok {
+                    let inv = 1.0 / norm;
                     for x in normal.iter_mut() {
-                        *x /= norm;
+                        *x *= inv;
                     }
-                    offset /= norm;
-                    ok = vertices
-                        .iter()
-                        .all(|&v| (dot(&normal, &self.points[v]) - offset).abs() <= check)
+                    offset *= inv;
+                    ok = vertices.iter().all(|&v| (dot(&normal, &self.points[v as usize]) - offset).abs() <= check)
                         && dot(&normal, &self.interior) < offset;
                 }
                 if !ok {
-                    (normal, offset) = self
-                        .hyperplane(&vertices)
-                        .ok_or(HullError::Degenerate { index: q })?;
+                    (normal, offset) = self.hyperplane(&vertices).ok_or(HullError::Degenerate { index: q })?;
                 }
-                self.facets[f].horizon[slot] = s.pending.len() as u32;
+                self.horizon[f][slot] = s.pending.len() as Ix;
                 s.pending.push(Pending {
                     vertices,
                     across: g,
-                    replaced: f,
-                    apex_slot: slot,
+                    replaced: f as Ix,
+                    apex_slot: slot as u8,
                     normal,
                     offset,
-                    neighbors: [usize::MAX; D],
+                    neighbors: [Ix::MAX; D],
                 });
             }
         }
@@ -521,10 +492,11 @@ impl<const D: usize> ConvexHull<D> {
         // (D−2)-face that two of them share, through visible facets, to the next horizon
         // ridge.
         let bound = s.visible.len() + 2;
-        for idx in 0..s.pending.len() {
-            let (f, apex) = (s.pending[idx].replaced, s.pending[idx].apex_slot);
+        let n_pending = s.pending.len();
+        for idx in 0..n_pending {
+            let (f, apex) = (s.pending[idx].replaced as usize, s.pending[idx].apex_slot as usize);
             for j in 0..D {
-                if j == apex || s.pending[idx].neighbors[j] != usize::MAX {
+                if j == apex || s.pending[idx].neighbors[j] != Ix::MAX {
                     continue;
                 }
                 let fv = &self.facets[f].vertices;
@@ -532,59 +504,54 @@ impl<const D: usize> ConvexHull<D> {
                 let mut steps = 0;
                 let (other, other_slot) = loop {
                     steps += 1;
-                    if steps > bound {
-                        return Err(HullError::Degenerate { index: q });
-                    }
                     let c = &self.facets[cur];
-                    let Some(sx) = c.vertices.iter().position(|&v| v == x) else {
+                    let sx = c.vertices.iter().position(|&v| v == x);
+                    let (Some(sx), true) = (sx, steps <= bound) else {
                         return Err(HullError::Degenerate { index: q });
                     };
-                    let next = c.neighbors[sx];
+                    let next = c.neighbors[sx] as usize;
                     let nf = &self.facets[next];
                     if !(nf.visit == epoch && nf.visible) {
                         let Some(sy) = c.vertices.iter().position(|&v| v == y) else {
                             return Err(HullError::Degenerate { index: q });
                         };
-                        break (c.horizon[sx] as usize, sy);
+                        break (self.horizon[cur][sx] as usize, sy);
                     }
-                    let Some(k) = nf.neighbors.iter().position(|&g| g == cur) else {
+                    let Some(k) = nf.neighbors.iter().position(|&g| g as usize == cur) else {
                         return Err(HullError::Degenerate { index: q });
                     };
                     (x, y) = (y, nf.vertices[k]);
                     cur = next;
                 };
-                if other >= s.pending.len() {
+                if other >= n_pending {
                     return Err(HullError::Degenerate { index: q });
                 }
-                s.pending[idx].neighbors[j] = other;
-                s.pending[other].neighbors[other_slot] = idx;
+                s.pending[idx].neighbors[j] = other as Ix;
+                s.pending[other].neighbors[other_slot] = idx as Ix;
             }
         }
         // Commit: kill the visible facets, then create the new ones.
         for &f in &s.visible {
-            let facet = &mut self.facets[f];
-            facet.alive = false;
-            s.orphans.append(&mut facet.outside);
+            let f = f as usize;
+            self.facets[f].alive = false;
+            s.orphans.append(&mut self.outside[f]);
             self.n_alive -= 1;
         }
         for p in &s.pending {
-            let id = self.push_facet(p.vertices, [usize::MAX; D], p.normal, p.offset);
+            let id = self.push_facet(p.vertices, [Ix::MAX; D], p.normal, p.offset);
             s.new_ids.push(id);
         }
-        self.free.extend(s.visible.iter().copied());
+        self.free.extend(s.visible.iter().map(|&f| f as usize));
         for (p, &id) in s.pending.iter().zip(&s.new_ids) {
             let mut neighbors = [0; D];
             for slot in 0..D {
-                neighbors[slot] = if slot == p.apex_slot {
-                    p.across
-                } else {
-                    s.new_ids[p.neighbors[slot]]
-                };
+                neighbors[slot] =
+                    if slot == p.apex_slot as usize { p.across } else { s.new_ids[p.neighbors[slot] as usize] as Ix };
             }
             self.facets[id].neighbors = neighbors;
-            let across = &mut self.facets[p.across];
+            let across = &mut self.facets[p.across as usize];
             if let Some(k) = across.neighbors.iter().position(|&n| n == p.replaced) {
-                across.neighbors[k] = id;
+                across.neighbors[k] = id as Ix;
             }
         }
         Ok(())
@@ -717,7 +684,7 @@ impl<const D: usize> ConvexHull<D> {
         let mut used = vec![false; self.points.len()];
         for f in self.facets.iter().filter(|f| f.alive) {
             for &v in &f.vertices {
-                used[v] = true;
+                used[v as usize] = true;
             }
         }
         used.iter().filter(|&&u| u).count()
@@ -748,11 +715,13 @@ impl<const D: usize> ConvexHull<D> {
             }
             x
         }
-        let cos_tol = angle_tolerance.cos();
+        // The chord between unit normals is the angle to first order, and unlike the
+        // cosine it does not round to 1 for tiny angles.
+        let chord = |a: &[f64; D], b: &[f64; D]| (0..D).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
         for &f in &ids {
-            for &g in &self.facets[f].neighbors {
+            for g in self.facets[f].neighbors.map(|g| g as usize) {
                 let (a, b) = (&self.facets[f], &self.facets[g]);
-                if dot(&a.normal, &b.normal) >= cos_tol
+                if chord(&a.normal, &b.normal) <= angle_tolerance
                     && (a.offset - b.offset).abs() <= self.tolerance.max(1e-12)
                 {
                     let (rf, rg) = (find(&mut parent, f), find(&mut parent, g));
@@ -772,12 +741,12 @@ impl<const D: usize> ConvexHull<D> {
     pub fn validate(&self, points: bool) -> Result<(), String> {
         for f in self.facets() {
             let facet = &self.facets[f.id];
-            for (slot, &g) in facet.neighbors.iter().enumerate() {
+            for (slot, g) in facet.neighbors.map(|g| g as usize).into_iter().enumerate() {
                 let other = &self.facets[g];
                 if !other.alive {
                     return Err(format!("facet {} links dead facet {g}", f.id));
                 }
-                if !other.neighbors.contains(&f.id) {
+                if !other.neighbors.contains(&(f.id as Ix)) {
                     return Err(format!("facet {} -> {g} is not mutual", f.id));
                 }
                 let shared = facet
