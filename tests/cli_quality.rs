@@ -41,14 +41,7 @@ fn bundled_example_verdicts() {
 fn output_line_has_the_documented_fields() {
     let lines = evaluate(&example(), &QualityOptions::default()).unwrap();
     let json: serde_json::Value = serde_json::to_value(&lines[0]).unwrap();
-    for key in [
-        "index",
-        "force_closure",
-        "lower",
-        "upper",
-        "iterations",
-        "micros",
-    ] {
+    for key in ["index", "force_closure", "lower", "upper", "iterations", "micros"] {
         assert!(json.get(key).is_some(), "missing {key}");
     }
 }
@@ -56,25 +49,10 @@ fn output_line_has_the_documented_fields() {
 #[test]
 fn baselines_are_ordered() {
     let input = example();
-    let run = |method| {
-        evaluate(
-            &input,
-            &QualityOptions {
-                method,
-                ..QualityOptions::default()
-            },
-        )
-        .unwrap()
-    };
+    let run = |method| evaluate(&input, &QualityOptions { method, ..QualityOptions::default() }).unwrap();
     let exact = run(Method::Exact);
-    let l1 = run(Method::L1 {
-        edges: 8,
-        convention: EdgeConvention::UnitNorm,
-    });
-    let linf = run(Method::Linf {
-        edges: 8,
-        convention: EdgeConvention::UnitNorm,
-    });
+    let l1 = run(Method::L1 { edges: 8, convention: EdgeConvention::UnitNorm });
+    let linf = run(Method::Linf { edges: 8, convention: EdgeConvention::UnitNorm });
     for i in 0..exact.len() {
         assert!(l1[i].lower <= linf[i].upper * (1.0 + 1e-9), "grasp {i}");
         assert!(linf[i].lower <= exact[i].upper * (1.0 + 1e-9), "grasp {i}");
@@ -83,14 +61,7 @@ fn baselines_are_ordered() {
 
 #[test]
 fn task_wrenches() {
-    let lines = evaluate(
-        &example(),
-        &QualityOptions {
-            tws: Tws::Wrenches,
-            ..QualityOptions::default()
-        },
-    )
-    .unwrap();
+    let lines = evaluate(&example(), &QualityOptions { tws: Tws::Wrenches, ..QualityOptions::default() }).unwrap();
     assert!(lines.iter().all(|l| l.worst_task.is_some()));
     assert!(!lines[2].force_closure && !lines[4].force_closure);
     assert!(lines[0].force_closure);
@@ -121,31 +92,16 @@ fn bad_files_name_the_grasp_and_field() {
         ),
         &["grasp 1", "contact 1", "length"],
     );
-    check(
-        &format!(r#"{{"mu":-0.5,"grasps":[{{"contacts":[{ok}]}}]}}"#),
-        &["grasp 0", "mu", "-0.5"],
-    );
-    check(
-        &format!(r#"{{"grasps":[{{"contacts":[{ok}]}}]}}"#),
-        &["grasp 0", "mu"],
-    );
+    check(&format!(r#"{{"mu":-0.5,"grasps":[{{"contacts":[{ok}]}}]}}"#), &["grasp 0", "mu", "-0.5"]);
+    check(&format!(r#"{{"grasps":[{{"contacts":[{ok}]}}]}}"#), &["grasp 0", "mu"]);
     check(
         &format!(r#"{{"mu":0.5,"torque_length":0,"grasps":[{{"contacts":[{ok}]}}]}}"#),
         &["grasp 0", "torque length", "0 m"],
     );
-    check(
-        r#"{"mu":0.5,"grasps":[{"contacts":[]}]}"#,
-        &["grasp 0", "contacts"],
-    );
+    check(r#"{"mu":0.5,"grasps":[{"contacts":[]}]}"#, &["grasp 0", "contacts"]);
     check(r#"{"mu":0.5,"grasps":[]}"#, &["no grasps"]);
-    check(
-        r#"{"mu":0.5,"grasps":[{"contacts":[{"point":[0,0],"normal":[0,0,1]}]}]}"#,
-        &["parse"],
-    );
-    check(
-        r#"{"mu":0.5,"grasps":[{"contacts":[{"point":[0,0,1e999],"normal":[0,0,1]}]}]}"#,
-        &["parse"],
-    );
+    check(r#"{"mu":0.5,"grasps":[{"contacts":[{"point":[0,0],"normal":[0,0,1]}]}]}"#, &["parse"]);
+    check(r#"{"mu":0.5,"grasps":[{"contacts":[{"point":[0,0,1e999],"normal":[0,0,1]}]}]}"#, &["parse"]);
 }
 
 #[test]
@@ -154,16 +110,11 @@ fn task_tws_errors() {
     let run = |text: String| {
         evaluate(
             &QualityInput::parse(&text).unwrap(),
-            &QualityOptions {
-                tws: Tws::Wrenches,
-                ..QualityOptions::default()
-            },
+            &QualityOptions { tws: Tws::Wrenches, ..QualityOptions::default() },
         )
         .unwrap_err()
         .to_string()
     };
     assert!(run(format!("{ok}}}")).contains("task_wrenches"));
-    assert!(
-        run(format!(r#"{ok},"task_wrenches":[[0,0,0,0,0,0]]}}"#)).contains("task wrench 0 is zero")
-    );
+    assert!(run(format!(r#"{ok},"task_wrenches":[[0,0,0,0,0,0]]}}"#)).contains("task wrench 0 is zero"));
 }

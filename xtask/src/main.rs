@@ -4,13 +4,10 @@ use grasp::{Contact, Friction, Grasp, Quality, QualityEvaluator, TorqueReference
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
-use wrench::{EdgeConvention, Method, QualityConfig, SphereEvaluator};
+use wrench::{EdgeConvention, Goal, Method, QualityConfig, SphereEvaluator};
 
 const TASKS: &[(&str, &str)] = &[
-    (
-        "q2-error [--grasps N] [--seed S]",
-        "error of Q1(m) and Q2(m) against the exact Q, m = 4…64 (docs/benchmarks.md)",
-    ),
+    ("q2-error [--grasps N] [--seed S]", "error of Q1(m) and Q2(m) against the exact Q, m = 4…64 (docs/benchmarks.md)"),
     (
         "bench-quality [--grasps N] [--seed S]",
         "per-grasp time of exact, L∞ and L1 quality, k = 3, 4, 5 (docs/benchmarks.md)",
@@ -31,10 +28,7 @@ fn usage() {
 fn option(args: &[String], name: &str, default: u64) -> Result<u64, String> {
     match args.iter().position(|a| a == name) {
         None => Ok(default),
-        Some(i) => args
-            .get(i + 1)
-            .and_then(|v| v.parse().ok())
-            .ok_or(format!("{name} needs a whole number")),
+        Some(i) => args.get(i + 1).and_then(|v| v.parse().ok()).ok_or(format!("{name} needs a whole number")),
     }
 }
 
@@ -81,12 +75,7 @@ fn evaluator(method: Method) -> SphereEvaluator {
     SphereEvaluator::new(Friction::new(MU).expect("valid"), r, method).expect("valid")
 }
 
-fn fc_grasps(
-    rng: &mut ChaCha8Rng,
-    k: usize,
-    n: usize,
-    exact: &SphereEvaluator,
-) -> Vec<(Grasp, f64)> {
+fn fc_grasps(rng: &mut ChaCha8Rng, k: usize, n: usize, exact: &SphereEvaluator) -> Vec<(Grasp, f64)> {
     let mut out = Vec::with_capacity(n);
     while out.len() < n {
         let g = sphere_grasp(rng, k);
@@ -114,42 +103,23 @@ fn q2_error(args: &[String]) -> Result<(), String> {
     println!(
         "Relative error (Q_exact − Q_m)/Q_exact over {n} random force-closure grasps per k on a sphere of radius {RADIUS} m, μ = {MU}, λ = {RADIUS} m, seed {seed}; the exact Q to rel. 1e-6."
     );
-    println!(
-        "Negative errors mean the linearisation overestimates (unit normal component edges).\n"
-    );
-    println!(
-        "| k | m | Q2 unit-norm: median | max | Q1 unit-norm: median | max | Q2 unit-normal: median | min |"
-    );
+    println!("Negative errors mean the linearisation overestimates (unit normal component edges).\n");
+    println!("| k | m | Q2 unit-norm: median | max | Q1 unit-norm: median | max | Q2 unit-normal: median | min |");
     println!("|---|---|---|---|---|---|---|---|");
-    let exact = evaluator(Method::Exact).with_config(QualityConfig {
-        rel_tol: 1e-6,
-        ..QualityConfig::default()
-    });
+    let exact = evaluator(Method::Exact).with_config(QualityConfig { rel_tol: 1e-6, ..QualityConfig::default() });
     for k in [3, 4, 5] {
         let mut rng = ChaCha8Rng::seed_from_u64(seed + k as u64);
         let grasps = fc_grasps(&mut rng, k, n, &exact);
         for m in [4, 8, 16, 32, 64] {
             let err = |method: Method| {
                 let eval = evaluator(method);
-                let mut e: Vec<f64> = grasps
-                    .iter()
-                    .map(|(g, q)| (q - value(eval.quality(g).quality)) / q)
-                    .collect();
+                let mut e: Vec<f64> = grasps.iter().map(|(g, q)| (q - value(eval.quality(g).quality)) / q).collect();
                 e.sort_by(f64::total_cmp);
                 e
             };
-            let q2 = err(Method::Linf {
-                edges: m,
-                convention: EdgeConvention::UnitNorm,
-            });
-            let q1 = err(Method::L1 {
-                edges: m,
-                convention: EdgeConvention::UnitNorm,
-            });
-            let q2n = err(Method::Linf {
-                edges: m,
-                convention: EdgeConvention::UnitNormal,
-            });
+            let q2 = err(Method::Linf { edges: m, convention: EdgeConvention::UnitNorm });
+            let q1 = err(Method::L1 { edges: m, convention: EdgeConvention::UnitNorm });
+            let q2n = err(Method::Linf { edges: m, convention: EdgeConvention::UnitNormal });
             println!(
                 "| {k} | {m} | {:.2} % | {:.2} % | {:.1} % | {:.1} % | {:.2} % | {:.2} % |",
                 100.0 * quantile(&q2, 0.5),
@@ -177,24 +147,15 @@ fn bench_quality(args: &[String]) -> Result<(), String> {
     for k in [3, 4, 5] {
         let mut rng = ChaCha8Rng::seed_from_u64(seed + k as u64);
         let grasps = fc_grasps(&mut rng, k, n, &exact);
-        for (name, method) in [
-            ("exact, rel 1e-3", Method::Exact),
-            (
-                "L∞ m = 8",
-                Method::Linf {
-                    edges: 8,
-                    convention: conv,
-                },
-            ),
-            (
-                "L1 m = 8",
-                Method::L1 {
-                    edges: 8,
-                    convention: conv,
-                },
-            ),
-        ] {
-            let eval = evaluator(method);
+        let runs = [
+            ("exact, rel 1e-3", Method::Exact, Goal::Value, 1e-3),
+            ("exact, rel 1e-2", Method::Exact, Goal::Value, 1e-2),
+            ("exact, force closure only", Method::Exact, Goal::ForceClosure, 1e-3),
+            ("L∞ m = 8", Method::Linf { edges: 8, convention: conv }, Goal::Value, 1e-3),
+            ("L1 m = 8", Method::L1 { edges: 8, convention: conv }, Goal::Value, 1e-3),
+        ];
+        for (name, method, goal, rel_tol) in runs {
+            let eval = evaluator(method).with_config(QualityConfig { goal, rel_tol, ..QualityConfig::default() });
             let mut times = Vec::with_capacity(n);
             let (mut iterations, mut facets) = (0usize, 0usize);
             for (g, _) in &grasps {

@@ -27,17 +27,10 @@ pub enum Error {
     Json(#[from] serde_json::Error),
     /// A file could not be read.
     #[error("cannot read {path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
+    Io { path: String, source: std::io::Error },
     /// A value in grasp `grasp` was invalid.
     #[error("grasp {grasp}, {field}: {source}")]
-    Value {
-        grasp: usize,
-        field: String,
-        source: grasp::Error,
-    },
+    Value { grasp: usize, field: String, source: grasp::Error },
     /// No friction coefficient for a grasp.
     #[error("grasp {grasp}: no \"mu\" given, neither in the grasp nor at the top level")]
     MissingMu { grasp: usize },
@@ -108,10 +101,7 @@ impl QualityInput {
 
     /// Reads and parses a grasp file.
     pub fn read(path: &str) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_string(),
-            source,
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_string(), source })?;
         Self::parse(&text)
     }
 }
@@ -130,22 +120,12 @@ pub struct Prepared {
 /// Validates grasp `index` of `input`, naming the bad field on error.
 pub fn prepare(input: &QualityInput, index: usize) -> Result<Prepared, Error> {
     let spec = &input.grasps[index];
-    let value = |field: String| {
-        move |source| Error::Value {
-            grasp: index,
-            field,
-            source,
-        }
-    };
-    let mu = spec
-        .mu
-        .or(input.mu)
-        .ok_or(Error::MissingMu { grasp: index })?;
+    let value = |field: String| move |source| Error::Value { grasp: index, field, source };
+    let mu = spec.mu.or(input.mu).ok_or(Error::MissingMu { grasp: index })?;
     let friction = Friction::new(mu).map_err(value("mu".into()))?;
     let length = spec.torque_length.or(input.torque_length).unwrap_or(1.0);
     let origin = spec.reference.or(input.reference).unwrap_or([0.0; 3]);
-    let reference =
-        TorqueReference::new(origin, length).map_err(value("reference/torque_length".into()))?;
+    let reference = TorqueReference::new(origin, length).map_err(value("reference/torque_length".into()))?;
     let contacts = spec
         .contacts
         .iter()
@@ -153,11 +133,7 @@ pub fn prepare(input: &QualityInput, index: usize) -> Result<Prepared, Error> {
         .map(|(i, c)| Contact::new(c.point, c.normal).map_err(value(format!("contact {i}"))))
         .collect::<Result<Vec<_>, _>>()?;
     let grasp = Grasp::new(contacts).map_err(value("contacts".into()))?;
-    Ok(Prepared {
-        grasp,
-        friction,
-        reference,
-    })
+    Ok(Prepared { grasp, friction, reference })
 }
 
 /// Which task wrench space to measure against.
@@ -183,11 +159,7 @@ pub struct QualityOptions {
 
 impl Default for QualityOptions {
     fn default() -> Self {
-        Self {
-            method: Method::Exact,
-            tws: Tws::Sphere,
-            config: QualityConfig::default(),
-        }
+        Self { method: Method::Exact, tws: Tws::Sphere, config: QualityConfig::default() }
     }
 }
 
@@ -235,9 +207,7 @@ pub fn evaluate(input: &QualityInput, options: &QualityOptions) -> Result<Vec<Qu
                 .collect(),
         ),
     };
-    (0..input.grasps.len())
-        .map(|i| evaluate_one(input, i, options, tasks.as_deref()))
-        .collect()
+    (0..input.grasps.len()).map(|i| evaluate_one(input, i, options, tasks.as_deref())).collect()
 }
 
 fn evaluate_one(
@@ -247,10 +217,7 @@ fn evaluate_one(
     tasks: Option<&[Wrench]>,
 ) -> Result<QualityLine, Error> {
     let p = prepare(input, index)?;
-    let wrench_err = |source| Error::Wrench {
-        grasp: index,
-        source,
-    };
+    let wrench_err = |source| Error::Wrench { grasp: index, source };
     let start = Instant::now();
     let line = match tasks {
         None => {
@@ -282,16 +249,7 @@ fn evaluate_one(
             let lambda = p.reference.length();
             let scaled: Vec<Wrench> = tasks
                 .iter()
-                .map(|t| {
-                    Wrench::new(
-                        t[0],
-                        t[1],
-                        t[2],
-                        t[3] / lambda,
-                        t[4] / lambda,
-                        t[5] / lambda,
-                    )
-                })
+                .map(|t| Wrench::new(t[0], t[1], t[2], t[3] / lambda, t[4] / lambda, t[5] / lambda))
                 .collect();
             let gws = GraspWrenchSpace::new(&p.grasp, p.friction, &p.reference);
             let tq = match options.method {
@@ -302,18 +260,11 @@ fn evaluate_one(
                     &options.config,
                 ),
                 Method::Linf { edges, convention } => {
-                    let lin =
-                        wrench::LinearizedGws::new(&gws, edges, convention).map_err(wrench_err)?;
-                    wrench::task_quality(
-                        &lin,
-                        gws.edge_wrenches(edges, convention),
-                        &scaled,
-                        &polytope(options.config),
-                    )
+                    let lin = wrench::LinearizedGws::new(&gws, edges, convention).map_err(wrench_err)?;
+                    wrench::task_quality(&lin, gws.edge_wrenches(edges, convention), &scaled, &polytope(options.config))
                 }
                 Method::L1 { edges, convention } => {
-                    let union =
-                        wrench::UnionGws::new(&gws, edges, convention).map_err(wrench_err)?;
+                    let union = wrench::UnionGws::new(&gws, edges, convention).map_err(wrench_err)?;
                     wrench::task_quality(
                         &union,
                         gws.edge_wrenches(edges, convention),
@@ -345,19 +296,12 @@ fn evaluate_one(
             }
         }
     };
-    Ok(QualityLine {
-        micros: start.elapsed().as_secs_f64() * 1e6,
-        ..line
-    })
+    Ok(QualityLine { micros: start.elapsed().as_secs_f64() * 1e6, ..line })
 }
 
 /// A polytope has finitely many vertices: refine to the hull's own tolerance.
 fn polytope(config: QualityConfig) -> QualityConfig {
-    QualityConfig {
-        rel_tol: 1e-12,
-        abs_tol: 1e-12,
-        ..config
-    }
+    QualityConfig { rel_tol: 1e-12, abs_tol: 1e-12, ..config }
 }
 
 /// Parses a method name and edge count as the command line gives them.

@@ -6,11 +6,7 @@ use std::process::ExitCode;
 use wrench::{EdgeConvention, QualityConfig};
 
 #[derive(Parser)]
-#[command(
-    name = "grasp",
-    version,
-    about = "Grasp analysis for multi-fingered hands (Borst, Fischer and Hirzinger)"
-)]
+#[command(name = "grasp", version, about = "Grasp analysis for multi-fingered hands (Borst, Fischer and Hirzinger)")]
 struct Args {
     #[command(subcommand)]
     command: Command,
@@ -69,14 +65,7 @@ enum Command {
 
 fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     match args.command {
-        Command::Quality {
-            input,
-            method,
-            edges,
-            convention,
-            tws,
-            rel_tol,
-        } => {
+        Command::Quality { input, method, edges, convention, tws, rel_tol } => {
             if !(rel_tol.is_finite() && rel_tol > 0.0) {
                 return Err(format!("--rel-tol must be positive, got {rel_tol}").into());
             }
@@ -95,10 +84,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                     TwsArg::Sphere => cli::Tws::Sphere,
                     TwsArg::Wrenches => cli::Tws::Wrenches,
                 },
-                config: QualityConfig {
-                    rel_tol,
-                    ..QualityConfig::default()
-                },
+                config: QualityConfig { rel_tol, ..QualityConfig::default() },
             };
             let file = cli::QualityInput::read(&input)?;
             let lines = cli::evaluate(&file, &options)?;

@@ -44,11 +44,7 @@ pub enum Error {
     Friction { mu: f64 },
     /// A normal too short to have a direction.
     #[error("normal {normal:?} has length {norm:e}, below {min:e}")]
-    ZeroNormal {
-        normal: [f64; 3],
-        norm: f64,
-        min: f64,
-    },
+    ZeroNormal { normal: [f64; 3], norm: f64, min: f64 },
     /// The torque length λ must be positive.
     #[error("torque length must be positive and finite, got {length} m")]
     TorqueLength { length: f64 },
@@ -71,11 +67,7 @@ pub struct Friction(f64);
 impl Friction {
     /// Checks that `mu` is finite and positive.
     pub fn new(mu: f64) -> Result<Self, Error> {
-        if mu.is_finite() && mu > 0.0 {
-            Ok(Self(mu))
-        } else {
-            Err(Error::Friction { mu })
-        }
+        if mu.is_finite() && mu > 0.0 { Ok(Self(mu)) } else { Err(Error::Friction { mu }) }
     }
 
     /// The coefficient μ (dimensionless).
@@ -108,16 +100,9 @@ impl Contact {
         let n = Vector3::from(normal);
         let norm = n.norm();
         if norm < MIN_NORMAL_NORM {
-            return Err(Error::ZeroNormal {
-                normal,
-                norm,
-                min: MIN_NORMAL_NORM,
-            });
+            return Err(Error::ZeroNormal { normal, norm, min: MIN_NORMAL_NORM });
         }
-        Ok(Self {
-            point: Point3::from(point),
-            normal: Unit::new_unchecked(n / norm),
-        })
+        Ok(Self { point: Point3::from(point), normal: Unit::new_unchecked(n / norm) })
     }
 
     /// The contact point, in m.
@@ -131,11 +116,7 @@ impl Contact {
     }
 
     /// The same contact moved by a rigid motion `x ↦ R x + t`.
-    pub fn transformed(
-        &self,
-        rotation: &nalgebra::Rotation3<f64>,
-        translation: &Vector3<f64>,
-    ) -> Self {
+    pub fn transformed(&self, rotation: &nalgebra::Rotation3<f64>, translation: &Vector3<f64>) -> Self {
         Self {
             point: rotation * self.point + translation,
             normal: Unit::new_normalize(rotation * self.normal.into_inner()),
@@ -152,11 +133,7 @@ pub struct Grasp {
 impl Grasp {
     /// A grasp of one or more contacts.
     pub fn new(contacts: Vec<Contact>) -> Result<Self, Error> {
-        if contacts.is_empty() {
-            Err(Error::EmptyGrasp)
-        } else {
-            Ok(Self { contacts })
-        }
+        if contacts.is_empty() { Err(Error::EmptyGrasp) } else { Ok(Self { contacts }) }
     }
 
     /// The contacts, in the order given.
@@ -182,18 +159,8 @@ impl Grasp {
     }
 
     /// Every contact moved by the same rigid motion.
-    pub fn transformed(
-        &self,
-        rotation: &nalgebra::Rotation3<f64>,
-        translation: &Vector3<f64>,
-    ) -> Self {
-        Self {
-            contacts: self
-                .contacts
-                .iter()
-                .map(|c| c.transformed(rotation, translation))
-                .collect(),
-        }
+    pub fn transformed(&self, rotation: &nalgebra::Rotation3<f64>, translation: &Vector3<f64>) -> Self {
+        Self { contacts: self.contacts.iter().map(|c| c.transformed(rotation, translation)).collect() }
     }
 }
 
@@ -209,10 +176,7 @@ pub struct TorqueReference {
 
 impl Default for TorqueReference {
     fn default() -> Self {
-        Self {
-            origin: Point3::origin(),
-            length: 1.0,
-        }
+        Self { origin: Point3::origin(), length: 1.0 }
     }
 }
 
@@ -223,10 +187,7 @@ impl TorqueReference {
         if !(length.is_finite() && length > 0.0) {
             return Err(Error::TorqueLength { length });
         }
-        Ok(Self {
-            origin: Point3::from(origin),
-            length,
-        })
+        Ok(Self { origin: Point3::from(origin), length })
     }
 
     /// The point r, in m.
@@ -245,15 +206,8 @@ impl TorqueReference {
     }
 
     /// The same reference moved by a rigid motion.
-    pub fn transformed(
-        &self,
-        rotation: &nalgebra::Rotation3<f64>,
-        translation: &Vector3<f64>,
-    ) -> Self {
-        Self {
-            origin: rotation * self.origin + translation,
-            length: self.length,
-        }
+    pub fn transformed(&self, rotation: &nalgebra::Rotation3<f64>, translation: &Vector3<f64>) -> Self {
+        Self { origin: rotation * self.origin + translation, length: self.length }
     }
 }
 
@@ -262,11 +216,7 @@ mod tests {
     use super::*;
 
     fn check_contact(point: [f64; 3], normal: [f64; 3], ok: bool) {
-        assert_eq!(
-            Contact::new(point, normal).is_ok(),
-            ok,
-            "{point:?} {normal:?}"
-        );
+        assert_eq!(Contact::new(point, normal).is_ok(), ok, "{point:?} {normal:?}");
     }
 
     #[test]
@@ -287,13 +237,7 @@ mod tests {
 
     #[test]
     fn friction_validation() {
-        for (mu, ok) in [
-            (0.5, true),
-            (0.0, false),
-            (-1.0, false),
-            (f64::NAN, false),
-            (f64::INFINITY, false),
-        ] {
+        for (mu, ok) in [(0.5, true), (0.0, false), (-1.0, false), (f64::NAN, false), (f64::INFINITY, false)] {
             assert_eq!(Friction::new(mu).is_ok(), ok, "{mu}");
         }
     }

@@ -59,10 +59,7 @@ impl Quality {
     pub fn bounds(&self) -> Bounds {
         match *self {
             Quality::ForceClosure(b) | Quality::Undecided(b) => b,
-            Quality::NotForceClosure(w) => Bounds {
-                lower: 0.0,
-                upper: w.support.max(0.0),
-            },
+            Quality::NotForceClosure(w) => Bounds { lower: 0.0, upper: w.support.max(0.0) },
         }
     }
 

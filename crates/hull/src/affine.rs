@@ -64,11 +64,7 @@ fn norm<const D: usize>(v: &[f64; D]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
-fn orthonormalise<const D: usize>(
-    v: [f64; D],
-    basis: &[[f64; D]],
-    min_norm: f64,
-) -> Option<[f64; D]> {
+fn orthonormalise<const D: usize>(v: [f64; D], basis: &[[f64; D]], min_norm: f64) -> Option<[f64; D]> {
     let r = residual(v, basis);
     let n = norm(&r);
     (n > min_norm).then(|| r.map(|x| x / n))
@@ -79,24 +75,15 @@ fn orthonormalise<const D: usize>(
 ///
 /// Non-finite coordinates are skipped.
 pub fn affine_hull<const D: usize>(points: &[[f64; D]], tolerance: f64) -> AffineHull<D> {
-    let finite: Vec<usize> = (0..points.len())
-        .filter(|&i| points[i].iter().all(|x| x.is_finite()))
-        .collect();
+    let finite: Vec<usize> = (0..points.len()).filter(|&i| points[i].iter().all(|x| x.is_finite())).collect();
     let Some(&first) = finite.first() else {
-        return AffineHull {
-            spanning: Vec::new(),
-            origin: [0.0; D],
-            basis: Vec::new(),
-        };
+        return AffineHull { spanning: Vec::new(), origin: [0.0; D], basis: Vec::new() };
     };
-    let dist =
-        |a: &[f64; D], b: &[f64; D]| norm(&std::array::from_fn::<f64, D, _>(|i| a[i] - b[i]));
+    let dist = |a: &[f64; D], b: &[f64; D]| norm(&std::array::from_fn::<f64, D, _>(|i| a[i] - b[i]));
     // Start from an extreme point: the one farthest from the first.
     let start = *finite
         .iter()
-        .max_by(|&&a, &&b| {
-            dist(&points[a], &points[first]).total_cmp(&dist(&points[b], &points[first]))
-        })
+        .max_by(|&&a, &&b| dist(&points[a], &points[first]).total_cmp(&dist(&points[b], &points[first])))
         .expect("non-empty");
     let origin = points[start];
     let mut spanning = vec![start];
@@ -118,9 +105,5 @@ pub fn affine_hull<const D: usize>(points: &[[f64; D]], tolerance: f64) -> Affin
         basis.push(r.map(|x| x / best_h));
         spanning.push(i);
     }
-    AffineHull {
-        spanning,
-        origin,
-        basis,
-    }
+    AffineHull { spanning, origin, basis }
 }

@@ -46,9 +46,7 @@ pub struct HullConfig {
 
 impl Default for HullConfig {
     fn default() -> Self {
-        Self {
-            relative_tolerance: DEFAULT_RELATIVE_TOLERANCE,
-        }
+        Self { relative_tolerance: DEFAULT_RELATIVE_TOLERANCE }
     }
 }
 
@@ -58,11 +56,7 @@ impl Default for HullConfig {
 pub enum HullError {
     /// A coordinate was NaN or infinite.
     #[error("point {index} has a non-finite coordinate {coordinate}: {value}")]
-    NonFinite {
-        index: usize,
-        coordinate: usize,
-        value: f64,
-    },
+    NonFinite { index: usize, coordinate: usize, value: f64 },
     /// Fewer points than a full-dimensional hull needs.
     #[error("{got} points cannot span {dim} dimensions: at least {need} are needed")]
     TooFewPoints { got: usize, need: usize, dim: usize },
@@ -142,10 +136,7 @@ impl PartialOrd for HeapEntry {
 impl Ord for HeapEntry {
     // BinaryHeap is a max-heap: reverse so that the smallest offset is on top.
     fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .offset
-            .total_cmp(&self.offset)
-            .then_with(|| other.id.cmp(&self.id))
+        other.offset.total_cmp(&self.offset).then_with(|| other.id.cmp(&self.id))
     }
 }
 
@@ -172,12 +163,7 @@ struct Scratch<const D: usize> {
 
 impl<const D: usize> Default for Scratch<D> {
     fn default() -> Self {
-        Self {
-            visible: Vec::new(),
-            pending: Vec::new(),
-            new_ids: Vec::new(),
-            orphans: Vec::new(),
-        }
+        Self { visible: Vec::new(), pending: Vec::new(), new_ids: Vec::new(), orphans: Vec::new() }
     }
 }
 
@@ -208,11 +194,7 @@ fn dot<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
 pub(crate) fn check_finite<const D: usize>(points: &[[f64; D]]) -> Result<(), HullError> {
     for (index, p) in points.iter().enumerate() {
         if let Some((coordinate, &value)) = p.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(HullError::NonFinite {
-                index,
-                coordinate,
-                value,
-            });
+            return Err(HullError::NonFinite { index, coordinate, value });
         }
     }
     Ok(())
@@ -569,8 +551,7 @@ impl<const D: usize> ConvexHull<D> {
         // outnumber the live ones so the heap does not grow without bound.
         if self.heap.len() > 4 * self.n_alive + 64 {
             let facets = &self.facets;
-            self.heap
-                .retain(|e| facets[e.id].alive && facets[e.id].generation == e.generation);
+            self.heap.retain(|e| facets[e.id].alive && facets[e.id].generation == e.generation);
         }
     }
 
@@ -583,28 +564,15 @@ impl<const D: usize> ConvexHull<D> {
 
     /// [`add_point`](Self::add_point) for a point thought to lie beyond facet `hint`,
     /// which saves the scan for a visible facet when it does.
-    pub fn add_point_near(
-        &mut self,
-        point: [f64; D],
-        hint: Option<FacetId>,
-    ) -> Result<Insertion, HullError> {
+    pub fn add_point_near(&mut self, point: [f64; D], hint: Option<FacetId>) -> Result<Insertion, HullError> {
         let index = self.points.len();
         check_finite(std::slice::from_ref(&point)).map_err(|e| match e {
-            HullError::NonFinite {
-                coordinate, value, ..
-            } => HullError::NonFinite {
-                index,
-                coordinate,
-                value,
-            },
+            HullError::NonFinite { coordinate, value, .. } => HullError::NonFinite { index, coordinate, value },
             other => other,
         })?;
         let beyond = |f: &Facet<D>| dot(&f.normal, &point) - f.offset;
-        let hinted = hint.filter(|&h| {
-            h < self.facets.len()
-                && self.facets[h].alive
-                && beyond(&self.facets[h]) > self.tolerance
-        });
+        let hinted =
+            hint.filter(|&h| h < self.facets.len() && self.facets[h].alive && beyond(&self.facets[h]) > self.tolerance);
         let start = hinted.or_else(|| {
             let mut best = None;
             let mut best_d = self.tolerance;
@@ -626,9 +594,7 @@ impl<const D: usize> ConvexHull<D> {
         match self.insert(index, start) {
             Ok(()) => {
                 self.clean_heap();
-                Ok(Insertion::Added {
-                    new_facets: self.scratch.new_ids.len(),
-                })
+                Ok(Insertion::Added { new_facets: self.scratch.new_ids.len() })
             }
             Err(e) => {
                 self.points.pop();
@@ -649,16 +615,12 @@ impl<const D: usize> ConvexHull<D> {
 
     /// The alive facets.
     pub fn facets(&self) -> impl Iterator<Item = FacetRef<'_, D>> {
-        self.facets
-            .iter()
-            .enumerate()
-            .filter(|(_, f)| f.alive)
-            .map(|(id, f)| FacetRef {
-                id,
-                normal: &f.normal,
-                offset: f.offset,
-                vertices: &f.vertices,
-            })
+        self.facets.iter().enumerate().filter(|(_, f)| f.alive).map(|(id, f)| FacetRef {
+            id,
+            normal: &f.normal,
+            offset: f.offset,
+            vertices: &f.vertices,
+        })
     }
 
     /// The facet with the smallest offset: for a hull that contains the origin, the facet
@@ -666,12 +628,7 @@ impl<const D: usize> ConvexHull<D> {
     pub fn nearest_facet(&self) -> FacetRef<'_, D> {
         let top = self.heap.peek().expect("a hull has facets");
         let f = &self.facets[top.id];
-        FacetRef {
-            id: top.id,
-            normal: &f.normal,
-            offset: f.offset,
-            vertices: &f.vertices,
-        }
+        FacetRef { id: top.id, normal: &f.normal, offset: f.offset, vertices: &f.vertices }
     }
 
     /// The number of (simplicial) facets.
@@ -692,9 +649,7 @@ impl<const D: usize> ConvexHull<D> {
 
     /// How far `point` is outside the hull's farthest facet plane (negative inside).
     pub fn max_violation(&self, point: &[f64; D]) -> f64 {
-        self.facets()
-            .map(|f| dot(f.normal, point) - f.offset)
-            .fold(f64::NEG_INFINITY, f64::max)
+        self.facets().map(|f| dot(f.normal, point) - f.offset).fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// True when `point` is inside or within the tolerance of the hull.
@@ -749,16 +704,9 @@ impl<const D: usize> ConvexHull<D> {
                 if !other.neighbors.contains(&(f.id as Ix)) {
                     return Err(format!("facet {} -> {g} is not mutual", f.id));
                 }
-                let shared = facet
-                    .vertices
-                    .iter()
-                    .filter(|v| other.vertices.contains(v))
-                    .count();
+                let shared = facet.vertices.iter().filter(|v| other.vertices.contains(v)).count();
                 if shared != D - 1 || other.vertices.contains(&facet.vertices[slot]) {
-                    return Err(format!(
-                        "facets {} and {g} do not share the right ridge",
-                        f.id
-                    ));
+                    return Err(format!("facets {} and {g} do not share the right ridge", f.id));
                 }
             }
             if dot(f.normal, &self.interior) - f.offset >= 0.0 {

@@ -4,30 +4,18 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 fn cube<const D: usize>() -> Vec<[f64; D]> {
-    (0..1usize << D)
-        .map(|m| std::array::from_fn(|k| if m >> k & 1 == 1 { 1.0 } else { -1.0 }))
-        .collect()
+    (0..1usize << D).map(|m| std::array::from_fn(|k| if m >> k & 1 == 1 { 1.0 } else { -1.0 })).collect()
 }
 
 fn cross<const D: usize>() -> Vec<[f64; D]> {
     (0..2 * D)
-        .map(|i| {
-            std::array::from_fn(|k| {
-                if k == i / 2 {
-                    if i % 2 == 0 { 1.0 } else { -1.0 }
-                } else {
-                    0.0
-                }
-            })
-        })
+        .map(|i| std::array::from_fn(|k| if k == i / 2 { if i % 2 == 0 { 1.0 } else { -1.0 } } else { 0.0 }))
         .collect()
 }
 
 fn simplex<const D: usize>() -> Vec<[f64; D]> {
     // The origin and the unit vectors, shifted so the origin is inside.
-    (0..=D)
-        .map(|i| std::array::from_fn(|k| if k + 1 == i { 1.0 } else { 0.0 } - 0.1))
-        .collect()
+    (0..=D).map(|i| std::array::from_fn(|k| if k + 1 == i { 1.0 } else { 0.0 } - 0.1)).collect()
 }
 
 /// One row: a polytope's vertex count, hyperplane count, and (for simplicial
@@ -40,14 +28,9 @@ fn check<const D: usize>(
     facets: Option<usize>,
 ) {
     let hull = ConvexHull::<D>::new(&points, HullConfig::default()).unwrap();
-    hull.validate(true)
-        .unwrap_or_else(|e| panic!("{name} {D}D: {e}"));
+    hull.validate(true).unwrap_or_else(|e| panic!("{name} {D}D: {e}"));
     assert_eq!(hull.n_vertices(), vertices, "{name} {D}D vertices");
-    assert_eq!(
-        hull.distinct_hyperplanes(1e-9),
-        hyperplanes,
-        "{name} {D}D hyperplanes"
-    );
+    assert_eq!(hull.distinct_hyperplanes(1e-9), hyperplanes, "{name} {D}D hyperplanes");
     if let Some(n) = facets {
         assert_eq!(hull.n_facets(), n, "{name} {D}D facets");
     }
@@ -100,20 +83,10 @@ fn brute_force_facets<const D: usize>(points: &[[f64; D]]) -> usize {
         if let Some(normal) = null_vector(&mut m, 1e-12) {
             let b = dot(&normal, &points[idx[0]]);
             let side: Vec<f64> = points.iter().map(|p| dot(&normal, p) - b).collect();
-            let (pos, neg) = (
-                side.iter().any(|&s| s > 1e-9),
-                side.iter().any(|&s| s < -1e-9),
-            );
+            let (pos, neg) = (side.iter().any(|&s| s > 1e-9), side.iter().any(|&s| s < -1e-9));
             if pos != neg {
-                let (nn, bb) = if pos {
-                    (normal.map(|x| -x), -b)
-                } else {
-                    (normal, b)
-                };
-                if !planes
-                    .iter()
-                    .any(|(q, c)| dot(q, &nn) > 1.0 - 1e-9 && (c - bb).abs() < 1e-9)
-                {
+                let (nn, bb) = if pos { (normal.map(|x| -x), -b) } else { (normal, b) };
+                if !planes.iter().any(|(q, c)| dot(q, &nn) > 1.0 - 1e-9 && (c - bb).abs() < 1e-9) {
                     planes.push((nn, bb));
                 }
             }
@@ -137,9 +110,7 @@ fn brute_force_facets<const D: usize>(points: &[[f64; D]]) -> usize {
 }
 
 fn random_points<const D: usize>(rng: &mut ChaCha8Rng, n: usize) -> Vec<[f64; D]> {
-    (0..n)
-        .map(|_| std::array::from_fn(|_| rng.random_range(-1.0..1.0)))
-        .collect()
+    (0..n).map(|_| std::array::from_fn(|_| rng.random_range(-1.0..1.0))).collect()
 }
 
 #[test]
@@ -148,25 +119,13 @@ fn facet_counts_match_brute_force() {
     for _ in 0..20 {
         let p3 = random_points::<3>(&mut rng, 12);
         assert_eq!(
-            ConvexHull::new(&p3, HullConfig::default())
-                .unwrap()
-                .distinct_hyperplanes(1e-9),
+            ConvexHull::new(&p3, HullConfig::default()).unwrap().distinct_hyperplanes(1e-9),
             brute_force_facets(&p3)
         );
         let p4 = random_points::<4>(&mut rng, 11);
-        assert_eq!(
-            ConvexHull::new(&p4, HullConfig::default())
-                .unwrap()
-                .n_facets(),
-            brute_force_facets(&p4)
-        );
+        assert_eq!(ConvexHull::new(&p4, HullConfig::default()).unwrap().n_facets(), brute_force_facets(&p4));
         let p6 = random_points::<6>(&mut rng, 10);
-        assert_eq!(
-            ConvexHull::new(&p6, HullConfig::default())
-                .unwrap()
-                .n_facets(),
-            brute_force_facets(&p6)
-        );
+        assert_eq!(ConvexHull::new(&p6, HullConfig::default()).unwrap().n_facets(), brute_force_facets(&p6));
     }
 }
 
@@ -197,10 +156,7 @@ fn nearest_facet_is_the_minimum_offset() {
     let points = random_points::<6>(&mut rng, 60);
     let mut hull = ConvexHull::<6>::new(&points, HullConfig::default()).unwrap();
     for _ in 0..40 {
-        let min = hull
-            .facets()
-            .map(|f| f.offset)
-            .fold(f64::INFINITY, f64::min);
+        let min = hull.facets().map(|f| f.offset).fold(f64::INFINITY, f64::min);
         assert_eq!(hull.nearest_facet().offset, min);
         let p: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.5..1.5));
         hull.add_point(p).unwrap();
@@ -208,71 +164,26 @@ fn nearest_facet_is_the_minimum_offset() {
 }
 
 fn check_error<const D: usize>(points: &[[f64; D]], expected: HullError) {
-    assert_eq!(
-        ConvexHull::<D>::new(points, HullConfig::default()).unwrap_err(),
-        expected
-    );
+    assert_eq!(ConvexHull::<D>::new(points, HullConfig::default()).unwrap_err(), expected);
 }
 
 #[test]
 fn degenerate_inputs() {
     // Coplanar points in 3-D.
     check_error::<3>(
-        &[
-            [0.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0],
-            [0.0, 1.0, 0.0],
-            [1.0, 1.0, 0.0],
-            [0.5, 0.2, 0.0],
-        ],
-        HullError::LowerDimensional {
-            affine_dim: 2,
-            dim: 3,
-        },
+        &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [0.5, 0.2, 0.0]],
+        HullError::LowerDimensional { affine_dim: 2, dim: 3 },
     );
     // Collinear points.
-    check_error::<3>(
-        &[[0.0; 3], [1.0; 3], [2.0; 3], [3.0; 3]],
-        HullError::LowerDimensional {
-            affine_dim: 1,
-            dim: 3,
-        },
-    );
+    check_error::<3>(&[[0.0; 3], [1.0; 3], [2.0; 3], [3.0; 3]], HullError::LowerDimensional { affine_dim: 1, dim: 3 });
     // Duplicates of one point.
-    check_error::<4>(
-        &[[0.5; 4]; 9],
-        HullError::LowerDimensional {
-            affine_dim: 0,
-            dim: 4,
-        },
-    );
+    check_error::<4>(&[[0.5; 4]; 9], HullError::LowerDimensional { affine_dim: 0, dim: 4 });
     // A 6-D set that lies in a 5-D hyperplane.
-    let flat: Vec<[f64; 6]> = cube::<5>()
-        .iter()
-        .map(|p| [p[0], p[1], p[2], p[3], p[4], p[0] + p[1]])
-        .collect();
-    check_error::<6>(
-        &flat,
-        HullError::LowerDimensional {
-            affine_dim: 5,
-            dim: 6,
-        },
-    );
-    check_error::<3>(
-        &[[0.0; 3]; 3],
-        HullError::TooFewPoints {
-            got: 3,
-            need: 4,
-            dim: 3,
-        },
-    );
+    let flat: Vec<[f64; 6]> = cube::<5>().iter().map(|p| [p[0], p[1], p[2], p[3], p[4], p[0] + p[1]]).collect();
+    check_error::<6>(&flat, HullError::LowerDimensional { affine_dim: 5, dim: 6 });
+    check_error::<3>(&[[0.0; 3]; 3], HullError::TooFewPoints { got: 3, need: 4, dim: 3 });
     assert!(matches!(
-        ConvexHull::<3>::new(
-            &cube::<3>(),
-            HullConfig {
-                relative_tolerance: 0.0
-            }
-        ),
+        ConvexHull::<3>::new(&cube::<3>(), HullConfig { relative_tolerance: 0.0 }),
         Err(HullError::BadTolerance { .. })
     ));
 }
@@ -281,30 +192,14 @@ fn degenerate_inputs() {
 fn nan_equality_in_error() {
     // NaN != NaN, so check the NaN case by pattern.
     let e = ConvexHull::<3>::new(
-        &[
-            [0.0; 3],
-            [1.0, 0.0, 0.0],
-            [0.0, f64::NAN, 0.0],
-            [0.0, 0.0, 1.0],
-        ],
+        &[[0.0; 3], [1.0, 0.0, 0.0], [0.0, f64::NAN, 0.0], [0.0, 0.0, 1.0]],
         HullConfig::default(),
     );
-    assert!(matches!(
-        e,
-        Err(HullError::NonFinite {
-            index: 2,
-            coordinate: 1,
-            ..
-        })
-    ));
+    assert!(matches!(e, Err(HullError::NonFinite { index: 2, coordinate: 1, .. })));
     let mut hull = ConvexHull::<3>::new(&cube::<3>(), HullConfig::default()).unwrap();
     assert!(matches!(
         hull.add_point([f64::INFINITY, 0.0, 0.0]),
-        Err(HullError::NonFinite {
-            index: 8,
-            coordinate: 0,
-            ..
-        })
+        Err(HullError::NonFinite { index: 8, coordinate: 0, .. })
     ));
     hull.validate(true).unwrap();
 }
@@ -324,19 +219,13 @@ fn duplicates_and_near_duplicates() {
 fn inside_point_leaves_hull_unchanged() {
     let mut hull = ConvexHull::<6>::new(&cross::<6>(), HullConfig::default()).unwrap();
     assert_eq!(hull.add_point([0.1; 6]), Ok(Insertion::Inside));
-    assert_eq!(
-        hull.add_point([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
-        Ok(Insertion::Inside)
-    );
+    assert_eq!(hull.add_point([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]), Ok(Insertion::Inside));
     assert_eq!(hull.n_facets(), 64);
 }
 
 #[test]
 fn affine_hull_complement() {
-    let flat: Vec<[f64; 4]> = cube::<3>()
-        .iter()
-        .map(|p| [p[0], p[1], p[2], 2.0 * p[0] - p[2] + 3.0])
-        .collect();
+    let flat: Vec<[f64; 4]> = cube::<3>().iter().map(|p| [p[0], p[1], p[2], 2.0 * p[0] - p[2] + 3.0]).collect();
     let a = affine_hull(&flat, 1e-9);
     assert_eq!(a.dim(), 3);
     let normals = a.normals();

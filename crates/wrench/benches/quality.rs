@@ -34,24 +34,8 @@ fn bench(c: &mut Criterion) {
     let r = TorqueReference::new([0.0; 3], RADIUS).unwrap();
     let exact = SphereEvaluator::new(mu, r, Method::Exact).unwrap();
     let conv = EdgeConvention::UnitNorm;
-    let linf = SphereEvaluator::new(
-        mu,
-        r,
-        Method::Linf {
-            edges: 8,
-            convention: conv,
-        },
-    )
-    .unwrap();
-    let l1 = SphereEvaluator::new(
-        mu,
-        r,
-        Method::L1 {
-            edges: 8,
-            convention: conv,
-        },
-    )
-    .unwrap();
+    let linf = SphereEvaluator::new(mu, r, Method::Linf { edges: 8, convention: conv }).unwrap();
+    let l1 = SphereEvaluator::new(mu, r, Method::L1 { edges: 8, convention: conv }).unwrap();
     for k in [3, 4, 5] {
         let mut rng = ChaCha8Rng::seed_from_u64(k as u64);
         let mut grasps = Vec::new();

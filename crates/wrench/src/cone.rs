@@ -52,11 +52,7 @@ pub struct ContactCone {
 impl ContactCone {
     /// The cone of `contact` with friction `friction`, torques about `reference`.
     pub fn new(contact: &Contact, friction: Friction, reference: &TorqueReference) -> Self {
-        Self {
-            lever: reference.lever(&contact.point()),
-            axis: -contact.normal(),
-            mu: friction.mu(),
-        }
+        Self { lever: reference.lever(&contact.point()), axis: -contact.normal(), mu: friction.mu() }
     }
 
     /// The dimensionless lever arm `(c − r)/λ`.
@@ -110,35 +106,19 @@ impl ContactCone {
         let t = gt.norm();
         let norm = g.norm();
         if norm == 0.0 {
-            return ConeSupport {
-                case: ProjectionCase::Null,
-                force: Vector3::zeros(),
-                value: 0.0,
-            };
+            return ConeSupport { case: ProjectionCase::Null, force: Vector3::zeros(), value: 0.0 };
         }
         if t <= self.mu * gn {
-            return ConeSupport {
-                case: ProjectionCase::Inside,
-                force: g / norm,
-                value: norm,
-            };
+            return ConeSupport { case: ProjectionCase::Inside, force: g / norm, value: norm };
         }
         if self.mu * t <= -gn {
-            return ConeSupport {
-                case: ProjectionCase::Polar,
-                force: Vector3::zeros(),
-                value: 0.0,
-            };
+            return ConeSupport { case: ProjectionCase::Polar, force: Vector3::zeros(), value: 0.0 };
         }
         // The boundary ray in the plane of the axis and g: d = (a + μ t̂) / √(1 + μ²).
         let s = (1.0 + self.mu * self.mu).sqrt();
         let d = (a + gt * (self.mu / t)) / s;
         let value = (gn + self.mu * t) / s;
-        ConeSupport {
-            case: ProjectionCase::Boundary,
-            force: d,
-            value,
-        }
+        ConeSupport { case: ProjectionCase::Boundary, force: d, value }
     }
 
     /// The `m` edge forces of the linearised cone (fig. 6.4), the first along the first
@@ -201,11 +181,7 @@ mod tests {
     fn check(mu: f64, g: [f64; 3], case: ProjectionCase, force: [f64; 3], value: f64) {
         let s = cone(mu).support_force(&Vector3::from(g));
         assert_eq!(s.case, case, "{g:?}");
-        assert!(
-            (s.force - Vector3::from(force)).norm() < 1e-12,
-            "{g:?}: {:?}",
-            s.force
-        );
+        assert!((s.force - Vector3::from(force)).norm() < 1e-12, "{g:?}: {:?}", s.force);
         assert!((s.value - value).abs() < 1e-12, "{g:?}: {}", s.value);
     }
 
@@ -215,13 +191,7 @@ mod tests {
         let h = std::f64::consts::FRAC_1_SQRT_2;
         check(1.0, [0.0, 0.0, 0.0], ProjectionCase::Null, [0.0; 3], 0.0);
         check(1.0, [0.0, 0.0, 2.0], ProjectionCase::Polar, [0.0; 3], 0.0);
-        check(
-            1.0,
-            [2.0, 0.0, 0.0],
-            ProjectionCase::Boundary,
-            [h, 0.0, -h],
-            2.0 * h,
-        );
+        check(1.0, [2.0, 0.0, 0.0], ProjectionCase::Boundary, [h, 0.0, -h], 2.0 * h);
         check(
             1.0,
             [0.0, 0.3, -1.0],
@@ -269,29 +239,16 @@ mod tests {
                 let th = alpha * i as f64 / 60.0;
                 for j in 0..120 {
                     let ph = std::f64::consts::TAU * j as f64 / 120.0;
-                    samples.push(
-                        k.axis.into_inner() * th.cos() + (t1 * ph.cos() + t2 * ph.sin()) * th.sin(),
-                    );
+                    samples.push(k.axis.into_inner() * th.cos() + (t1 * ph.cos() + t2 * ph.sin()) * th.sin());
                 }
             }
             for _ in 0..300 {
                 let g = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
                 let s = k.support_force(&g);
-                let best = samples
-                    .iter()
-                    .map(|f| g.dot(f))
-                    .fold(f64::NEG_INFINITY, f64::max);
-                assert!(
-                    best <= s.value + 1e-12,
-                    "mu {mu}: sampled {best} above support {}",
-                    s.value
-                );
+                let best = samples.iter().map(|f| g.dot(f)).fold(f64::NEG_INFINITY, f64::max);
+                assert!(best <= s.value + 1e-12, "mu {mu}: sampled {best} above support {}", s.value);
                 // Grid spacing α/60 and 3° in azimuth bound the gap.
-                assert!(
-                    s.value - best <= 2e-3 * g.norm(),
-                    "mu {mu}: support {} far above {best}",
-                    s.value
-                );
+                assert!(s.value - best <= 2e-3 * g.norm(), "mu {mu}: support {} far above {best}", s.value);
                 assert!(k.contains_force(&s.force, 1e-12));
                 assert!(s.force.norm() <= 1.0 + 1e-12);
                 assert!((g.dot(&s.force) - s.value).abs() < 1e-12);
@@ -309,11 +266,7 @@ mod tests {
                 let n = f.dot(&k.axis);
                 let t = (f - n * k.axis.into_inner()).norm();
                 assert!((t - 0.7 * n).abs() < 1e-12);
-                let expected = if conv == EdgeConvention::UnitNorm {
-                    1.0
-                } else {
-                    1.49f64.sqrt()
-                };
+                let expected = if conv == EdgeConvention::UnitNorm { 1.0 } else { 1.49f64.sqrt() };
                 assert!((f.norm() - expected).abs() < 1e-12);
             }
         }

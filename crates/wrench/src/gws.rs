@@ -27,13 +27,7 @@ pub struct GraspWrenchSpace {
 impl GraspWrenchSpace {
     /// The GWS of `grasp` with one friction coefficient for every contact.
     pub fn new(grasp: &Grasp, friction: Friction, reference: &TorqueReference) -> Self {
-        Self {
-            cones: grasp
-                .contacts()
-                .iter()
-                .map(|c| ContactCone::new(c, friction, reference))
-                .collect(),
-        }
+        Self { cones: grasp.contacts().iter().map(|c| ContactCone::new(c, friction, reference)).collect() }
     }
 
     /// The contacts' cones.
@@ -44,10 +38,7 @@ impl GraspWrenchSpace {
     /// The union of `m` edge wrenches per contact: points of the GWS (the other fingers
     /// push with zero force) and the starting hull of §6.3.3, step 1.
     pub fn edge_wrenches(&self, m: usize, convention: EdgeConvention) -> Vec<Wrench> {
-        self.cones
-            .iter()
-            .flat_map(|k| k.edges(m, convention).into_iter().map(|f| k.wrench(&f)))
-            .collect()
+        self.cones.iter().flat_map(|k| k.edges(m, convention).into_iter().map(|f| k.wrench(&f))).collect()
     }
 }
 
@@ -78,18 +69,10 @@ pub struct LinearizedGws {
 
 impl LinearizedGws {
     /// The linearised GWS with `m ≥ 3` edges per cone.
-    pub fn new(
-        gws: &GraspWrenchSpace,
-        m: usize,
-        convention: EdgeConvention,
-    ) -> Result<Self, Error> {
+    pub fn new(gws: &GraspWrenchSpace, m: usize, convention: EdgeConvention) -> Result<Self, Error> {
         check_edges(m)?;
         Ok(Self {
-            edges: gws
-                .cones
-                .iter()
-                .map(|k| k.edges(m, convention).iter().map(|f| k.wrench(f)).collect())
-                .collect(),
+            edges: gws.cones.iter().map(|k| k.edges(m, convention).iter().map(|f| k.wrench(f)).collect()).collect(),
         })
     }
 
@@ -107,10 +90,7 @@ impl Support for LinearizedGws {
             let (best, w) = edges
                 .iter()
                 .map(|w| (u.dot(w), w))
-                .fold(
-                    (0.0, None),
-                    |acc, (d, w)| if d > acc.0 { (d, Some(w)) } else { acc },
-                );
+                .fold((0.0, None), |acc, (d, w)| if d > acc.0 { (d, Some(w)) } else { acc });
             if let Some(w) = w {
                 value += best;
                 point += w;
@@ -130,14 +110,8 @@ pub struct UnionGws {
 
 impl UnionGws {
     /// The L1 set with `m ≥ 3` edges per cone.
-    pub fn new(
-        gws: &GraspWrenchSpace,
-        m: usize,
-        convention: EdgeConvention,
-    ) -> Result<Self, Error> {
-        Ok(Self {
-            points: union_points(gws, m, convention)?,
-        })
+    pub fn new(gws: &GraspWrenchSpace, m: usize, convention: EdgeConvention) -> Result<Self, Error> {
+        Ok(Self { points: union_points(gws, m, convention)? })
     }
 }
 
@@ -146,27 +120,16 @@ impl Support for UnionGws {
         self.points
             .iter()
             .map(|w| (u.dot(w), *w))
-            .fold(
-                (0.0, Wrench::zeros()),
-                |acc, x| if x.0 > acc.0 { x } else { acc },
-            )
+            .fold((0.0, Wrench::zeros()), |acc, x| if x.0 > acc.0 { x } else { acc })
     }
 }
 
 pub(crate) fn check_edges(m: usize) -> Result<(), Error> {
-    if m < 3 {
-        Err(Error::EdgeCount { edges: m })
-    } else {
-        Ok(())
-    }
+    if m < 3 { Err(Error::EdgeCount { edges: m }) } else { Ok(()) }
 }
 
 /// The point set of DGWS_Q1 (eq. 6.9): the union of every contact's `m` edge wrenches.
-pub fn union_points(
-    gws: &GraspWrenchSpace,
-    m: usize,
-    convention: EdgeConvention,
-) -> Result<Vec<Wrench>, Error> {
+pub fn union_points(gws: &GraspWrenchSpace, m: usize, convention: EdgeConvention) -> Result<Vec<Wrench>, Error> {
     check_edges(m)?;
     Ok(gws.edge_wrenches(m, convention))
 }
@@ -177,22 +140,12 @@ pub const MAX_MINKOWSKI_POINTS: usize = 2_000_000;
 /// The point set of DGWS_Q2 (eq. 6.10) with the zero force allowed per finger
 /// (eq. 6.7): every sum of one element of `{0, w_i1 … w_im}` per contact,
 /// `(m + 1)^k` points.
-pub fn minkowski_points(
-    gws: &GraspWrenchSpace,
-    m: usize,
-    convention: EdgeConvention,
-) -> Result<Vec<Wrench>, Error> {
+pub fn minkowski_points(gws: &GraspWrenchSpace, m: usize, convention: EdgeConvention) -> Result<Vec<Wrench>, Error> {
     let lin = LinearizedGws::new(gws, m, convention)?;
     let k = lin.edges.len() as u32;
-    let count = (m as u64 + 1)
-        .checked_pow(k)
-        .filter(|&c| c <= MAX_MINKOWSKI_POINTS as u64);
+    let count = (m as u64 + 1).checked_pow(k).filter(|&c| c <= MAX_MINKOWSKI_POINTS as u64);
     let Some(count) = count else {
-        return Err(Error::TooManyPoints {
-            edges: m,
-            contacts: k as usize,
-            limit: MAX_MINKOWSKI_POINTS,
-        });
+        return Err(Error::TooManyPoints { edges: m, contacts: k as usize, limit: MAX_MINKOWSKI_POINTS });
     };
     let mut points = vec![Wrench::zeros()];
     points.reserve(count as usize);

@@ -27,14 +27,11 @@ pub mod quality;
 
 pub use cone::{ConeSupport, ContactCone, EdgeConvention, ProjectionCase, tangent_basis};
 pub use gws::{
-    GraspWrenchSpace, LinearizedGws, MAX_MINKOWSKI_POINTS, Support, UnionGws, minkowski_points,
-    union_points,
+    GraspWrenchSpace, LinearizedGws, MAX_MINKOWSKI_POINTS, Support, UnionGws, minkowski_points, union_points,
 };
-pub use quality::{QualityConfig, TaskQuality, full_hull_quality, sphere_quality, task_quality};
+pub use quality::{Goal, QualityConfig, TaskQuality, full_hull_quality, sphere_quality, task_quality};
 
-use grasp::{
-    Bounds, Friction, Grasp, Quality, QualityEvaluator, QualityReport, TorqueReference, Wrench,
-};
+use grasp::{Bounds, Friction, Grasp, Quality, QualityEvaluator, QualityReport, TorqueReference, Wrench};
 
 /// The errors of wrench computations.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -45,11 +42,7 @@ pub enum Error {
     EdgeCount { edges: usize },
     /// The full Minkowski point set would be too large.
     #[error("DGWS_Q2 with {edges} edges and {contacts} contacts has more than {limit} points")]
-    TooManyPoints {
-        edges: usize,
-        contacts: usize,
-        limit: usize,
-    },
+    TooManyPoints { edges: usize, contacts: usize, limit: usize },
     /// A task TWS needs at least one wrench.
     #[error("the task wrench space has no wrenches")]
     EmptyTask,
@@ -70,17 +63,11 @@ pub enum Method {
     /// The exact GWS of eq. (6.3) by the incremental algorithm of §6.3.3.
     Exact,
     /// Ferrari–Canny ε on DGWS_Q1 (eq. 6.9), by a full hull of `edges · k` points.
-    L1 {
-        edges: usize,
-        convention: EdgeConvention,
-    },
+    L1 { edges: usize, convention: EdgeConvention },
     /// Ferrari–Canny ε on DGWS_Q2 (eq. 6.10), computed without enumerating the
     /// `(edges + 1)^k` Minkowski points: the incremental algorithm on the linearised
     /// support, iterated to the polytope's own vertices.
-    Linf {
-        edges: usize,
-        convention: EdgeConvention,
-    },
+    Linf { edges: usize, convention: EdgeConvention },
 }
 
 /// Number of starting edges per contact in the exact algorithm (§6.3.3, step 1).
@@ -97,20 +84,11 @@ pub struct SphereEvaluator {
 
 impl SphereEvaluator {
     /// An evaluator with the default tolerances; a linearised method needs `edges ≥ 3`.
-    pub fn new(
-        friction: Friction,
-        reference: TorqueReference,
-        method: Method,
-    ) -> Result<Self, Error> {
+    pub fn new(friction: Friction, reference: TorqueReference, method: Method) -> Result<Self, Error> {
         if let Method::L1 { edges, .. } | Method::Linf { edges, .. } = method {
             gws::check_edges(edges)?;
         }
-        Ok(Self {
-            friction,
-            reference,
-            method,
-            config: QualityConfig::default(),
-        })
+        Ok(Self { friction, reference, method, config: QualityConfig::default() })
     }
 
     /// The same evaluator with other tolerances.
@@ -138,11 +116,7 @@ impl SphereEvaluator {
                 let lin = LinearizedGws::new(&gws, edges, convention)?;
                 let initial = gws.edge_wrenches(edges, convention);
                 // A polytope has finitely many vertices: refine to the hull tolerance.
-                let config = QualityConfig {
-                    rel_tol: 1e-12,
-                    abs_tol: 1e-12,
-                    ..self.config
-                };
+                let config = QualityConfig { rel_tol: 1e-12, abs_tol: 1e-12, ..self.config };
                 sphere_quality(&lin, initial, &config)
             }
         }
@@ -154,10 +128,7 @@ impl QualityEvaluator for SphereEvaluator {
     /// bounds `[0, ∞)`.
     fn quality(&self, grasp: &Grasp) -> QualityReport {
         self.try_quality(grasp).unwrap_or(QualityReport {
-            quality: Quality::Undecided(Bounds {
-                lower: 0.0,
-                upper: f64::INFINITY,
-            }),
+            quality: Quality::Undecided(Bounds { lower: 0.0, upper: f64::INFINITY }),
             iterations: 0,
             n_vertices: 0,
             n_facets: 0,

@@ -36,6 +36,23 @@ pub struct QualityConfig {
     pub rank_tol: f64,
     /// The hull's own tolerance.
     pub hull: HullConfig,
+    /// What the caller needs to know; the loop stops as soon as it is known.
+    pub goal: Goal,
+}
+
+/// What a quality evaluation must settle before it stops.
+///
+/// The bounds returned are certified whatever the goal; only their width differs.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Goal {
+    /// The value, to `max(abs_tol, rel_tol · upper)`.
+    #[default]
+    Value,
+    /// Only whether the grasp is force closure: stop at the first proof either way.
+    ForceClosure,
+    /// Only whether Q exceeds this threshold (N for the sphere TWS): stop once
+    /// `lower > threshold` or `upper ≤ threshold`, or the value has converged.
+    Threshold(f64),
 }
 
 impl Default for QualityConfig {
@@ -47,6 +64,7 @@ impl Default for QualityConfig {
             zero_support: DEFAULT_ZERO_SUPPORT,
             rank_tol: DEFAULT_RANK_TOL,
             hull: HullConfig::default(),
+            goal: Goal::Value,
         }
     }
 }
@@ -54,6 +72,15 @@ impl Default for QualityConfig {
 impl QualityConfig {
     fn converged(&self, lower: f64, upper: f64) -> bool {
         upper - lower <= self.abs_tol.max(self.rel_tol * upper.abs())
+    }
+
+    /// Is the goal settled by these bounds (with the origin inside the inner hull)?
+    fn settled(&self, lower: f64, upper: f64) -> bool {
+        match self.goal {
+            Goal::Value => self.converged(lower, upper),
+            Goal::ForceClosure => lower > 0.0,
+            Goal::Threshold(t) => lower > t || upper <= t || self.converged(lower, upper),
+        }
     }
 }
 
@@ -72,11 +99,7 @@ fn null_direction(points: &[Wrench], rank_tol: f64) -> Option<Wrench> {
         gram += w * w.transpose();
     }
     let eig = SymmetricEigen::new(gram);
-    let (imin, &min) = eig
-        .eigenvalues
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1.total_cmp(b.1))?;
+    let (imin, &min) = eig.eigenvalues.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1))?;
     let max = eig.eigenvalues.max();
     (min <= rank_tol * max).then(|| eig.eigenvectors.column(imin).into_owned())
 }
@@ -93,13 +116,8 @@ fn initial_hull<S: Support>(
         match ConvexHull::<6>::new(&arrays, config.hull) {
             Ok(h) => return Ok(h),
             Err(HullError::LowerDimensional { .. }) | Err(HullError::TooFewPoints { .. }) => {
-                let scale = arrays
-                    .iter()
-                    .flatten()
-                    .fold(0.0f64, |m, x| m.max(x.abs()))
-                    .max(f64::MIN_POSITIVE);
-                let normals =
-                    affine_hull(&arrays, config.hull.relative_tolerance * scale).normals();
+                let scale = arrays.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs())).max(f64::MIN_POSITIVE);
+                let normals = affine_hull(&arrays, config.hull.relative_tolerance * scale).normals();
                 for n in normals {
                     let n = from_array(&n);
                     points.push(space.support(&n).1);
@@ -140,11 +158,7 @@ pub fn sphere_quality<S: Support>(
         let (hp, _) = space.support(&u);
         let (hm, _) = space.support(&-u);
         let (direction, support) = if hp <= hm { (u, hp) } else { (-u, hm) };
-        return Ok(report(
-            Quality::NotForceClosure(Witness { direction, support }),
-            0,
-            None,
-        ));
+        return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
     }
     let mut hull = initial_hull(space, initial, config)?;
     let mut upper = f64::INFINITY;
@@ -156,23 +170,12 @@ pub fn sphere_quality<S: Support>(
         let (h, w) = space.support(&u);
         upper = upper.min(h);
         if h <= config.zero_support {
-            return Ok(report(
-                Quality::NotForceClosure(Witness {
-                    direction: u,
-                    support: h,
-                }),
-                iteration,
-                Some(&hull),
-            ));
+            return Ok(report(Quality::NotForceClosure(Witness { direction: u, support: h }), iteration, Some(&hull)));
         }
         if b > 0.0 {
             lower = lower.max(b);
-            if config.converged(lower, upper) {
-                return Ok(report(
-                    Quality::ForceClosure(Bounds { lower, upper }),
-                    iteration,
-                    Some(&hull),
-                ));
+            if config.settled(lower, upper) {
+                return Ok(report(Quality::ForceClosure(Bounds { lower, upper }), iteration, Some(&hull)));
             }
         }
         if iteration == config.max_iterations {
@@ -184,22 +187,14 @@ pub fn sphere_quality<S: Support>(
             // as far out as the set reaches, to rounding.
             Ok(Insertion::Inside) | Err(HullError::Degenerate { .. }) => {
                 let bounds = Bounds { lower, upper };
-                let q = if b > 0.0 {
-                    Quality::ForceClosure(bounds)
-                } else {
-                    Quality::Undecided(bounds)
-                };
+                let q = if b > 0.0 { Quality::ForceClosure(bounds) } else { Quality::Undecided(bounds) };
                 return Ok(report(q, iteration, Some(&hull)));
             }
             Err(e) => return Err(Error::Hull(e)),
         }
     }
     let bounds = Bounds { lower, upper };
-    let q = if lower > 0.0 {
-        Quality::ForceClosure(bounds)
-    } else {
-        Quality::Undecided(bounds)
-    };
+    let q = if lower > 0.0 { Quality::ForceClosure(bounds) } else { Quality::Undecided(bounds) };
     Ok(report(q, config.max_iterations, Some(&hull)))
 }
 
@@ -242,13 +237,7 @@ pub fn task_quality<S: Support>(
         }
     }
     let n = tasks.len();
-    let mut per_task = vec![
-        Bounds {
-            lower: 0.0,
-            upper: f64::INFINITY
-        };
-        n
-    ];
+    let mut per_task = vec![Bounds { lower: 0.0, upper: f64::INFINITY }; n];
     if let Some(u) = null_direction(&initial, config.rank_tol) {
         // The set lies in the hyperplane u·w = 0: a task wrench off it scales by 0 only.
         for (b, t) in per_task.iter_mut().zip(tasks) {
@@ -263,21 +252,13 @@ pub fn task_quality<S: Support>(
     let mut hull = initial_hull(space, points, config)?;
     let mut done = vec![false; n];
     for iteration in 0..config.max_iterations {
-        let lower = per_task
-            .iter()
-            .map(|b| b.lower)
-            .fold(f64::INFINITY, f64::min);
-        let upper = per_task
-            .iter()
-            .map(|b| b.upper)
-            .fold(f64::INFINITY, f64::min);
+        let lower = per_task.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
+        let upper = per_task.iter().map(|b| b.upper).fold(f64::INFINITY, f64::min);
         if upper.is_finite() && config.converged(lower, upper) {
             return Ok(finish_task(per_task, iteration, Some(&hull)));
         }
         // Refine the task wrench with the smallest lower bound that can still improve.
-        let Some(j) = (0..n)
-            .filter(|&j| !done[j])
-            .min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower))
+        let Some(j) = (0..n).filter(|&j| !done[j]).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower))
         else {
             return Ok(finish_task(per_task, iteration, Some(&hull)));
         };
@@ -320,22 +301,10 @@ pub fn task_quality<S: Support>(
     Ok(finish_task(per_task, config.max_iterations, Some(&hull)))
 }
 
-fn finish_task(
-    per_task: Vec<Bounds>,
-    iterations: usize,
-    hull: Option<&ConvexHull<6>>,
-) -> TaskQuality {
-    let worst = (0..per_task.len())
-        .min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower))
-        .unwrap_or(0);
-    let lower = per_task
-        .iter()
-        .map(|b| b.lower)
-        .fold(f64::INFINITY, f64::min);
-    let upper = per_task
-        .iter()
-        .map(|b| b.upper)
-        .fold(f64::INFINITY, f64::min);
+fn finish_task(per_task: Vec<Bounds>, iterations: usize, hull: Option<&ConvexHull<6>>) -> TaskQuality {
+    let worst = (0..per_task.len()).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower)).unwrap_or(0);
+    let lower = per_task.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
+    let upper = per_task.iter().map(|b| b.upper).fold(f64::INFINITY, f64::min);
     TaskQuality {
         bounds: Bounds { lower, upper },
         worst,
@@ -350,29 +319,12 @@ fn finish_task(
 /// the full hull when it holds the origin in its interior.
 ///
 /// `zero_support` plays the role it has in [`QualityConfig`].
-pub fn full_hull_quality(
-    points: &[Wrench],
-    config: &QualityConfig,
-) -> Result<QualityReport, Error> {
+pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<QualityReport, Error> {
     if let Some(u) = null_direction(points, config.rank_tol) {
-        let support = points
-            .iter()
-            .map(|w| u.dot(w))
-            .fold(f64::NEG_INFINITY, f64::max);
-        let minus = points
-            .iter()
-            .map(|w| -u.dot(w))
-            .fold(f64::NEG_INFINITY, f64::max);
-        let (direction, support) = if support <= minus {
-            (u, support)
-        } else {
-            (-u, minus)
-        };
-        return Ok(report(
-            Quality::NotForceClosure(Witness { direction, support }),
-            0,
-            None,
-        ));
+        let support = points.iter().map(|w| u.dot(w)).fold(f64::NEG_INFINITY, f64::max);
+        let minus = points.iter().map(|w| -u.dot(w)).fold(f64::NEG_INFINITY, f64::max);
+        let (direction, support) = if support <= minus { (u, support) } else { (-u, minus) };
+        return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
     }
     let arrays: Vec<[f64; 6]> = points.iter().map(to_array).collect();
     let hull = match ConvexHull::<6>::new(&arrays, config.hull) {
@@ -385,25 +337,15 @@ pub fn full_hull_quality(
             let u = from_array(&normal);
             let c = u.dot(&points[0]);
             let (direction, support) = if c <= 0.0 { (u, c) } else { (-u, -c) };
-            return Ok(report(
-                Quality::NotForceClosure(Witness { direction, support }),
-                0,
-                None,
-            ));
+            return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
         }
         Err(e) => return Err(Error::Hull(e)),
     };
     let facet = hull.nearest_facet();
     let q = if facet.offset > config.zero_support {
-        Quality::ForceClosure(Bounds {
-            lower: facet.offset,
-            upper: facet.offset,
-        })
+        Quality::ForceClosure(Bounds { lower: facet.offset, upper: facet.offset })
     } else {
-        Quality::NotForceClosure(Witness {
-            direction: from_array(facet.normal),
-            support: facet.offset,
-        })
+        Quality::NotForceClosure(Witness { direction: from_array(facet.normal), support: facet.offset })
     };
     Ok(report(q, 0, Some(&hull)))
 }

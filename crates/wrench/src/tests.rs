@@ -41,18 +41,11 @@ fn sphere_grasp(rng: &mut ChaCha8Rng, k: usize) -> Grasp {
 }
 
 fn exact(grasp: &Grasp, friction: Friction, r: TorqueReference) -> QualityReport {
-    SphereEvaluator::new(friction, r, Method::Exact)
-        .unwrap()
-        .try_quality(grasp)
-        .unwrap()
+    SphereEvaluator::new(friction, r, Method::Exact).unwrap().try_quality(grasp).unwrap()
 }
 
 fn value(method: Method, grasp: &Grasp, friction: Friction) -> f64 {
-    let q = SphereEvaluator::new(friction, reference(), method)
-        .unwrap()
-        .try_quality(grasp)
-        .unwrap()
-        .quality;
+    let q = SphereEvaluator::new(friction, reference(), method).unwrap().try_quality(grasp).unwrap().quality;
     match q {
         Quality::ForceClosure(b) => b.lower,
         _ => 0.0,
@@ -77,8 +70,7 @@ fn sampled_upper(gws: &GraspWrenchSpace, rng: &mut ChaCha8Rng, samples: usize) -
         while step > 1e-7 {
             let mut improved = false;
             for _ in 0..150 {
-                let cand = (u.normalize() + Wrench::from_fn(|_, _| rng.random_range(-step..step)))
-                    .normalize();
+                let cand = (u.normalize() + Wrench::from_fn(|_, _| rng.random_range(-step..step))).normalize();
                 let hv = h(&cand);
                 if hv < v {
                     v = hv;
@@ -115,25 +107,13 @@ fn bounds_bracket_independent_references() {
         )
         .unwrap();
         let below = below.quality.bounds().lower;
-        assert!(
-            below <= b.upper * (1.0 + 1e-9),
-            "dense Q2 {below} above upper {}",
-            b.upper
-        );
+        assert!(below <= b.upper * (1.0 + 1e-9), "dense Q2 {below} above upper {}", b.upper);
         // From above: sampled supports are at least the true value.
         let above = sampled_upper(&gws, &mut rng, 20000);
-        assert!(
-            b.lower <= above * (1.0 + 1e-9),
-            "lower {} above sampled {above}",
-            b.lower
-        );
+        assert!(b.lower <= above * (1.0 + 1e-9), "lower {} above sampled {above}", b.lower);
         // And sampling pins the value from above to within 3 %. (The dense hull can be
         // far below on nearly degenerate grasps: that is the linearisation error.)
-        assert!(
-            above <= 1.03 * b.upper,
-            "sampled {above} far above {}",
-            b.upper
-        );
+        assert!(above <= 1.03 * b.upper, "sampled {above} far above {}", b.upper);
         assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9);
     }
     assert!(checked >= 5, "only {checked} force-closure grasps");
@@ -148,28 +128,14 @@ fn linf_incremental_equals_full_minkowski_hull() {
         let grasp = sphere_grasp(&mut rng, k);
         for conv in [EdgeConvention::UnitNorm, EdgeConvention::UnitNormal] {
             let m = 6;
-            let incremental = value(
-                Method::Linf {
-                    edges: m,
-                    convention: conv,
-                },
-                &grasp,
-                mu(0.5),
-            );
+            let incremental = value(Method::Linf { edges: m, convention: conv }, &grasp, mu(0.5));
             let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
-            let full = full_hull_quality(
-                &minkowski_points(&gws, m, conv).unwrap(),
-                &QualityConfig::default(),
-            )
-            .unwrap();
+            let full = full_hull_quality(&minkowski_points(&gws, m, conv).unwrap(), &QualityConfig::default()).unwrap();
             let full = match full.quality {
                 Quality::ForceClosure(b) => b.lower,
                 _ => 0.0,
             };
-            assert!(
-                (incremental - full).abs() <= 1e-9 * full.max(1e-3),
-                "k {k} {conv:?}: {incremental} vs {full}"
-            );
+            assert!((incremental - full).abs() <= 1e-9 * full.max(1e-3), "k {k} {conv:?}: {incremental} vs {full}");
             if full > 0.0 {
                 checked += 1;
             }
@@ -192,14 +158,7 @@ fn q1_uses_the_union_hull() {
             .collect();
         let h = hull::ConvexHull::<6>::new(&points, hull::HullConfig::default()).unwrap();
         let eps = h.facets().map(|f| f.offset).fold(f64::INFINITY, f64::min);
-        let q1 = value(
-            Method::L1 {
-                edges: 8,
-                convention: EdgeConvention::UnitNorm,
-            },
-            &grasp,
-            mu(0.4),
-        );
+        let q1 = value(Method::L1 { edges: 8, convention: EdgeConvention::UnitNorm }, &grasp, mu(0.4));
         assert!((q1 - eps.max(0.0)).abs() < 1e-12 || (eps <= 0.0 && q1 == 0.0));
     }
 }
@@ -213,36 +172,15 @@ fn check_not_fc(name: &str, grasp: Grasp) {
     let linf = LinearizedGws::new(&gws, 8, conv).unwrap();
     let sets: [(Method, &dyn Support); 3] = [
         (Method::Exact, &gws),
-        (
-            Method::L1 {
-                edges: 8,
-                convention: conv,
-            },
-            &l1,
-        ),
-        (
-            Method::Linf {
-                edges: 8,
-                convention: conv,
-            },
-            &linf,
-        ),
+        (Method::L1 { edges: 8, convention: conv }, &l1),
+        (Method::Linf { edges: 8, convention: conv }, &linf),
     ];
     for (method, set) in sets {
-        let q = SphereEvaluator::new(mu(0.5), reference(), method)
-            .unwrap()
-            .try_quality(&grasp)
-            .unwrap()
-            .quality;
-        let Quality::NotForceClosure(Witness { direction, support }) = q else {
-            panic!("{name} {method:?}: {q:?}")
-        };
+        let q = SphereEvaluator::new(mu(0.5), reference(), method).unwrap().try_quality(&grasp).unwrap().quality;
+        let Quality::NotForceClosure(Witness { direction, support }) = q else { panic!("{name} {method:?}: {q:?}") };
         assert!((direction.norm() - 1.0).abs() < 1e-9, "{name}");
         let (h, _) = set.support(&direction);
-        assert!(
-            h <= 1e-9,
-            "{name} {method:?}: support {h} along the witness"
-        );
+        assert!(h <= 1e-9, "{name} {method:?}: support {h} along the witness");
         assert!(support <= 1e-9);
     }
 }
@@ -254,25 +192,14 @@ fn c(p: [f64; 3], n: [f64; 3]) -> Contact {
 #[test]
 fn degenerate_grasps_are_not_force_closure() {
     let r = RADIUS;
-    check_not_fc(
-        "one contact",
-        Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0])]).unwrap(),
-    );
+    check_not_fc("one contact", Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0])]).unwrap());
     check_not_fc(
         "two antipodal contacts",
-        Grasp::new(vec![
-            c([0.0, 0.0, r], [0.0, 0.0, 1.0]),
-            c([0.0, 0.0, -r], [0.0, 0.0, -1.0]),
-        ])
-        .unwrap(),
+        Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]), c([0.0, 0.0, -r], [0.0, 0.0, -1.0])]).unwrap(),
     );
     check_not_fc(
         "two skew contacts",
-        Grasp::new(vec![
-            c([r, 0.0, 0.0], [1.0, 0.0, 0.0]),
-            c([0.0, r, 0.0], [0.0, 1.0, 0.0]),
-        ])
-        .unwrap(),
+        Grasp::new(vec![c([r, 0.0, 0.0], [1.0, 0.0, 0.0]), c([0.0, r, 0.0], [0.0, 1.0, 0.0])]).unwrap(),
     );
     check_not_fc(
         "parallel normals",
@@ -284,10 +211,7 @@ fn degenerate_grasps_are_not_force_closure() {
         ])
         .unwrap(),
     );
-    check_not_fc(
-        "coincident points",
-        Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]); 4]).unwrap(),
-    );
+    check_not_fc("coincident points", Grasp::new(vec![c([0.0, 0.0, r], [0.0, 0.0, 1.0]); 4]).unwrap());
     check_not_fc(
         "coincident points, different normals",
         Grasp::new(vec![
@@ -311,28 +235,12 @@ fn degenerate_grasps_are_not_force_closure() {
 
 #[test]
 fn bad_values_are_typed_errors() {
-    assert!(matches!(
-        Contact::new([f64::NAN, 0.0, 0.0], [0.0, 0.0, 1.0]),
-        Err(grasp::Error::NonFinite { .. })
-    ));
-    assert!(matches!(
-        Contact::new([0.0; 3], [0.0; 3]),
-        Err(grasp::Error::ZeroNormal { .. })
-    ));
-    assert!(matches!(
-        Friction::new(-0.1),
-        Err(grasp::Error::Friction { .. })
-    ));
+    assert!(matches!(Contact::new([f64::NAN, 0.0, 0.0], [0.0, 0.0, 1.0]), Err(grasp::Error::NonFinite { .. })));
+    assert!(matches!(Contact::new([0.0; 3], [0.0; 3]), Err(grasp::Error::ZeroNormal { .. })));
+    assert!(matches!(Friction::new(-0.1), Err(grasp::Error::Friction { .. })));
     assert_eq!(
-        SphereEvaluator::new(
-            mu(0.5),
-            reference(),
-            Method::L1 {
-                edges: 2,
-                convention: EdgeConvention::UnitNorm
-            }
-        )
-        .unwrap_err(),
+        SphereEvaluator::new(mu(0.5), reference(), Method::L1 { edges: 2, convention: EdgeConvention::UnitNorm })
+            .unwrap_err(),
         Error::EdgeCount { edges: 2 }
     );
     let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -340,10 +248,7 @@ fn bad_values_are_typed_errors() {
     let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
     let initial = gws.edge_wrenches(4, EdgeConvention::UnitNorm);
     let cfg = QualityConfig::default();
-    assert_eq!(
-        task_quality(&gws, initial.clone(), &[], &cfg).unwrap_err(),
-        Error::EmptyTask
-    );
+    assert_eq!(task_quality(&gws, initial.clone(), &[], &cfg).unwrap_err(), Error::EmptyTask);
     assert_eq!(
         task_quality(&gws, initial.clone(), &[Wrench::zeros()], &cfg).unwrap_err(),
         Error::ZeroTask { index: 0 }
@@ -366,12 +271,7 @@ fn tetrahedral_grasp_has_a_symmetric_value() {
     // Four contacts at the vertices of a regular tetrahedron, μ = 0.5: the value is
     // known only numerically, so check it against the dense references.
     let s = RADIUS / 3f64.sqrt();
-    let dirs = [
-        [1.0, 1.0, 1.0],
-        [1.0, -1.0, -1.0],
-        [-1.0, 1.0, -1.0],
-        [-1.0, -1.0, 1.0],
-    ];
+    let dirs = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]];
     let grasp = Grasp::new(dirs.iter().map(|d| c(d.map(|x| x * s), *d)).collect()).unwrap();
     let report = exact(&grasp, mu(0.5), reference());
     let b = report.quality.bounds();
@@ -390,16 +290,9 @@ fn task_wrenches_against_references() {
         let grasp = sphere_grasp(&mut rng, 4);
         let f = mu(0.5);
         let gws = GraspWrenchSpace::new(&grasp, f, &reference());
-        let tasks: Vec<Wrench> = (0..5)
-            .map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)))
-            .collect();
-        let tq = task_quality(
-            &gws,
-            gws.edge_wrenches(4, EdgeConvention::UnitNorm),
-            &tasks,
-            &QualityConfig::default(),
-        )
-        .unwrap();
+        let tasks: Vec<Wrench> = (0..5).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect();
+        let tq = task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &tasks, &QualityConfig::default())
+            .unwrap();
         let b = tq.bounds;
         assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9, "{b:?}");
         // From above: for any u with u·t > 0, s ≤ h(u) / u·t.
@@ -445,36 +338,20 @@ fn task_quality_of_all_directions_approaches_the_sphere_value() {
     // task wrenches the task value comes down close to it and never below.
     let mut rng = ChaCha8Rng::seed_from_u64(23);
     let s = RADIUS / 3f64.sqrt();
-    let dirs = [
-        [1.0, 1.0, 1.0],
-        [1.0, -1.0, -1.0],
-        [-1.0, 1.0, -1.0],
-        [-1.0, -1.0, 1.0],
-    ];
+    let dirs = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]];
     let grasp = Grasp::new(dirs.iter().map(|d| c(d.map(|x| x * s), *d)).collect()).unwrap();
     let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
     let sphere = exact(&grasp, mu(0.5), reference()).quality.bounds();
-    let tasks: Vec<Wrench> = (0..300)
-        .map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize())
-        .collect();
-    let tq = task_quality(
-        &gws,
-        gws.edge_wrenches(4, EdgeConvention::UnitNorm),
-        &tasks,
-        &QualityConfig::default(),
-    )
-    .unwrap();
+    let tasks: Vec<Wrench> =
+        (0..300).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize()).collect();
+    let tq =
+        task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &tasks, &QualityConfig::default()).unwrap();
     assert!(tq.bounds.upper >= sphere.lower * (1.0 - 1e-9));
-    assert!(
-        tq.bounds.lower <= 1.3 * sphere.upper,
-        "{:?} vs {sphere:?}",
-        tq.bounds
-    );
+    assert!(tq.bounds.lower <= 1.3 * sphere.upper, "{:?} vs {sphere:?}", tq.bounds);
 }
 
 fn arb_rotation() -> impl Strategy<Value = nalgebra::Rotation3<f64>> {
-    (-3.2f64..3.2, -1.6f64..1.6, -3.2f64..3.2)
-        .prop_map(|(a, b, c)| nalgebra::Rotation3::from_euler_angles(a, b, c))
+    (-3.2f64..3.2, -1.6f64..1.6, -3.2f64..3.2).prop_map(|(a, b, c)| nalgebra::Rotation3::from_euler_angles(a, b, c))
 }
 
 proptest! {
@@ -538,5 +415,29 @@ proptest! {
             sum += cone.wrench(&s.force);
         }
         prop_assert!((sum - w).norm() < 1e-12);
+    }
+}
+
+#[test]
+fn goals_settle_early_with_valid_bounds() {
+    // Force-closure-only and threshold goals stop early, agree with the full value on
+    // the verdict, and keep bounds that bracket the converged value.
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    let full = SphereEvaluator::new(mu(0.5), reference(), Method::Exact).unwrap();
+    for _ in 0..30 {
+        let grasp = sphere_grasp(&mut rng, 4);
+        let v = full.try_quality(&grasp).unwrap();
+        let q = v.quality.bounds();
+        for goal in [Goal::ForceClosure, Goal::Threshold(0.05), Goal::Threshold(0.2)] {
+            let e = full.with_config(QualityConfig { goal, ..QualityConfig::default() }).try_quality(&grasp).unwrap();
+            assert_eq!(e.quality.is_force_closure(), v.quality.is_force_closure(), "{goal:?}");
+            assert!(e.iterations <= v.iterations);
+            let b = e.quality.bounds();
+            assert!(b.lower <= q.upper * (1.0 + 1e-9) && q.lower <= b.upper * (1.0 + 1e-9), "{goal:?}: {b:?} vs {q:?}");
+            if let (Goal::Threshold(t), Quality::ForceClosure(_)) = (goal, e.quality) {
+                // The threshold question is answered.
+                assert!(b.lower > t || b.upper <= t || b.gap() <= 1e-3 * b.upper + 1e-9, "{goal:?}: {b:?}");
+            }
+        }
     }
 }
