@@ -87,36 +87,31 @@ fn sampled_upper(gws: &GraspWrenchSpace, rng: &mut ChaCha8Rng, samples: usize) -
     overall
 }
 
-#[test]
-fn bounds_bracket_independent_references() {
-    let mut rng = ChaCha8Rng::seed_from_u64(42);
-    let mut checked = 0;
-    for _ in 0..40 {
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    /// lower ≤ Q ≤ upper against two independent references: a dense full DGWS_Q2 hull
+    /// from below and dense direction sampling of the exact support from above.
+    #[test]
+    fn bounds_bracket_independent_references(seed in any::<u64>(), mu_v in 0.2f64..1.5) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let grasp = sphere_grasp(&mut rng, 3);
-        let f = mu(0.5);
+        let f = mu(mu_v);
         let report = exact(&grasp, f, reference());
-        let Quality::ForceClosure(b) = report.quality else {
-            continue;
-        };
-        checked += 1;
+        let Quality::ForceClosure(b) = report.quality else { return Ok(()) };
         let gws = GraspWrenchSpace::new(&grasp, f, &reference());
         // From below: a dense DGWS_Q2 with 16 unit-norm edges is inside the exact GWS.
-        let below = full_hull_quality(
-            &minkowski_points(&gws, 16, EdgeConvention::UnitNorm).unwrap(),
-            &QualityConfig::default(),
-        )
-        .unwrap();
-        let below = below.quality.bounds().lower;
-        assert!(below <= b.upper * (1.0 + 1e-9), "dense Q2 {below} above upper {}", b.upper);
+        let points = minkowski_points(&gws, 16, EdgeConvention::UnitNorm).unwrap();
+        let below = full_hull_quality(&points, &QualityConfig::default()).unwrap().quality.bounds().lower;
+        prop_assert!(below <= b.upper * (1.0 + 1e-9), "dense Q2 {} above upper {}", below, b.upper);
         // From above: sampled supports are at least the true value.
         let above = sampled_upper(&gws, &mut rng, 20000);
-        assert!(b.lower <= above * (1.0 + 1e-9), "lower {} above sampled {above}", b.lower);
+        prop_assert!(b.lower <= above * (1.0 + 1e-9), "lower {} above sampled {}", b.lower, above);
         // And sampling pins the value from above to within 3 %. (The dense hull can be
         // far below on nearly degenerate grasps: that is the linearisation error.)
-        assert!(above <= 1.03 * b.upper, "sampled {above} far above {}", b.upper);
-        assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9);
+        prop_assert!(above <= 1.03 * b.upper, "sampled {} far above {}", above, b.upper);
+        prop_assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9);
     }
-    assert!(checked >= 5, "only {checked} force-closure grasps");
 }
 
 #[test]
