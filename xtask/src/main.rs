@@ -7,6 +7,7 @@ use std::time::Instant;
 use wrench::{EdgeConvention, Goal, Method, QualityConfig, SphereEvaluator};
 
 const TASKS: &[(&str, &str)] = &[
+    ("primitives [--check]", "write the procedural test objects to objects/*.obj (or check that they are current)"),
     ("q2-error [--grasps N] [--seed S]", "error of Q1(m) and Q2(m) against the exact Q, m = 4…64 (docs/benchmarks.md)"),
     (
         "bench-quality [--grasps N] [--seed S]",
@@ -35,6 +36,7 @@ fn option(args: &[String], name: &str, default: u64) -> Result<u64, String> {
 fn main() -> std::process::ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
+        Some("primitives") => primitives(&args[1..]),
         Some("q2-error") => q2_error(&args[1..]),
         Some("bench-quality") => bench_quality(&args[1..]),
         Some(other) => Err(format!("unknown task {other:?}")),
@@ -174,6 +176,42 @@ fn bench_quality(args: &[String]) -> Result<(), String> {
                 facets as f64 / n as f64
             );
         }
+    }
+    Ok(())
+}
+
+/// The file a primitive is written to, relative to the workspace root.
+fn primitive_path(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("objects").join(format!("{name}.obj"))
+}
+
+fn primitives(args: &[String]) -> Result<(), String> {
+    let check = args.iter().any(|a| a == "--check");
+    println!("| object | triangles | volume (mesh) m³ | rel. error | centre of mass error / size |");
+    println!("|---|---|---|---|---|");
+    for p in object::primitives::all() {
+        let text = p.mesh.to_obj_string(&format!("{}\nwritten by `cargo xtask primitives`; units: m", p.description));
+        let path = primitive_path(p.name);
+        if check {
+            let on_disk = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            if on_disk != text {
+                return Err(format!("{} is not what `cargo xtask primitives` writes", path.display()));
+            }
+        } else {
+            std::fs::write(&path, &text).map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+        let m = p.mesh.mass_properties();
+        let a = p.analytic.expect("every primitive has analytic values");
+        let v = m.volume.ok_or("primitive is not a closed solid")?;
+        let (lo, hi) = p.mesh.bounding_box();
+        println!(
+            "| {} | {} | {:.6e} | {:.1e} | {:.1e} |",
+            p.name,
+            p.mesh.triangles().len(),
+            v,
+            (v - a.volume) / a.volume,
+            (m.center_of_mass - a.center_of_mass).norm() / (hi - lo).norm()
+        );
     }
     Ok(())
 }

@@ -1,0 +1,206 @@
+//! Triangle meshes: construction, loading (OBJ, STL), welding and writing OBJ.
+
+use crate::Error;
+use nalgebra::{Point3, Vector3};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// A triangle mesh in the object frame, in m. Triangles are counter-clockwise seen from
+/// outside when the mesh is oriented (see [`Mesh::orient`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    vertices: Vec<Point3<f64>>,
+    triangles: Vec<[u32; 3]>,
+}
+
+/// How to read a mesh file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadOptions {
+    /// Factor applied to every coordinate, e.g. 0.001 for files in mm.
+    pub scale: f64,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        Self { scale: 1.0 }
+    }
+}
+
+impl Mesh {
+    /// A mesh from vertices and triangles; checks that coordinates are finite, indices in
+    /// range and that there is at least one triangle.
+    pub fn new(vertices: Vec<Point3<f64>>, triangles: Vec<[u32; 3]>) -> Result<Self, Error> {
+        if triangles.is_empty() {
+            return Err(Error::Empty);
+        }
+        if let Some((index, v)) = vertices.iter().enumerate().find(|(_, v)| !v.iter().all(|x| x.is_finite())) {
+            return Err(Error::NonFiniteVertex { index, value: [v.x, v.y, v.z] });
+        }
+        let n = vertices.len();
+        if let Some((triangle, t)) = triangles.iter().enumerate().find(|(_, t)| t.iter().any(|&i| i as usize >= n)) {
+            return Err(Error::IndexOutOfRange { triangle, indices: *t, n_vertices: n });
+        }
+        Ok(Self { vertices, triangles })
+    }
+
+    /// The vertices, in m.
+    pub fn vertices(&self) -> &[Point3<f64>] {
+        &self.vertices
+    }
+
+    /// The triangles as vertex indices.
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+
+    /// The three corners of triangle `t`.
+    pub fn corners(&self, t: usize) -> [Point3<f64>; 3] {
+        self.triangles[t].map(|i| self.vertices[i as usize])
+    }
+
+    /// The (unnormalised) normal of triangle `t`, twice its area long, by the right-hand
+    /// rule.
+    pub fn area_normal(&self, t: usize) -> Vector3<f64> {
+        let [a, b, c] = self.corners(t);
+        (b - a).cross(&(c - a))
+    }
+
+    /// Reads an OBJ or STL file (by extension, case-insensitive); n-gons are
+    /// fan-triangulated and identical vertices merged.
+    pub fn load(path: impl AsRef<Path>, options: LoadOptions) -> Result<Self, Error> {
+        let path = path.as_ref();
+        let name = path.display().to_string();
+        if !(options.scale.is_finite() && options.scale > 0.0) {
+            return Err(Error::Scale { scale: options.scale });
+        }
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        let mesh = match ext.as_deref() {
+            Some("obj") => {
+                let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: name.clone(), source })?;
+                Self::from_obj_str(&text).map_err(|e| e.in_file(&name))?
+            }
+            Some("stl") => {
+                let mut file = std::fs::File::open(path).map_err(|source| Error::Io { path: name.clone(), source })?;
+                let stl = stl_io::read_stl(&mut file)
+                    .map_err(|e| Error::Parse { path: name.clone(), message: e.to_string() })?;
+                let vertices =
+                    stl.vertices.iter().map(|v| Point3::new(v[0] as f64, v[1] as f64, v[2] as f64)).collect();
+                let triangles = stl.faces.iter().map(|f| f.vertices.map(|i| i as u32)).collect();
+                Self::new(vertices, triangles).map_err(|e| e.in_file(&name))?
+            }
+            _ => return Err(Error::Format { path: name }),
+        };
+        Ok(mesh.scaled(options.scale).welded())
+    }
+
+    /// Parses OBJ text: every object and group becomes part of one mesh.
+    pub fn from_obj_str(text: &str) -> Result<Self, Error> {
+        let options = tobj::LoadOptions {
+            triangulate: true,
+            single_index: false,
+            ignore_points: true,
+            ignore_lines: true,
+        };
+        let mut reader = std::io::BufReader::new(text.as_bytes());
+        let (models, _) = tobj::load_obj_buf(&mut reader, &options, |_| Ok((Vec::new(), Default::default())))
+            .map_err(|e| Error::Parse { path: String::new(), message: e.to_string() })?;
+        let mut vertices = Vec::new();
+        let mut triangles = Vec::new();
+        for m in &models {
+            let base = vertices.len() as u32;
+            vertices.extend(m.mesh.positions.chunks_exact(3).map(|p| Point3::new(p[0], p[1], p[2])));
+            triangles.extend(m.mesh.indices.chunks_exact(3).map(|t| [t[0] + base, t[1] + base, t[2] + base]));
+        }
+        Self::new(vertices, triangles).map(Self::welded)
+    }
+
+    /// The mesh with every coordinate multiplied by `scale`.
+    pub fn scaled(mut self, scale: f64) -> Self {
+        if scale != 1.0 {
+            for v in &mut self.vertices {
+                v.coords *= scale;
+            }
+        }
+        self
+    }
+
+    /// The mesh with bit-identical vertices merged and unused vertices dropped.
+    pub fn welded(self) -> Self {
+        let mut map: HashMap<[u64; 3], u32> = HashMap::new();
+        let mut vertices = Vec::new();
+        let mut remap = vec![u32::MAX; self.vertices.len()];
+        let mut used = vec![false; self.vertices.len()];
+        for t in &self.triangles {
+            for &i in t {
+                used[i as usize] = true;
+            }
+        }
+        for (i, v) in self.vertices.iter().enumerate() {
+            if !used[i] {
+                continue;
+            }
+            // +0.0 and −0.0 are one point.
+            let key = [v.x + 0.0, v.y + 0.0, v.z + 0.0].map(f64::to_bits);
+            remap[i] = *map.entry(key).or_insert_with(|| {
+                vertices.push(*v);
+                (vertices.len() - 1) as u32
+            });
+        }
+        let triangles = self.triangles.iter().map(|t| t.map(|i| remap[i as usize])).collect();
+        Self { vertices, triangles }
+    }
+
+    /// The mesh moved by a rigid motion `x ↦ R x + t`.
+    pub fn transformed(&self, rotation: &nalgebra::Rotation3<f64>, translation: &Vector3<f64>) -> Self {
+        Self {
+            vertices: self.vertices.iter().map(|v| rotation * v + translation).collect(),
+            triangles: self.triangles.clone(),
+        }
+    }
+
+    /// Appends another mesh as a separate component.
+    pub fn append(&mut self, other: &Mesh) {
+        let base = self.vertices.len() as u32;
+        self.vertices.extend_from_slice(&other.vertices);
+        self.triangles.extend(other.triangles.iter().map(|t| t.map(|i| i + base)));
+    }
+
+    /// Reverses the winding of triangle `t`.
+    pub(crate) fn flip(&mut self, t: usize) {
+        self.triangles[t].swap(1, 2);
+    }
+
+    /// The mesh as OBJ text (`v` and `f` lines, 1-based indices).
+    pub fn to_obj_string(&self, comment: &str) -> String {
+        use std::fmt::Write;
+        let mut s = String::new();
+        for line in comment.lines() {
+            let _ = writeln!(s, "# {line}");
+        }
+        for v in &self.vertices {
+            let _ = writeln!(s, "v {:.9} {:.9} {:.9}", v.x, v.y, v.z);
+        }
+        for t in &self.triangles {
+            let _ = writeln!(s, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1);
+        }
+        s
+    }
+
+    /// The axis-aligned bounding box `(min, max)`, in m.
+    pub fn bounding_box(&self) -> (Point3<f64>, Point3<f64>) {
+        let mut lo = Point3::from([f64::INFINITY; 3]);
+        let mut hi = Point3::from([f64::NEG_INFINITY; 3]);
+        for v in &self.vertices {
+            for k in 0..3 {
+                lo[k] = lo[k].min(v[k]);
+                hi[k] = hi[k].max(v[k]);
+            }
+        }
+        (lo, hi)
+    }
+
+    /// The total surface area, in m².
+    pub fn area(&self) -> f64 {
+        (0..self.triangles.len()).map(|t| 0.5 * self.area_normal(t).norm()).sum()
+    }
+}

@@ -1,0 +1,220 @@
+use super::*;
+use nalgebra::{Point3, Rotation3, Vector3};
+use proptest::prelude::*;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// One row per primitive: closed, oriented, components, and mass properties against the
+/// analytic values (rel. error < 1e-3).
+fn check(p: &primitives::Primitive, components: usize) {
+    let report = p.mesh.report();
+    assert!(report.is_closed_solid(), "{}: {report:?}", p.name);
+    assert_eq!(report.components, components, "{}", p.name);
+    let mass = p.mesh.mass_properties();
+    assert_eq!(mass.method, MassMethod::Solid, "{}", p.name);
+    let a = p.analytic.expect("analytic");
+    let v = mass.volume.unwrap();
+    assert!(((v - a.volume) / a.volume).abs() < 1e-3, "{}: volume {v} vs {}", p.name, a.volume);
+    let (lo, hi) = p.mesh.bounding_box();
+    let size = (hi - lo).norm();
+    let d = (mass.center_of_mass - a.center_of_mass).norm();
+    assert!(d / size < 1e-3, "{}: centre of mass {:?} vs {:?}", p.name, mass.center_of_mass, a.center_of_mass);
+}
+
+#[test]
+fn primitives_match_analytic_mass_properties() {
+    for p in primitives::all() {
+        check(&p, if p.name == "mug" { 2 } else { 1 });
+    }
+}
+
+#[test]
+fn inertia_of_cube_and_sphere() {
+    let cube = primitives::cube().mesh.mass_properties();
+    let (v, a) = (cube.volume.unwrap(), 0.06);
+    for k in 0..3 {
+        assert!((cube.inertia[(k, k)] - v * a * a / 6.0).abs() < 1e-12 * v);
+    }
+    assert!(cube.inertia[(0, 1)].abs() < 1e-15);
+    let sphere = primitives::sphere().mesh.mass_properties();
+    let (v, r) = (sphere.volume.unwrap(), 0.04);
+    for k in 0..3 {
+        let expected = 0.4 * v * r * r;
+        assert!(((sphere.inertia[(k, k)] - expected) / expected).abs() < 2e-3, "{}", sphere.inertia[(k, k)] / expected);
+    }
+}
+
+#[test]
+fn obj_round_trip_and_ngons() {
+    let cube = primitives::cube().mesh;
+    let text = cube.to_obj_string("cube");
+    let back = Mesh::from_obj_str(&text).unwrap();
+    assert_eq!(back.triangles().len(), 12);
+    assert!(back.report().is_closed_solid());
+    // The same cube as quads (and one pentagon with a collinear extra vertex), with every
+    // face using its own copy of the vertices: fan triangulation and welding must give a
+    // closed solid.
+    let mut s = String::new();
+    let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let corner = |i: usize| {
+        [if i & 1 == 1 { 1.0 } else { 0.0 }, if i & 2 == 2 { 1.0 } else { 0.0 }, if i & 4 == 4 { 1.0 } else { 0.0 }]
+    };
+    let mut n = 0;
+    for q in quads {
+        for &i in &q {
+            let c = corner(i);
+            s += &format!("v {} {} {}\n", c[0], c[1], c[2]);
+        }
+        s += &format!("f {} {} {} {}\n", n + 1, n + 2, n + 3, n + 4);
+        n += 4;
+    }
+    let mut m = Mesh::from_obj_str(&s).unwrap();
+    assert_eq!(m.triangles().len(), 12);
+    assert_eq!(m.vertices().len(), 8);
+    m.orient().unwrap();
+    assert!(m.report().is_closed_solid());
+    assert!((m.mass_properties().volume.unwrap() - 1.0).abs() < 1e-12);
+}
+
+fn check_bad(text: &str, what: &str) {
+    match Mesh::from_obj_str(text) {
+        Ok(m) => panic!("{what}: accepted {m:?}"),
+        Err(e) => assert!(!e.to_string().is_empty(), "{what}"),
+    }
+}
+
+#[test]
+fn bad_meshes_are_typed_errors() {
+    check_bad("", "empty");
+    check_bad("v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no faces");
+    check_bad("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "index out of range");
+    assert!(matches!(
+        Mesh::new(vec![Point3::new(f64::NAN, 0.0, 0.0)], vec![[0, 0, 0]]),
+        Err(Error::NonFiniteVertex { index: 0, .. })
+    ));
+    assert!(matches!(
+        Mesh::new(vec![Point3::origin()], vec![[0, 0, 1]]),
+        Err(Error::IndexOutOfRange { triangle: 0, .. })
+    ));
+    let missing = Mesh::load("/nonexistent/x.obj", LoadOptions::default()).unwrap_err().to_string();
+    assert!(missing.contains("/nonexistent/x.obj"), "{missing}");
+    assert!(matches!(Mesh::load("x.ply2", LoadOptions::default()), Err(Error::Format { .. })));
+    assert!(matches!(Mesh::load("x.obj", LoadOptions { scale: 0.0 }), Err(Error::Scale { .. })));
+}
+
+#[test]
+fn stl_and_scale() {
+    let dir = std::env::temp_dir().join(format!("object-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cube = primitives::cube().mesh;
+    let tris: Vec<stl_io::Triangle> = (0..cube.triangles().len())
+        .map(|t| {
+            let c = cube
+                .corners(t)
+                .map(|p| stl_io::Vertex::new([1000.0 * p.x as f32, 1000.0 * p.y as f32, 1000.0 * p.z as f32]));
+            let n = cube.area_normal(t).normalize();
+            stl_io::Triangle { normal: stl_io::Normal::new([n.x as f32, n.y as f32, n.z as f32]), vertices: c }
+        })
+        .collect();
+    let path = dir.join("cube_mm.stl");
+    let mut f = std::fs::File::create(&path).unwrap();
+    stl_io::write_stl(&mut f, tris.iter()).unwrap();
+    drop(f);
+    let m = Mesh::load(&path, LoadOptions { scale: 0.001 }).unwrap();
+    assert!(m.report().is_closed_solid(), "{:?}", m.report());
+    assert!((m.mass_properties().volume.unwrap() - 0.06f64.powi(3)).abs() < 1e-9);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn winding_is_reported_and_fixed() {
+    let mut cube = primitives::cube().mesh;
+    let good = cube.mass_properties().volume.unwrap();
+    cube.flip(3);
+    cube.flip(7);
+    let r = cube.report();
+    assert!(r.inconsistent_edges > 0 && r.is_watertight() && !r.is_closed_solid());
+    assert_eq!(cube.mass_properties().method, MassMethod::SurfaceFallback);
+    assert!(cube.orient().is_some());
+    assert!(cube.report().is_closed_solid());
+    assert!((cube.mass_properties().volume.unwrap() - good).abs() < 1e-15);
+    // Inside out as a whole.
+    for t in 0..12 {
+        cube.flip(t);
+    }
+    assert!(cube.orient().is_some());
+    assert!((cube.mass_properties().volume.unwrap() - good).abs() < 1e-15);
+}
+
+#[test]
+fn open_mesh_uses_the_surface_fallback() {
+    let sphere = primitives::sphere().mesh;
+    let open = Mesh::new(sphere.vertices().to_vec(), sphere.triangles()[1..].to_vec()).unwrap();
+    let r = open.report();
+    assert_eq!(r.boundary_edges, 3);
+    assert!(!r.is_watertight());
+    let m = open.mass_properties();
+    assert_eq!(m.method, MassMethod::SurfaceFallback);
+    assert!(m.volume.is_none());
+    assert!((m.center_of_mass - Point3::new(0.0, 0.0, 0.04)).norm() < 1e-4);
+}
+
+#[test]
+fn sampling_is_uniform_by_area_with_outward_normals() {
+    let cube = primitives::cube().mesh;
+    let sampler = SurfaceSampler::new(&cube).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let n = 60_000;
+    let samples = sampler.samples(&cube, n, &mut rng);
+    let centre = Point3::new(0.0, 0.0, 0.03);
+    let mut top = 0;
+    for s in &samples {
+        assert!(s.normal.dot(&(s.point - centre)) > 0.0, "inward normal at {:?}", s.point);
+        if s.normal.z > 0.5 {
+            top += 1;
+            assert!((s.point.z - 0.06).abs() < 1e-12);
+        }
+    }
+    // One face of six: 10 000 expected, σ ≈ 91.
+    assert!((top as f64 - n as f64 / 6.0).abs() < 400.0, "{top}");
+    let mean = samples.iter().fold(Vector3::zeros(), |m, s| m + s.point.coords) / n as f64;
+    assert!((mean - centre.coords).norm() < 5e-4);
+    // Same seed, same samples.
+    let again = sampler.samples(&cube, 10, &mut ChaCha8Rng::seed_from_u64(5));
+    assert_eq!(again[..], samples[..10]);
+}
+
+#[test]
+fn sharp_edges_of_cube_and_sphere() {
+    let cube = primitives::cube().mesh;
+    let edges = SharpEdges::new(&cube, DEFAULT_SHARP_ANGLE);
+    assert_eq!(edges.segments().len(), 12);
+    assert!((edges.length() - 0.72).abs() < 1e-12);
+    assert!((edges.distance(&Point3::new(0.0, 0.0, 0.06)) - 0.03).abs() < 1e-12);
+    assert!((edges.distance(&Point3::new(0.02, 0.01, 0.06)) - 0.01).abs() < 1e-12);
+    let sphere = primitives::sphere().mesh;
+    assert!(SharpEdges::new(&sphere, DEFAULT_SHARP_ANGLE).segments().is_empty());
+    // The glass has its rim and foot edges.
+    let glass = primitives::glass().mesh;
+    let g = SharpEdges::new(&glass, DEFAULT_SHARP_ANGLE);
+    assert!(g.length() > 2.0 * std::f64::consts::PI * 0.03);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// A rigid motion moves the centre of mass along and keeps volume and inertia
+    /// eigenvalues.
+    #[test]
+    fn mass_properties_follow_rigid_motions(a in -3.0f64..3.0, b in -1.5f64..1.5, c in -3.0f64..3.0, t in prop::array::uniform3(-1.0f64..1.0)) {
+        let rot = Rotation3::from_euler_angles(a, b, c);
+        let shift = Vector3::from(t);
+        let p = primitives::cone();
+        let m0 = p.mesh.mass_properties();
+        let m1 = p.mesh.transformed(&rot, &shift).mass_properties();
+        prop_assert!((m0.volume.unwrap() - m1.volume.unwrap()).abs() < 1e-12);
+        prop_assert!((rot * m0.center_of_mass + shift - m1.center_of_mass).norm() < 1e-12);
+        let rotated = rot.matrix() * m0.inertia * rot.matrix().transpose();
+        prop_assert!((rotated - m1.inertia).norm() < 1e-9 * m0.inertia.norm());
+    }
+}
