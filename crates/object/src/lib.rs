@@ -17,6 +17,9 @@
 //! assert!((s.normal.norm() - 1.0).abs() < 1e-12);
 //! ```
 
+// Index loops over triangles read like the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 mod edges;
 mod mass;
 mod mesh;
