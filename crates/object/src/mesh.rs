@@ -95,12 +95,8 @@ impl Mesh {
 
     /// Parses OBJ text: every object and group becomes part of one mesh.
     pub fn from_obj_str(text: &str) -> Result<Self, Error> {
-        let options = tobj::LoadOptions {
-            triangulate: true,
-            single_index: false,
-            ignore_points: true,
-            ignore_lines: true,
-        };
+        let options =
+            tobj::LoadOptions { triangulate: true, single_index: false, ignore_points: true, ignore_lines: true };
         let mut reader = std::io::BufReader::new(text.as_bytes());
         let (models, _) = tobj::load_obj_buf(&mut reader, &options, |_| Ok((Vec::new(), Default::default())))
             .map_err(|e| Error::Parse { path: String::new(), message: e.to_string() })?;

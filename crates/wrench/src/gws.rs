@@ -124,6 +124,33 @@ impl Support for UnionGws {
     }
 }
 
+/// The image `L·S` of a wrench space under an invertible linear map `L`, e.g. the map
+/// that sends an OWS ellipsoid to the unit ball (§6.4): `h_LS(u) = h_S(Lᵀu)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mapped<S> {
+    inner: S,
+    map: nalgebra::Matrix6<f64>,
+}
+
+impl<S: Support> Mapped<S> {
+    /// `L·inner`.
+    pub fn new(inner: S, map: nalgebra::Matrix6<f64>) -> Self {
+        Self { inner, map }
+    }
+
+    /// The map `L`.
+    pub fn map(&self) -> &nalgebra::Matrix6<f64> {
+        &self.map
+    }
+}
+
+impl<S: Support> Support for Mapped<S> {
+    fn support(&self, u: &Wrench) -> (f64, Wrench) {
+        let (h, w) = self.inner.support(&(self.map.transpose() * u));
+        (h, self.map * w)
+    }
+}
+
 pub(crate) fn check_edges(m: usize) -> Result<(), Error> {
     if m < 3 { Err(Error::EdgeCount { edges: m }) } else { Ok(()) }
 }

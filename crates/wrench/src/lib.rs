@@ -27,9 +27,9 @@ pub mod quality;
 
 pub use cone::{ConeSupport, ContactCone, EdgeConvention, ProjectionCase, tangent_basis};
 pub use gws::{
-    GraspWrenchSpace, LinearizedGws, MAX_MINKOWSKI_POINTS, Support, UnionGws, minkowski_points, union_points,
+    GraspWrenchSpace, LinearizedGws, MAX_MINKOWSKI_POINTS, Mapped, Support, UnionGws, minkowski_points, union_points,
 };
-pub use quality::{Goal, QualityConfig, TaskQuality, full_hull_quality, sphere_quality, task_quality};
+pub use quality::{Goal, QualityConfig, TaskQuality, ball_quality, full_hull_quality, sphere_quality, task_quality};
 
 use grasp::{Bounds, Friction, Grasp, Quality, QualityEvaluator, QualityReport, TorqueReference, Wrench};
 
@@ -52,6 +52,13 @@ pub enum Error {
     /// A zero task wrench can be scaled without bound.
     #[error("task wrench {index} is zero")]
     ZeroTask { index: usize },
+    /// The centre of a ball TWS must be finite.
+    #[error("the task ball's centre has a non-finite component: {value}")]
+    NonFiniteCenter { value: f64 },
+    /// The centre of a ball TWS must lie inside the unit ball, so that the TWS holds the
+    /// origin.
+    #[error("the task ball's centre is at distance {norm} from the origin; it must be below 1")]
+    CenterOutside { norm: f64 },
     /// The hull failed.
     #[error("convex hull: {0}")]
     Hull(#[from] hull::HullError),

@@ -152,6 +152,29 @@ pub fn sphere_quality<S: Support>(
     initial: Vec<Wrench>,
     config: &QualityConfig,
 ) -> Result<QualityReport, Error> {
+    ball_quality(space, initial, &Wrench::zeros(), config)
+}
+
+/// The largest `k` such that `k · (c + B)` lies in `space`, where `B` is the unit ball and
+/// `‖c‖ < 1`: the sphere measure for a unit ball centred at `c` instead of the origin.
+///
+/// This is the measure against an ellipsoid TWS once the ellipsoid has been mapped to
+/// the unit ball (§6.4): `c` is the image of the ellipsoid's centre. A facet `n·w ≤ b`
+/// of the inner hull admits `k ≤ b / (1 + n·c)`, and a support value `h(u)` bounds `k`
+/// by `h(u) / (1 + u·c)`; with `c = 0` this is [`sphere_quality`].
+pub fn ball_quality<S: Support>(
+    space: &S,
+    initial: Vec<Wrench>,
+    center: &Wrench,
+    config: &QualityConfig,
+) -> Result<QualityReport, Error> {
+    if let Some(&value) = center.iter().find(|x| !x.is_finite()) {
+        return Err(Error::NonFiniteCenter { value });
+    }
+    if center.norm() >= 1.0 {
+        return Err(Error::CenterOutside { norm: center.norm() });
+    }
+    let centred = center.norm() == 0.0;
     if let Some(u) = null_direction(&initial, config.rank_tol) {
         // The set lies in the hyperplane u·w = 0 (it contains the origin), so no wrench
         // along ±u can be resisted.
@@ -164,15 +187,24 @@ pub fn sphere_quality<S: Support>(
     let mut upper = f64::INFINITY;
     let mut lower = 0.0f64;
     for iteration in 0..=config.max_iterations {
-        let facet = hull.nearest_facet();
-        let (b, id) = (facet.offset, facet.id);
-        let u = from_array(facet.normal);
+        let nearest = hull.nearest_facet();
+        let inside = nearest.offset > 0.0;
+        // Once the origin is inside, refine the facet that limits k most.
+        let (b, id, normal) = if inside && !centred {
+            hull.facets()
+                .map(|f| (f.offset / (1.0 + dot6(f.normal, center)), f.id, *f.normal))
+                .min_by(|x, y| x.0.total_cmp(&y.0))
+                .expect("a hull has facets")
+        } else {
+            (nearest.offset, nearest.id, *nearest.normal)
+        };
+        let u = from_array(&normal);
         let (h, w) = space.support(&u);
-        upper = upper.min(h);
         if h <= config.zero_support {
             return Ok(report(Quality::NotForceClosure(Witness { direction: u, support: h }), iteration, Some(&hull)));
         }
-        if b > 0.0 {
+        upper = upper.min(h / (1.0 + u.dot(center)));
+        if inside {
             lower = lower.max(b);
             if config.settled(lower, upper) {
                 return Ok(report(Quality::ForceClosure(Bounds { lower, upper }), iteration, Some(&hull)));
@@ -186,8 +218,8 @@ pub fn sphere_quality<S: Support>(
             // The support point is within the hull's tolerance of the facet: the facet is
             // as far out as the set reaches, to rounding.
             Ok(Insertion::Inside) | Err(HullError::Degenerate { .. }) => {
-                let bounds = Bounds { lower, upper };
-                let q = if b > 0.0 { Quality::ForceClosure(bounds) } else { Quality::Undecided(bounds) };
+                let bounds = Bounds { lower, upper: upper.max(lower) };
+                let q = if inside { Quality::ForceClosure(bounds) } else { Quality::Undecided(bounds) };
                 return Ok(report(q, iteration, Some(&hull)));
             }
             Err(e) => return Err(Error::Hull(e)),
@@ -196,6 +228,10 @@ pub fn sphere_quality<S: Support>(
     let bounds = Bounds { lower, upper };
     let q = if lower > 0.0 { Quality::ForceClosure(bounds) } else { Quality::Undecided(bounds) };
     Ok(report(q, config.max_iterations, Some(&hull)))
+}
+
+fn dot6(a: &[f64; 6], b: &Wrench) -> f64 {
+    (0..6).map(|k| a[k] * b[k]).sum()
 }
 
 /// The quality for a TWS given as task wrenches `t_j` (§6.3.3, "The Algorithm for a

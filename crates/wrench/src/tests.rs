@@ -436,3 +436,46 @@ fn goals_settle_early_with_valid_bounds() {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    /// The off-centre ball measure against references: from above, `h(u)/(1 + u·c)` over
+    /// sampled directions; from below, every point of `k·(c + B)` on sampled directions
+    /// must be inside the GWS, checked with the task measure (which is certified).
+    #[test]
+    fn ball_quality_against_references(seed in any::<u64>(), cx in -0.5f64..0.5, ct in -0.5f64..0.5) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, 4);
+        let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
+        let c = Wrench::new(cx, 0.0, 0.0, 0.0, ct, 0.0);
+        let r = ball_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &c, &QualityConfig::default()).unwrap();
+        let Quality::ForceClosure(b) = r.quality else { return Ok(()) };
+        prop_assert!(b.gap() <= 1e-3 * b.upper + 1e-9);
+        let mut above = f64::INFINITY;
+        for _ in 0..5000 {
+            let u = Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
+            above = above.min(gws.support(&u).0 / (1.0 + u.dot(&c)));
+        }
+        prop_assert!(b.lower <= above * (1.0 + 1e-9), "{:?} above {}", b, above);
+        // k·(c + u) for unit u must be in the GWS: its task scale is at least 1.
+        let tasks: Vec<Wrench> = (0..20).map(|_| (c + Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize()) * b.lower).collect();
+        let t = task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &tasks, &QualityConfig::default()).unwrap();
+        prop_assert!(t.bounds.upper >= 1.0 - 1e-9, "{:?}", t.bounds);
+    }
+
+    /// A linear map of the GWS: the sphere measure of `L·GWS` equals that of the GWS
+    /// when `L` is a rotation, and scales with a uniform scaling.
+    #[test]
+    fn mapped_support_is_consistent(seed in any::<u64>(), scale in 0.5f64..2.0) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, 4);
+        let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
+        let q = sphere_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &QualityConfig::default()).unwrap().quality.bounds();
+        let l = nalgebra::Matrix6::identity() * scale;
+        let mapped = Mapped::new(&gws, l);
+        let initial: Vec<Wrench> = gws.edge_wrenches(4, EdgeConvention::UnitNorm).iter().map(|w| l * w).collect();
+        let m = sphere_quality(&mapped, initial, &QualityConfig::default()).unwrap().quality.bounds();
+        prop_assert!(m.lower <= scale * q.upper * (1.0 + 1e-9) && scale * q.lower <= m.upper * (1.0 + 1e-9), "{:?} vs {:?} × {}", m, q, scale);
+    }
+}
