@@ -623,6 +623,18 @@ impl<const D: usize> ConvexHull<D> {
         })
     }
 
+    /// The facets the last successful [`add_point`](Self::add_point) created.
+    pub fn last_new_facets(&self) -> &[FacetId] {
+        &self.scratch.new_ids
+    }
+
+    /// Facet `id`, if it is alive. An id can be reused once its facet has died: compare
+    /// the normal to tell a facet from its successor.
+    pub fn facet(&self, id: FacetId) -> Option<FacetRef<'_, D>> {
+        let f = self.facets.get(id).filter(|f| f.alive)?;
+        Some(FacetRef { id, normal: &f.normal, offset: f.offset, vertices: &f.vertices })
+    }
+
     /// The facet with the smallest offset: for a hull that contains the origin, the facet
     /// nearest to it. O(1); the hull keeps a heap.
     pub fn nearest_facet(&self) -> FacetRef<'_, D> {

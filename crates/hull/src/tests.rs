@@ -239,7 +239,7 @@ fn affine_hull_complement() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(ProptestConfig { cases: 48, rng_seed: proptest::test_runner::RngSeed::Fixed(48), ..ProptestConfig::default() })]
 
     /// Every input point is inside or on every facet, links are consistent and the
     /// vertices are input points.

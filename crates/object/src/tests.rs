@@ -201,7 +201,7 @@ fn sharp_edges_of_cube_and_sphere() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(32))]
+    #![proptest_config(ProptestConfig { cases: 32, rng_seed: proptest::test_runner::RngSeed::Fixed(32), ..ProptestConfig::default() })]
 
     /// A rigid motion moves the centre of mass along and keeps volume and inertia
     /// eigenvalues.

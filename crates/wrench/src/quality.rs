@@ -287,38 +287,60 @@ pub fn task_quality<S: Support>(
     points.push(Wrench::zeros());
     let mut hull = initial_hull(space, points, config)?;
     let mut done = vec![false; n];
-    for iteration in 0..config.max_iterations {
+    // A task's lower bound is refreshed lazily: only when it is the smallest and the hull
+    // has grown since it was computed. `version` counts insertions.
+    let mut version = 1u64;
+    let mut seen = vec![0u64; n];
+    let mut exit_of: Vec<Option<([f64; 6], usize)>> = vec![None; n];
+    // The facets each insertion created: `born[v - 2]` for version `v` (the first
+    // insertion makes version 2).
+    let mut born: Vec<Vec<usize>> = Vec::new();
+    let mut iteration = 0;
+    while iteration < config.max_iterations {
         let lower = per_task.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
         let upper = per_task.iter().map(|b| b.upper).fold(f64::INFINITY, f64::min);
         if upper.is_finite() && config.converged(lower, upper) {
-            return Ok(finish_task(per_task, iteration, Some(&hull)));
+            break;
         }
-        // Refine the task wrench with the smallest lower bound that can still improve.
+        // Work on the task wrench with the smallest lower bound that can still improve.
         let Some(j) = (0..n).filter(|&j| !done[j]).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower))
         else {
-            return Ok(finish_task(per_task, iteration, Some(&hull)));
+            break;
         };
-        let t = to_array(&tasks[j]);
-        // Ray exit: the facet that the ray s·t crosses first.
-        let mut exit = None;
-        let mut s_exit = f64::INFINITY;
-        for f in hull.facets() {
-            let nt: f64 = (0..6).map(|k| f.normal[k] * t[k]).sum();
-            if nt > 0.0 {
-                let s = f.offset.max(0.0) / nt;
-                if s < s_exit {
-                    s_exit = s;
-                    exit = Some((*f.normal, f.id));
-                }
+        if seen[j] != version {
+            // The hull only grows, so while the exit facet is still on it the ray still
+            // leaves through it at the same point.
+            if let Some((normal, id)) = exit_of[j]
+                && hull.facet(id).is_some_and(|f| *f.normal == normal)
+            {
+                seen[j] = version;
+                continue;
             }
+            // Ray exit: the facet that the ray s·t crosses first. Once the exit facet has
+            // died, the ray leaves through a facet created since, so only those are
+            // searched.
+            let t = to_array(&tasks[j]);
+            let mut exit = None;
+            if exit_of[j].is_some() {
+                exit = ray_exit(born[seen[j] as usize - 1..].iter().flatten().filter_map(|&id| hull.facet(id)), &t);
+            }
+            if exit.is_none() {
+                exit = ray_exit(hull.facets(), &t);
+            }
+            let Some((s_exit, normal, id)) = exit else {
+                return Err(Error::Hull(HullError::Degenerate { index: 0 }));
+            };
+            let exit = Some((normal, id));
+            exit_of[j] = exit;
+            seen[j] = version;
+            let b = &mut per_task[j];
+            b.lower = b.lower.max(s_exit);
+            continue;
         }
-        let Some((normal, exit_id)) = exit else {
-            return Err(Error::Hull(HullError::Degenerate { index: 0 }));
-        };
+        let (normal, exit_id) = exit_of[j].expect("set when seen");
         let u = from_array(&normal);
         let (h, w) = space.support(&u);
         let b = &mut per_task[j];
-        b.lower = b.lower.max(s_exit);
         b.upper = b.upper.min(h / u.dot(&tasks[j]));
         if b.upper < b.lower {
             // Rounding: the exit facet is as far out as the set reaches.
@@ -328,13 +350,32 @@ pub fn task_quality<S: Support>(
             done[j] = true;
             continue;
         }
+        iteration += 1;
         match hull.add_point_near(to_array(&w), Some(exit_id)) {
-            Ok(Insertion::Added { .. }) => {}
+            Ok(Insertion::Added { .. }) => {
+                version += 1;
+                born.push(hull.last_new_facets().to_vec());
+            }
             Ok(Insertion::Inside) | Err(HullError::Degenerate { .. }) => done[j] = true,
             Err(e) => return Err(Error::Hull(e)),
         }
     }
-    Ok(finish_task(per_task, config.max_iterations, Some(&hull)))
+    Ok(finish_task(per_task, iteration, Some(&hull)))
+}
+
+/// The first facet the ray `s·t` (s ≥ 0) crosses among `facets`: `(s, normal, id)`.
+fn ray_exit<'a>(facets: impl Iterator<Item = hull::FacetRef<'a, 6>>, t: &[f64; 6]) -> Option<(f64, [f64; 6], usize)> {
+    let mut best: Option<(f64, [f64; 6], usize)> = None;
+    for f in facets {
+        let nt: f64 = (0..6).map(|k| f.normal[k] * t[k]).sum();
+        if nt > 0.0 {
+            let s = f.offset.max(0.0) / nt;
+            if best.is_none_or(|b| s < b.0) {
+                best = Some((s, *f.normal, f.id));
+            }
+        }
+    }
+    best
 }
 
 fn finish_task(per_task: Vec<Bounds>, iterations: usize, hull: Option<&ConvexHull<6>>) -> TaskQuality {

@@ -1,0 +1,138 @@
+//! The OWS-enclosing ellipsoid of §6.4.2 and the quality measured against it.
+//!
+//! The ellipsoid is a ball in force times an ellipsoid in torque: the product set
+//! `{‖f‖ ≤ c} × {(t − t₀)ᵀ W (t − t₀) ≤ 1}` is enclosed by the family
+//! `‖f‖²/α + (t − t₀)ᵀ W (t − t₀)/β ≤ 1` with `c²/α + 1/β ≤ 1`, and the member of
+//! least volume has `α = 2c²`, `β = 2` (see `docs/ows-ellipsoid.md`).
+
+use crate::{Ellipsoid3, Error, MveeConfig, ObjectWrenchSpace, mvee};
+use grasp::{Friction, Grasp, QualityReport, TorqueReference, Wrench};
+use hull::{ConvexHull, HullConfig, HullError};
+use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3};
+use wrench::{EdgeConvention, GraspWrenchSpace, Mapped, QualityConfig, TaskQuality};
+
+/// The 6-D ellipsoid `{w : ‖L (w − w₀)‖ ≤ 1}` enclosing a sampled OWS (or TWS).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OwsEllipsoid {
+    force_radius: f64,
+    torque: Ellipsoid3,
+    reference: TorqueReference,
+}
+
+impl OwsEllipsoid {
+    /// The ellipsoid of §6.4.2 around the samples of `tws`: force radius `c` the largest
+    /// sample force (1 N for the OWS, more when gravity is added), the torque ellipsoid
+    /// the minimum-volume ellipsoid around the samples' torques.
+    ///
+    /// `config` defaults to a Khachiyan tolerance of 1e-5 and a floor semi-axis of
+    /// 1e-3 times the largest sample torque, for directions with no torque at all
+    /// (torques about the axis of a surface of revolution, §6.4.2 and fig. 6.10).
+    pub fn new(tws: &ObjectWrenchSpace, config: Option<MveeConfig>) -> Result<Self, Error> {
+        let w = tws.wrenches();
+        if w.is_empty() {
+            return Err(Error::NoSamples);
+        }
+        let force_radius = w.iter().map(|w| Vector3::new(w[0], w[1], w[2]).norm()).fold(0.0, f64::max);
+        let torques: Vec<Vector3<f64>> = w.iter().map(|w| Vector3::new(w[3], w[4], w[5])).collect();
+        let max_torque = torques.iter().map(|t| t.norm()).fold(0.0, f64::max);
+        let config = config.unwrap_or(MveeConfig {
+            tolerance: 1e-5,
+            max_iterations: 200_000,
+            rank_tolerance: 1e-6,
+            floor_semi_axis: if max_torque > 0.0 { 1e-3 * max_torque } else { 1e-3 * force_radius },
+        });
+        let torque = mvee(&torques, &config)?;
+        Ok(Self { force_radius, torque, reference: *tws.reference() })
+    }
+
+    /// The force radius `c`, in N.
+    pub fn force_radius(&self) -> f64 {
+        self.force_radius
+    }
+
+    /// The torque ellipsoid (torques divided by λ, in N).
+    pub fn torque_ellipsoid(&self) -> &Ellipsoid3 {
+        &self.torque
+    }
+
+    /// The reference point and torque length the ellipsoid is expressed in.
+    pub fn reference(&self) -> &TorqueReference {
+        &self.reference
+    }
+
+    /// `‖f‖²/(2c²) + (t − t₀)ᵀ W (t − t₀)/2`: at most 1 inside.
+    pub fn level(&self, w: &Wrench) -> f64 {
+        let f = Vector3::new(w[0], w[1], w[2]);
+        let t = Vector3::new(w[3], w[4], w[5]);
+        f.norm_squared() / (2.0 * self.force_radius * self.force_radius) + 0.5 * self.torque.level(&t)
+    }
+
+    /// The centre `w₀ = (0, t₀)`.
+    pub fn center(&self) -> Wrench {
+        let c = self.torque.center;
+        Wrench::new(0.0, 0.0, 0.0, c.x, c.y, c.z)
+    }
+
+    /// The linear map `L` that sends the ellipsoid, moved to the origin, onto the unit
+    /// ball: `blockdiag(I / (√2 c), (W/2)^{1/2})`.
+    pub fn map(&self) -> Matrix6<f64> {
+        let eig = SymmetricEigen::new(self.torque.shape / 2.0);
+        let root: Matrix3<f64> = eig.eigenvectors
+            * Matrix3::from_diagonal(&eig.eigenvalues.map(|x| x.max(0.0).sqrt()))
+            * eig.eigenvectors.transpose();
+        let mut l = Matrix6::zeros();
+        let s = 1.0 / (2f64.sqrt() * self.force_radius);
+        for k in 0..3 {
+            l[(k, k)] = s;
+        }
+        l.fixed_view_mut::<3, 3>(3, 3).copy_from(&root);
+        l
+    }
+}
+
+/// Q_BF against the OWS ellipsoid (§6.4): the largest `k` with `k · E ⊆ GWS`, computed by
+/// mapping the GWS with `L` and measuring the ball centred at `L w₀` (eq. 6.6 with the
+/// ellipsoid for the OWS). The grasp's torques are taken about the ellipsoid's reference.
+pub fn ows_quality(
+    grasp: &Grasp,
+    friction: Friction,
+    ellipsoid: &OwsEllipsoid,
+    config: &QualityConfig,
+) -> Result<QualityReport, Error> {
+    let gws = GraspWrenchSpace::new(grasp, friction, ellipsoid.reference());
+    let l = ellipsoid.map();
+    let initial: Vec<Wrench> =
+        gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm).iter().map(|w| l * w).collect();
+    let center = l * ellipsoid.center();
+    Ok(wrench::ball_quality(&Mapped::new(&gws, l), initial, &center, config)?)
+}
+
+/// The exact Q_BF over a sampled OWS (eq. 6.6 with the convex hull of the samples as the
+/// TWS, fig. 6.9 step 2): the task measure over the vertices of the samples' hull. The
+/// grasp's torques are taken about the OWS's reference.
+///
+/// When the samples do not span six dimensions (e.g. the torque-free OWS of a sphere
+/// about its centre), every sample is a task wrench.
+pub fn sampled_ows_quality(
+    grasp: &Grasp,
+    friction: Friction,
+    ows: &ObjectWrenchSpace,
+    config: &QualityConfig,
+) -> Result<TaskQuality, Error> {
+    let gws = GraspWrenchSpace::new(grasp, friction, ows.reference());
+    let points: Vec<[f64; 6]> = ows.wrenches().iter().map(|w| [w[0], w[1], w[2], w[3], w[4], w[5]]).collect();
+    let tasks: Vec<Wrench> = match ConvexHull::<6>::new(&points, HullConfig::default()) {
+        Ok(h) => {
+            let mut used = vec![false; points.len()];
+            for f in h.facets() {
+                for &v in f.vertices {
+                    used[v as usize] = true;
+                }
+            }
+            (0..points.len()).filter(|&i| used[i]).map(|i| ows.wrenches()[i]).collect()
+        }
+        Err(HullError::LowerDimensional { .. }) => ows.wrenches().iter().copied().filter(|w| w.norm() > 0.0).collect(),
+        Err(e) => return Err(e.into()),
+    };
+    Ok(wrench::task_quality(&gws, gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm), &tasks, config)?)
+}

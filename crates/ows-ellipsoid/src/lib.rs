@@ -1,0 +1,63 @@
+//! The object wrench space (OWS, eq. 6.4), the mass wrench space (MWS, eq. 6.5), the
+//! OWS-enclosing ellipsoid of §6.4.2 and the quality Q_BF of eq. (6.6) measured
+//! against it, plus the exact Q_BF over a sampled OWS as the reference.
+//!
+//! ```
+//! use grasp::{Contact, Friction, Grasp};
+//! use ows_ellipsoid::{ObjectWrenchSpace, OwsConfig, OwsEllipsoid};
+//! use rand::SeedableRng;
+//! let cube = object::primitives::cube().mesh;
+//! let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+//! let ows = ObjectWrenchSpace::sample(&cube, &OwsConfig { samples: 500, ..OwsConfig::default() }, &mut rng)?;
+//! let ellipsoid = OwsEllipsoid::new(&ows, None)?;
+//! // Every OWS sample is inside the ellipsoid.
+//! assert!(ows.wrenches().iter().all(|w| ellipsoid.level(w) <= 1.0 + 1e-9));
+//! # Ok::<(), ows_ellipsoid::Error>(())
+//! ```
+
+mod ellipsoid;
+mod mvee;
+mod ows;
+
+pub use ellipsoid::{OwsEllipsoid, ows_quality, sampled_ows_quality};
+pub use mvee::{Ellipsoid3, MveeConfig, mvee};
+pub use ows::{MassWrenchSpace, ObjectWrenchSpace, OwsConfig};
+
+/// The errors of OWS computations.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// No samples to enclose.
+    #[error("the wrench space has no samples")]
+    NoSamples,
+    /// A sample was NaN or infinite.
+    #[error("a sample is not finite: {value:?}")]
+    NonFiniteSample { value: [f64; 3] },
+    /// The floor semi-axis must be positive.
+    #[error("the floor semi-axis must be positive and finite, got {value}")]
+    FloorSemiAxis { value: f64 },
+    /// The ellipsoid computation met a singular matrix.
+    #[error("the enclosing ellipsoid is degenerate")]
+    Degenerate,
+    /// The mesh has no area to sample.
+    #[error("the mesh has no surface area to sample")]
+    NoArea,
+    /// A mass wrench space parameter is invalid.
+    #[error("{what} must be positive and finite, got {value}")]
+    MassParameter { what: &'static str, value: f64 },
+    /// The mesh is not a closed solid, so it has no volume or centre of mass.
+    #[error("the mesh is not a closed solid ({reason}); the mass wrench space needs its volume")]
+    NotSolid { reason: String },
+    /// A grasp or core value was invalid.
+    #[error(transparent)]
+    Grasp(#[from] grasp::Error),
+    /// The quality computation failed.
+    #[error(transparent)]
+    Wrench(#[from] wrench::Error),
+    /// The hull of the samples failed.
+    #[error("hull of the OWS samples: {0}")]
+    Hull(#[from] hull::HullError),
+}
+
+#[cfg(test)]
+mod tests;

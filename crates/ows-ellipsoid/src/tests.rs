@@ -1,0 +1,210 @@
+use super::*;
+use grasp::{Contact, Friction, Grasp, Quality};
+use nalgebra::{Rotation3, Vector3};
+use object::{SurfaceSampler, primitives};
+use proptest::prelude::*;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use wrench::QualityConfig;
+
+fn mu() -> Friction {
+    Friction::new(0.5).unwrap()
+}
+
+fn config() -> MveeConfig {
+    MveeConfig { tolerance: 1e-6, max_iterations: 100_000, rank_tolerance: 1e-6, floor_semi_axis: 1e-3 }
+}
+
+#[test]
+fn mvee_of_known_sets() {
+    // Cube corners: the minimum ellipsoid is the circumscribed sphere, radius √3.
+    let corners: Vec<Vector3<f64>> = (0..8)
+        .map(|i| {
+            Vector3::new(
+                if i & 1 == 1 { 1.0 } else { -1.0 },
+                if i & 2 == 2 { 1.0 } else { -1.0 },
+                if i & 4 == 4 { 1.0 } else { -1.0 },
+            )
+        })
+        .collect();
+    let e = mvee(&corners, &config()).unwrap();
+    assert_eq!(e.rank, 3);
+    for (a, _) in e.axes() {
+        assert!((a - 3f64.sqrt()).abs() < 1e-5, "{a}");
+    }
+    assert!(e.center.norm() < 1e-9);
+    // Points on an ellipsoid with semi-axes 3, 2, 1, rotated and shifted: recovered.
+    let rot = Rotation3::from_euler_angles(0.3, -0.7, 1.1);
+    let shift = Vector3::new(0.5, -1.0, 2.0);
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let pts: Vec<Vector3<f64>> = (0..400)
+        .map(|_| {
+            let d = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
+            rot * Vector3::new(3.0 * d.x, 2.0 * d.y, d.z) + shift
+        })
+        .collect();
+    let e = mvee(&pts, &config()).unwrap();
+    let axes = e.axes();
+    for (got, want) in axes.iter().zip([3.0, 2.0, 1.0]) {
+        assert!((got.0 - want).abs() < 2e-3 * want, "{} vs {want}", got.0);
+    }
+    assert!((e.center - shift).norm() < 1e-3);
+    // A planar set: rank 2 and the floor semi-axis out of the plane.
+    let flat: Vec<Vector3<f64>> = pts.iter().map(|p| Vector3::new(p.x, p.y, 0.0)).collect();
+    let e = mvee(&flat, &config()).unwrap();
+    assert_eq!(e.rank, 2);
+    assert!((e.axes()[2].0 - 1e-3).abs() < 1e-9);
+    // One point, repeated: rank 0, a floor sphere.
+    let e = mvee(&[Vector3::new(1.0, 2.0, 3.0); 5], &config()).unwrap();
+    assert_eq!(e.rank, 0);
+    assert!(e.level(&Vector3::new(1.0, 2.0, 3.0)) < 1e-12);
+    // Bad input.
+    assert!(matches!(mvee(&[], &config()), Err(Error::NoSamples)));
+    assert!(matches!(mvee(&[Vector3::new(f64::NAN, 0.0, 0.0)], &config()), Err(Error::NonFiniteSample { .. })));
+}
+
+/// `k` contacts drawn uniformly on the mesh, outward normals.
+fn random_grasp(mesh: &object::Mesh, k: usize, rng: &mut ChaCha8Rng) -> Grasp {
+    let s = SurfaceSampler::new(mesh).unwrap();
+    Grasp::new(
+        s.samples(mesh, k, rng)
+            .iter()
+            .map(|p| Contact::new([p.point.x, p.point.y, p.point.z], [p.normal.x, p.normal.y, p.normal.z]).unwrap())
+            .collect(),
+    )
+    .unwrap()
+}
+
+fn ows_of(name: &str, samples: usize, reference: Option<[f64; 3]>, seed: u64) -> (object::Mesh, ObjectWrenchSpace) {
+    let mesh = primitives::all().into_iter().find(|p| p.name == name).unwrap().mesh;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let cfg = OwsConfig { samples, reference, torque_length: Some(0.1) };
+    let ows = ObjectWrenchSpace::sample(&mesh, &cfg, &mut rng).unwrap();
+    (mesh, ows)
+}
+
+fn bounds(q: Quality) -> Option<grasp::Bounds> {
+    match q {
+        Quality::ForceClosure(b) => Some(b),
+        _ => None,
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, rng_seed: proptest::test_runner::RngSeed::Fixed(12), ..ProptestConfig::default() })]
+
+    /// The ellipsoid encloses every OWS sample, with and without gravity.
+    #[test]
+    fn ellipsoid_encloses_every_sample(seed in any::<u64>(), which in 0usize..9, gravity in any::<bool>()) {
+        let name = primitives::all()[which].name;
+        let (mesh, mut ows) = ows_of(name, 400, None, seed);
+        if gravity {
+            let mws = MassWrenchSpace::of_solid(&mesh, 500.0, 1.0).unwrap();
+            ows = ows.with_mass(&mws, 64);
+        }
+        let e = OwsEllipsoid::new(&ows, None).unwrap();
+        for w in ows.wrenches() {
+            prop_assert!(e.level(w) <= 1.0 + 1e-9, "{name}: level {}", e.level(w));
+        }
+        // The map sends the ellipsoid's boundary to the unit sphere.
+        let l = e.map();
+        for w in ows.wrenches().iter().take(50) {
+            let m = (l * (w - e.center())).norm_squared();
+            prop_assert!((m - e.level(w)).abs() < 1e-9 * (1.0 + m));
+        }
+    }
+
+    /// Moving r leaves the exact sampled-OWS Q_BF unchanged: a change of r is the same
+    /// invertible linear map on the OWS and on the GWS.
+    #[test]
+    fn exact_sampled_q_is_independent_of_r(seed in any::<u64>(), r in prop::array::uniform3(-0.02f64..0.02)) {
+        let (mesh, ows_a) = ows_of("cube", 300, None, seed);
+        let (_, ows_b) = ows_of("cube", 300, Some([r[0], r[1], 0.03 + r[2]]), seed);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 1);
+        let grasp = random_grasp(&mesh, 4, &mut rng);
+        let cfg = QualityConfig::default();
+        let a = sampled_ows_quality(&grasp, mu(), &ows_a, &cfg).unwrap().bounds;
+        let b = sampled_ows_quality(&grasp, mu(), &ows_b, &cfg).unwrap().bounds;
+        prop_assert!(a.lower <= b.upper * (1.0 + 1e-6) + 1e-12 && b.lower <= a.upper * (1.0 + 1e-6) + 1e-12, "{:?} vs {:?}", a, b);
+    }
+
+    /// The ellipsoid encloses the OWS, so its measure is at most the exact one; and more
+    /// disturbance (gravity) never raises the exact measure.
+    #[test]
+    fn ellipsoid_measure_is_below_the_exact_one(seed in any::<u64>(), which in 0usize..5) {
+        let name = ["cube", "cylinder", "cone", "glass", "mug"][which];
+        let (mesh, ows) = ows_of(name, 300, None, seed);
+        let e = OwsEllipsoid::new(&ows, None).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 2);
+        let grasp = random_grasp(&mesh, 4, &mut rng);
+        let cfg = QualityConfig::default();
+        let approx = ows_quality(&grasp, mu(), &e, &cfg).unwrap();
+        let exact = sampled_ows_quality(&grasp, mu(), &ows, &cfg).unwrap().bounds;
+        if let Some(b) = bounds(approx.quality) {
+            prop_assert!(b.lower <= exact.upper * (1.0 + 1e-9), "{name}: ellipsoid {:?} above exact {:?}", b, exact);
+        }
+        let mws = MassWrenchSpace::of_solid(&mesh, 500.0, 1.0).unwrap();
+        let heavy = sampled_ows_quality(&grasp, mu(), &ows.with_mass(&mws, 32), &cfg).unwrap().bounds;
+        prop_assert!(heavy.lower <= exact.upper * (1.0 + 1e-9));
+    }
+
+    /// Rotating the object and the grasp together leaves both measures unchanged.
+    #[test]
+    fn rotation_invariance(seed in any::<u64>(), a in -3.0f64..3.0, b in -1.5f64..1.5, c in -3.0f64..3.0) {
+        let rot = Rotation3::from_euler_angles(a, b, c);
+        let shift = Vector3::new(0.1, -0.2, 0.3);
+        let mesh = primitives::cone().mesh;
+        let moved = mesh.transformed(&rot, &shift);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = random_grasp(&mesh, 4, &mut rng);
+        let grasp_moved = grasp.transformed(&rot, &shift);
+        let cfg = OwsConfig { samples: 300, reference: None, torque_length: Some(0.1) };
+        let ows = ObjectWrenchSpace::sample(&mesh, &cfg, &mut ChaCha8Rng::seed_from_u64(seed ^ 3)).unwrap();
+        let ows_moved = ObjectWrenchSpace::sample(&moved, &cfg, &mut ChaCha8Rng::seed_from_u64(seed ^ 3)).unwrap();
+        let q = QualityConfig::default();
+        let e0 = ows_quality(&grasp, mu(), &OwsEllipsoid::new(&ows, None).unwrap(), &q).unwrap().quality.bounds();
+        let e1 = ows_quality(&grasp_moved, mu(), &OwsEllipsoid::new(&ows_moved, None).unwrap(), &q).unwrap().quality.bounds();
+        prop_assert!(e0.lower <= e1.upper * (1.0 + 1e-6) + 1e-12 && e1.lower <= e0.upper * (1.0 + 1e-6) + 1e-12, "{:?} vs {:?}", e0, e1);
+        let x0 = sampled_ows_quality(&grasp, mu(), &ows, &q).unwrap().bounds;
+        let x1 = sampled_ows_quality(&grasp_moved, mu(), &ows_moved, &q).unwrap().bounds;
+        prop_assert!(x0.lower <= x1.upper * (1.0 + 1e-6) + 1e-12 && x1.lower <= x0.upper * (1.0 + 1e-6) + 1e-12, "{:?} vs {:?}", x0, x1);
+    }
+}
+
+#[test]
+fn torque_set_of_a_solid_of_revolution_is_flat_about_its_axis() {
+    // Normal forces on a surface of revolution have no torque about its axis (§6.4.2,
+    // fig. 6.10). On the 128-sided tessellation the facet normals miss the axis by up to
+    // π/128, so a thin axial extent remains: the shortest axis is along z and short.
+    let (_, ows) = ows_of("glass", 2000, None, 4);
+    let e = OwsEllipsoid::new(&ows, None).unwrap();
+    let axes = e.torque_ellipsoid().axes();
+    assert!(axes[2].1.z.abs() > 1.0 - 1e-6, "{:?}", axes[2]);
+    assert!(axes[2].0 < 0.05 * axes[0].0, "{axes:?}");
+    // An exact solid of revolution (a sampled OWS of exactly radial normals): rank 2.
+    let flat: Vec<grasp::Wrench> =
+        ows.wrenches().iter().map(|w| grasp::Wrench::new(w[0], w[1], w[2], w[3], w[4], 0.0)).collect();
+    let e = OwsEllipsoid::new(&ObjectWrenchSpace::from_wrenches(flat, *ows.reference()), None).unwrap();
+    assert_eq!(e.torque_ellipsoid().rank, 2);
+    // The cube's torque set is symmetric: three similar axes.
+    let (_, ows) = ows_of("cube", 4000, None, 4);
+    let e = OwsEllipsoid::new(&ows, None).unwrap();
+    let axes = e.torque_ellipsoid().axes();
+    assert_eq!(e.torque_ellipsoid().rank, 3);
+    assert!(axes[2].0 / axes[0].0 > 0.9, "{axes:?}");
+    assert!((e.force_radius() - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn bad_mass_parameters() {
+    assert!(matches!(MassWrenchSpace::new([0.0; 3], -1.0, 9.81, 1.0), Err(Error::MassParameter { what: "mass", .. })));
+    assert!(matches!(MassWrenchSpace::new([0.0; 3], 1.0, f64::NAN, 1.0), Err(Error::MassParameter { what: "g", .. })));
+    let sphere = primitives::sphere().mesh;
+    let open = object::Mesh::new(sphere.vertices().to_vec(), sphere.triangles()[1..].to_vec()).unwrap();
+    assert!(matches!(MassWrenchSpace::of_solid(&open, 1000.0, 1.0), Err(Error::NotSolid { .. })));
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    assert!(matches!(
+        ObjectWrenchSpace::sample(&sphere, &OwsConfig { samples: 0, ..OwsConfig::default() }, &mut rng),
+        Err(Error::NoSamples)
+    ));
+}
