@@ -7,6 +7,10 @@ use std::time::Instant;
 use wrench::{EdgeConvention, Goal, Method, QualityConfig, SphereEvaluator};
 
 const TASKS: &[(&str, &str)] = &[
+    (
+        "ows-error [--grasps N] [--samples N] [--seed S]",
+        "error of the OWS ellipsoid measure against the exact sampled OWS, and its change with r (docs/ows-ellipsoid.md)",
+    ),
     ("primitives [--check]", "write the procedural test objects to objects/*.obj (or check that they are current)"),
     ("q2-error [--grasps N] [--seed S]", "error of Q1(m) and Q2(m) against the exact Q, m = 4…64 (docs/benchmarks.md)"),
     (
@@ -37,6 +41,7 @@ fn main() -> std::process::ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("primitives") => primitives(&args[1..]),
+        Some("ows-error") => ows_error(&args[1..]),
         Some("q2-error") => q2_error(&args[1..]),
         Some("bench-quality") => bench_quality(&args[1..]),
         Some(other) => Err(format!("unknown task {other:?}")),
@@ -211,6 +216,100 @@ fn primitives(args: &[String]) -> Result<(), String> {
             v,
             (v - a.volume) / a.volume,
             (m.center_of_mass - a.center_of_mass).norm() / (hi - lo).norm()
+        );
+    }
+    Ok(())
+}
+
+fn ows_error(args: &[String]) -> Result<(), String> {
+    use ows_ellipsoid::{ObjectWrenchSpace, OwsConfig, OwsEllipsoid, SampledOws, ows_quality};
+    let n_grasps = option(args, "--grasps", 12)? as usize;
+    let samples = option(args, "--samples", 1000)? as usize;
+    let seed = option(args, "--seed", 1)?;
+    let friction = Friction::new(MU).expect("valid");
+    let cfg = QualityConfig::default();
+    println!(
+        "Q_BF against the OWS ellipsoid (§6.4) and against the exact sampled OWS, {samples} surface samples per object, {n_grasps} random force-closure 4-contact grasps per object, μ = {MU}, r = centre of mass, seed {seed}."
+    );
+    println!(
+        "Error is (Q_exact − Q_ellipsoid)/Q_exact (the ellipsoid encloses the OWS, so it is ≥ 0 up to the tolerances). r shift: the largest relative change of Q_ellipsoid when r moves by 10 % of the object's size along x, y or z (Q_exact does not change).\n"
+    );
+    println!(
+        "| object | torque rank | error median | error max | r shift median | r shift max | ms ellipsoid | ms exact |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for p in object::primitives::all() {
+        let mesh = &p.mesh;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let base = OwsConfig { samples, ..OwsConfig::default() };
+        let ows = ObjectWrenchSpace::sample(mesh, &base, &mut rng).map_err(|e| e.to_string())?;
+        let ellipsoid = OwsEllipsoid::new(&ows, None).map_err(|e| e.to_string())?;
+        let exact = SampledOws::new(&ows).map_err(|e| e.to_string())?;
+        let com = mesh.mass_properties().center_of_mass;
+        let (lo, hi) = mesh.bounding_box();
+        let size = (hi - lo).norm();
+        let shifted: Vec<OwsEllipsoid> = (0..3)
+            .map(|axis| {
+                let mut r = [com.x, com.y, com.z];
+                r[axis] += 0.1 * size;
+                let cfg = OwsConfig { reference: Some(r), torque_length: Some(ows.reference().length()), ..base };
+                let o = ObjectWrenchSpace::sample(mesh, &cfg, &mut ChaCha8Rng::seed_from_u64(seed))
+                    .expect("sampled once already");
+                OwsEllipsoid::new(&o, None).expect("computed once already")
+            })
+            .collect();
+        let sampler = object::SurfaceSampler::new(mesh).ok_or("no area")?;
+        let (mut errors, mut shifts) = (Vec::new(), Vec::new());
+        let (mut t_ell, mut t_exact) = (0.0, 0.0);
+        let mut grng = ChaCha8Rng::seed_from_u64(seed + 100);
+        let mut tries = 0;
+        while errors.len() < n_grasps && tries < 100 * n_grasps {
+            tries += 1;
+            let contacts = sampler
+                .samples(mesh, 4, &mut grng)
+                .iter()
+                .map(|s| {
+                    Contact::new([s.point.x, s.point.y, s.point.z], [s.normal.x, s.normal.y, s.normal.z])
+                        .expect("finite")
+                })
+                .collect();
+            let grasp = Grasp::new(contacts).expect("non-empty");
+            let t = Instant::now();
+            let approx = ows_quality(&grasp, friction, &ellipsoid, &cfg).map_err(|e| e.to_string())?;
+            let dt_ell = t.elapsed().as_secs_f64();
+            let Quality::ForceClosure(a) = approx.quality else { continue };
+            let t = Instant::now();
+            let x = exact.quality(&grasp, friction, &cfg).map_err(|e| e.to_string())?.bounds;
+            t_exact += t.elapsed().as_secs_f64();
+            t_ell += dt_ell;
+            errors.push((x.mid() - a.mid()) / x.mid());
+            let worst = shifted
+                .iter()
+                .map(|e| {
+                    let q =
+                        ows_quality(&grasp, friction, e, &cfg).map(|r| r.quality.bounds().mid()).unwrap_or(f64::NAN);
+                    ((q - a.mid()) / a.mid()).abs()
+                })
+                .fold(0.0, f64::max);
+            shifts.push(worst);
+        }
+        if errors.is_empty() {
+            println!("| {} | {} | – | – | – | – | – | – |", p.name, ellipsoid.torque_ellipsoid().rank);
+            continue;
+        }
+        errors.sort_by(f64::total_cmp);
+        shifts.sort_by(f64::total_cmp);
+        let n = errors.len() as f64;
+        println!(
+            "| {} | {} | {:.1} % | {:.1} % | {:.1} % | {:.1} % | {:.1} | {:.0} |",
+            p.name,
+            ellipsoid.torque_ellipsoid().rank,
+            100.0 * quantile(&errors, 0.5),
+            100.0 * errors[errors.len() - 1],
+            100.0 * quantile(&shifts, 0.5),
+            100.0 * shifts[shifts.len() - 1],
+            1e3 * t_ell / n,
+            1e3 * t_exact / n
         );
     }
     Ok(())

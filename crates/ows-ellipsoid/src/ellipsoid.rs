@@ -108,31 +108,52 @@ pub fn ows_quality(
 }
 
 /// The exact Q_BF over a sampled OWS (eq. 6.6 with the convex hull of the samples as the
-/// TWS, fig. 6.9 step 2): the task measure over the vertices of the samples' hull. The
-/// grasp's torques are taken about the OWS's reference.
+/// TWS, fig. 6.9 step 2): the task measure over the vertices of the samples' hull.
 ///
-/// When the samples do not span six dimensions (e.g. the torque-free OWS of a sphere
-/// about its centre), every sample is a task wrench.
-pub fn sampled_ows_quality(
-    grasp: &Grasp,
-    friction: Friction,
-    ows: &ObjectWrenchSpace,
-    config: &QualityConfig,
-) -> Result<TaskQuality, Error> {
-    let gws = GraspWrenchSpace::new(grasp, friction, ows.reference());
-    let points: Vec<[f64; 6]> = ows.wrenches().iter().map(|w| [w[0], w[1], w[2], w[3], w[4], w[5]]).collect();
-    let tasks: Vec<Wrench> = match ConvexHull::<6>::new(&points, HullConfig::default()) {
-        Ok(h) => {
-            let mut used = vec![false; points.len()];
-            for f in h.facets() {
-                for &v in f.vertices {
-                    used[v as usize] = true;
+/// The hull is computed once per object, in [`SampledOws::new`]; when the samples do not
+/// span six dimensions (e.g. the torque-free OWS of a sphere about its centre), every
+/// sample is a task wrench.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledOws {
+    tasks: Vec<Wrench>,
+    reference: TorqueReference,
+}
+
+impl SampledOws {
+    /// The hull vertices of `ows`.
+    pub fn new(ows: &ObjectWrenchSpace) -> Result<Self, Error> {
+        let points: Vec<[f64; 6]> = ows.wrenches().iter().map(|w| [w[0], w[1], w[2], w[3], w[4], w[5]]).collect();
+        let tasks: Vec<Wrench> = match ConvexHull::<6>::new(&points, HullConfig::default()) {
+            Ok(h) => {
+                let mut used = vec![false; points.len()];
+                for f in h.facets() {
+                    for &v in f.vertices {
+                        used[v as usize] = true;
+                    }
                 }
+                (0..points.len()).filter(|&i| used[i]).map(|i| ows.wrenches()[i]).collect()
             }
-            (0..points.len()).filter(|&i| used[i]).map(|i| ows.wrenches()[i]).collect()
-        }
-        Err(HullError::LowerDimensional { .. }) => ows.wrenches().iter().copied().filter(|w| w.norm() > 0.0).collect(),
-        Err(e) => return Err(e.into()),
-    };
-    Ok(wrench::task_quality(&gws, gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm), &tasks, config)?)
+            Err(HullError::LowerDimensional { .. }) => {
+                ows.wrenches().iter().copied().filter(|w| w.norm() > 0.0).collect()
+            }
+            Err(e) => return Err(e.into()),
+        };
+        Ok(Self { tasks, reference: *ows.reference() })
+    }
+
+    /// The task wrenches: the hull vertices of the samples.
+    pub fn tasks(&self) -> &[Wrench] {
+        &self.tasks
+    }
+
+    /// Q_BF of `grasp` against the sampled OWS; torques about the OWS's reference.
+    pub fn quality(&self, grasp: &Grasp, friction: Friction, config: &QualityConfig) -> Result<TaskQuality, Error> {
+        let gws = GraspWrenchSpace::new(grasp, friction, &self.reference);
+        Ok(wrench::task_quality(
+            &gws,
+            gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm),
+            &self.tasks,
+            config,
+        )?)
+    }
 }

@@ -123,8 +123,8 @@ proptest! {
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 1);
         let grasp = random_grasp(&mesh, 4, &mut rng);
         let cfg = QualityConfig::default();
-        let a = sampled_ows_quality(&grasp, mu(), &ows_a, &cfg).unwrap().bounds;
-        let b = sampled_ows_quality(&grasp, mu(), &ows_b, &cfg).unwrap().bounds;
+        let a = SampledOws::new(&ows_a).unwrap().quality(&grasp, mu(), &cfg).unwrap().bounds;
+        let b = SampledOws::new(&ows_b).unwrap().quality(&grasp, mu(), &cfg).unwrap().bounds;
         prop_assert!(a.lower <= b.upper * (1.0 + 1e-6) + 1e-12 && b.lower <= a.upper * (1.0 + 1e-6) + 1e-12, "{:?} vs {:?}", a, b);
     }
 
@@ -139,12 +139,12 @@ proptest! {
         let grasp = random_grasp(&mesh, 4, &mut rng);
         let cfg = QualityConfig::default();
         let approx = ows_quality(&grasp, mu(), &e, &cfg).unwrap();
-        let exact = sampled_ows_quality(&grasp, mu(), &ows, &cfg).unwrap().bounds;
+        let exact = SampledOws::new(&ows).unwrap().quality(&grasp, mu(), &cfg).unwrap().bounds;
         if let Some(b) = bounds(approx.quality) {
             prop_assert!(b.lower <= exact.upper * (1.0 + 1e-9), "{name}: ellipsoid {:?} above exact {:?}", b, exact);
         }
         let mws = MassWrenchSpace::of_solid(&mesh, 500.0, 1.0).unwrap();
-        let heavy = sampled_ows_quality(&grasp, mu(), &ows.with_mass(&mws, 32), &cfg).unwrap().bounds;
+        let heavy = SampledOws::new(&ows.with_mass(&mws, 32)).unwrap().quality(&grasp, mu(), &cfg).unwrap().bounds;
         prop_assert!(heavy.lower <= exact.upper * (1.0 + 1e-9));
     }
 
@@ -165,8 +165,8 @@ proptest! {
         let e0 = ows_quality(&grasp, mu(), &OwsEllipsoid::new(&ows, None).unwrap(), &q).unwrap().quality.bounds();
         let e1 = ows_quality(&grasp_moved, mu(), &OwsEllipsoid::new(&ows_moved, None).unwrap(), &q).unwrap().quality.bounds();
         prop_assert!(e0.lower <= e1.upper * (1.0 + 1e-6) + 1e-12 && e1.lower <= e0.upper * (1.0 + 1e-6) + 1e-12, "{:?} vs {:?}", e0, e1);
-        let x0 = sampled_ows_quality(&grasp, mu(), &ows, &q).unwrap().bounds;
-        let x1 = sampled_ows_quality(&grasp_moved, mu(), &ows_moved, &q).unwrap().bounds;
+        let x0 = SampledOws::new(&ows).unwrap().quality(&grasp, mu(), &q).unwrap().bounds;
+        let x1 = SampledOws::new(&ows_moved).unwrap().quality(&grasp_moved, mu(), &q).unwrap().bounds;
         prop_assert!(x0.lower <= x1.upper * (1.0 + 1e-6) + 1e-12 && x1.lower <= x0.upper * (1.0 + 1e-6) + 1e-12, "{:?} vs {:?}", x0, x1);
     }
 }
