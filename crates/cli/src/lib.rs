@@ -43,6 +43,15 @@ pub enum Error {
     /// The evaluation failed.
     #[error("grasp {grasp}: {source}")]
     Wrench { grasp: usize, source: wrench::Error },
+    /// The object could not be loaded.
+    #[error(transparent)]
+    Object(#[from] object::Error),
+    /// The object wrench space could not be built.
+    #[error("object wrench space: {0}")]
+    Ows(#[from] ows_ellipsoid::Error),
+    /// An OWS TWS needs an object.
+    #[error("--tws {tws} needs --object")]
+    NeedsObject { tws: &'static str },
 }
 
 /// One contact as written in files: a point in m and the outward surface normal.
@@ -144,6 +153,12 @@ pub enum Tws {
     Sphere,
     /// The file's task wrenches: Q is the largest common scale that fits them all.
     Wrenches,
+    /// The object's OWS, through its enclosing ellipsoid (§6.4).
+    Ows,
+    /// The object's OWS and its mass wrench space (gravity), through the ellipsoid.
+    OwsGravity,
+    /// The object's sampled OWS, exactly (the reference for `Ows`; slower).
+    OwsExact,
 }
 
 /// How to evaluate.
@@ -160,6 +175,169 @@ pub struct QualityOptions {
 impl Default for QualityOptions {
     fn default() -> Self {
         Self { method: Method::Exact, tws: Tws::Sphere, config: QualityConfig::default() }
+    }
+}
+
+/// An object and its wrench spaces, built once per run.
+#[derive(Debug, Clone)]
+pub struct ObjectContext {
+    /// The mesh, oriented outward.
+    pub mesh: object::Mesh,
+    /// Its validation report.
+    pub report: object::MeshReport,
+    /// Its mass properties.
+    pub mass: object::MassProperties,
+    /// The sampled OWS (with the MWS when gravity is asked for).
+    pub ows: ows_ellipsoid::ObjectWrenchSpace,
+    /// The enclosing ellipsoid of the sampled space.
+    pub ellipsoid: ows_ellipsoid::OwsEllipsoid,
+    /// Sharp edges at the default angle.
+    pub sharp_edges: object::SharpEdges,
+}
+
+/// How to build an [`ObjectContext`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObjectOptions {
+    /// Coordinate scale of the file (0.001 for mm).
+    pub scale: f64,
+    /// OWS surface samples.
+    pub samples: usize,
+    /// Seed of the OWS samples.
+    pub seed: u64,
+    /// Reference point r; the centre of mass when `None`.
+    pub reference: Option<[f64; 3]>,
+    /// Add gravity: `(density in kg/m³, weighting c in 1/N)`.
+    pub gravity: Option<(f64, f64)>,
+}
+
+impl Default for ObjectOptions {
+    fn default() -> Self {
+        Self { scale: 1.0, samples: 5000, seed: 1, reference: None, gravity: None }
+    }
+}
+
+impl ObjectContext {
+    /// Loads, orients and samples an object.
+    pub fn load(path: &str, options: &ObjectOptions) -> Result<Self, Error> {
+        use rand::SeedableRng;
+        let mut mesh = object::Mesh::load(path, object::LoadOptions { scale: options.scale })?;
+        mesh.orient();
+        let report = mesh.report();
+        let mass = mesh.mass_properties();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(options.seed);
+        let cfg =
+            ows_ellipsoid::OwsConfig { samples: options.samples, reference: options.reference, torque_length: None };
+        let mut ows = ows_ellipsoid::ObjectWrenchSpace::sample(&mesh, &cfg, &mut rng)?;
+        if let Some((density, c)) = options.gravity {
+            let mws = ows_ellipsoid::MassWrenchSpace::of_solid(&mesh, density, c)?;
+            ows = ows.with_mass(&mws, 256);
+        }
+        let ellipsoid = ows_ellipsoid::OwsEllipsoid::new(&ows, None)?;
+        let sharp_edges = object::SharpEdges::new(&mesh, object::DEFAULT_SHARP_ANGLE);
+        Ok(Self { mesh, report, mass, ows, ellipsoid, sharp_edges })
+    }
+}
+
+/// What `grasp object info` prints.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ObjectInfo {
+    /// The file.
+    pub file: String,
+    /// Vertex count after welding.
+    pub vertices: usize,
+    /// Triangle count.
+    pub triangles: usize,
+    /// Closed and manifold.
+    pub watertight: bool,
+    /// Edges with one triangle.
+    pub boundary_edges: usize,
+    /// Edges with more than two triangles.
+    pub non_manifold_edges: usize,
+    /// Degenerate triangles.
+    pub degenerate_triangles: usize,
+    /// Connected components.
+    pub components: usize,
+    /// Surface area, m².
+    pub area: f64,
+    /// Volume, m³, for a closed solid.
+    pub volume: Option<f64>,
+    /// Centre of mass (uniform density), m; the surface centroid for an open mesh.
+    pub center_of_mass: [f64; 3],
+    /// `solid` or `surface_fallback`.
+    pub mass_method: String,
+    /// Bounding box minimum, m.
+    pub bbox_min: [f64; 3],
+    /// Bounding box maximum, m.
+    pub bbox_max: [f64; 3],
+    /// OWS torque ellipsoid semi-axes, longest first, in N·m (torque per unit force).
+    pub ows_torque_semi_axes: [f64; 3],
+    /// Their unit directions.
+    pub ows_torque_axes: [[f64; 3]; 3],
+    /// Total length of the sharp edges (dihedral angle over 30°, and open rims), m.
+    pub sharp_edge_length: f64,
+}
+
+impl ObjectInfo {
+    /// Collects the facts of a loaded object.
+    pub fn new(file: &str, ctx: &ObjectContext) -> Self {
+        let r = &ctx.report;
+        let (lo, hi) = ctx.mesh.bounding_box();
+        let c = ctx.mass.center_of_mass;
+        let lambda = ctx.ows.reference().length();
+        let axes = ctx.ellipsoid.torque_ellipsoid().axes();
+        Self {
+            file: file.to_string(),
+            vertices: r.n_vertices,
+            triangles: r.n_triangles,
+            watertight: r.is_watertight(),
+            boundary_edges: r.boundary_edges,
+            non_manifold_edges: r.non_manifold_edges,
+            degenerate_triangles: r.degenerate_triangles,
+            components: r.components,
+            area: ctx.mass.area,
+            volume: ctx.mass.volume,
+            center_of_mass: [c.x, c.y, c.z],
+            mass_method: match ctx.mass.method {
+                object::MassMethod::Solid => "solid",
+                object::MassMethod::SurfaceFallback => "surface_fallback",
+            }
+            .into(),
+            bbox_min: [lo.x, lo.y, lo.z],
+            bbox_max: [hi.x, hi.y, hi.z],
+            ows_torque_semi_axes: axes.map(|a| a.0 * lambda),
+            ows_torque_axes: axes.map(|a| [a.1.x, a.1.y, a.1.z]),
+            sharp_edge_length: ctx.sharp_edges.length(),
+        }
+    }
+
+    /// A human-readable summary.
+    pub fn text(&self) -> String {
+        let v = |a: [f64; 3]| format!("[{:.4}, {:.4}, {:.4}]", a[0], a[1], a[2]);
+        let mut s = String::new();
+        s += &format!("file                 {}\n", self.file);
+        s += &format!("vertices, triangles  {}, {}\n", self.vertices, self.triangles);
+        s += &format!(
+            "watertight           {} (boundary edges {}, non-manifold edges {}, degenerate triangles {}, components {})\n",
+            self.watertight, self.boundary_edges, self.non_manifold_edges, self.degenerate_triangles, self.components
+        );
+        s += &format!("area                 {:.6e} m²\n", self.area);
+        match self.volume {
+            Some(vol) => s += &format!("volume               {vol:.6e} m³\n"),
+            None => s += "volume               none: the mesh is not a closed solid\n",
+        }
+        s += &format!("centre of mass       {} m ({})\n", v(self.center_of_mass), self.mass_method);
+        s += &format!("bounding box         {} .. {} m\n", v(self.bbox_min), v(self.bbox_max));
+        s += &format!(
+            "OWS torque ellipsoid semi-axes {:.4e}, {:.4e}, {:.4e} N·m per N along {}, {}, {}\n",
+            self.ows_torque_semi_axes[0],
+            self.ows_torque_semi_axes[1],
+            self.ows_torque_semi_axes[2],
+            v(self.ows_torque_axes[0]),
+            v(self.ows_torque_axes[1]),
+            v(self.ows_torque_axes[2])
+        );
+        s += &format!("sharp edge length    {:.4} m\n", self.sharp_edge_length);
+        s
     }
 }
 
@@ -192,22 +370,118 @@ pub struct QualityLine {
 
 /// Evaluates every grasp of `input`.
 pub fn evaluate(input: &QualityInput, options: &QualityOptions) -> Result<Vec<QualityLine>, Error> {
+    evaluate_with_object(input, options, None)
+}
+
+/// Evaluates every grasp of `input`, against an object's wrench space where the TWS asks
+/// for one. Contacts are in the object's frame.
+pub fn evaluate_with_object(
+    input: &QualityInput,
+    options: &QualityOptions,
+    object: Option<&ObjectContext>,
+) -> Result<Vec<QualityLine>, Error> {
     if input.grasps.is_empty() {
         return Err(Error::NoGrasps);
     }
-    let tasks: Option<Vec<Wrench>> = match options.tws {
-        Tws::Sphere => None,
-        Tws::Wrenches => Some(
-            input
+    // With an object, torques are about its centre of mass unless the file says otherwise.
+    let defaulted;
+    let input = match object {
+        Some(o) if input.reference.is_none() => {
+            let c = o.mass.center_of_mass;
+            defaulted = QualityInput { reference: Some([c.x, c.y, c.z]), ..input.clone() };
+            &defaulted
+        }
+        _ => input,
+    };
+    let name = match options.tws {
+        Tws::Sphere => {
+            return (0..input.grasps.len()).map(|i| evaluate_one(input, i, options, None)).collect();
+        }
+        Tws::Wrenches => {
+            let tasks: Vec<Wrench> = input
                 .task_wrenches
                 .as_ref()
                 .ok_or(Error::MissingTasks)?
                 .iter()
                 .map(|t| Wrench::from_column_slice(t))
-                .collect(),
-        ),
+                .collect();
+            return (0..input.grasps.len()).map(|i| evaluate_one(input, i, options, Some(&tasks))).collect();
+        }
+        Tws::Ows => "ows",
+        Tws::OwsGravity => "ows+gravity",
+        Tws::OwsExact => "ows-exact",
     };
-    (0..input.grasps.len()).map(|i| evaluate_one(input, i, options, tasks.as_deref())).collect()
+    let object = object.ok_or(Error::NeedsObject { tws: name })?;
+    let exact = match options.tws {
+        Tws::OwsExact => Some(ows_ellipsoid::SampledOws::new(&object.ows)?),
+        _ => None,
+    };
+    (0..input.grasps.len()).map(|i| evaluate_ows(input, i, options, object, exact.as_ref())).collect()
+}
+
+fn verdict_of(q: &Quality) -> &'static str {
+    match q {
+        Quality::ForceClosure(_) => "force_closure",
+        Quality::NotForceClosure(_) => "not_force_closure",
+        Quality::Undecided(_) => "undecided",
+    }
+}
+
+fn evaluate_ows(
+    input: &QualityInput,
+    index: usize,
+    options: &QualityOptions,
+    object: &ObjectContext,
+    exact: Option<&ows_ellipsoid::SampledOws>,
+) -> Result<QualityLine, Error> {
+    let p = prepare(input, index)?;
+    let start = Instant::now();
+    let line = match exact {
+        None => {
+            let r = ows_ellipsoid::ows_quality(&p.grasp, p.friction, &object.ellipsoid, &options.config)?;
+            let b = r.quality.bounds();
+            QualityLine {
+                index,
+                force_closure: r.quality.is_force_closure(),
+                verdict: verdict_of(&r.quality).into(),
+                lower: b.lower,
+                upper: b.upper,
+                iterations: r.iterations,
+                vertices: r.n_vertices,
+                facets: r.n_facets,
+                worst_task: None,
+                micros: 0.0,
+            }
+        }
+        Some(exact) => {
+            let t = exact.quality(&p.grasp, p.friction, &options.config)?;
+            task_line(index, &t)
+        }
+    };
+    Ok(QualityLine { micros: start.elapsed().as_secs_f64() * 1e6, ..line })
+}
+
+fn task_line(index: usize, t: &wrench::TaskQuality) -> QualityLine {
+    let resists = t.bounds.lower > 0.0;
+    let verdict = if resists {
+        "force_closure"
+    } else if t.bounds.upper <= 0.0 {
+        "not_force_closure"
+    } else {
+        "undecided"
+    };
+    QualityLine {
+        index,
+        force_closure: resists,
+        verdict: verdict.into(),
+        lower: t.bounds.lower,
+        upper: t.bounds.upper,
+        iterations: t.iterations,
+        vertices: t.n_vertices,
+        facets: t.n_facets,
+        worst_task: Some(t.worst),
+        micros: 0.0,
+    }
 }
 
 fn evaluate_one(
@@ -226,15 +500,10 @@ fn evaluate_one(
                 .with_config(options.config);
             let r = eval.try_quality(&p.grasp).map_err(wrench_err)?;
             let b = r.quality.bounds();
-            let verdict = match r.quality {
-                Quality::ForceClosure(_) => "force_closure",
-                Quality::NotForceClosure(_) => "not_force_closure",
-                Quality::Undecided(_) => "undecided",
-            };
             QualityLine {
                 index,
                 force_closure: r.quality.is_force_closure(),
-                verdict: verdict.into(),
+                verdict: verdict_of(&r.quality).into(),
                 lower: b.lower,
                 upper: b.upper,
                 iterations: r.iterations,
@@ -274,26 +543,7 @@ fn evaluate_one(
                 }
             }
             .map_err(wrench_err)?;
-            let resists = tq.bounds.lower > 0.0;
-            let verdict = if resists {
-                "force_closure"
-            } else if tq.bounds.upper <= 0.0 {
-                "not_force_closure"
-            } else {
-                "undecided"
-            };
-            QualityLine {
-                index,
-                force_closure: resists,
-                verdict: verdict.into(),
-                lower: tq.bounds.lower,
-                upper: tq.bounds.upper,
-                iterations: tq.iterations,
-                vertices: tq.n_vertices,
-                facets: tq.n_facets,
-                worst_task: Some(tq.worst),
-                micros: 0.0,
-            }
+            task_line(index, &tq)
         }
     };
     Ok(QualityLine { micros: start.elapsed().as_secs_f64() * 1e6, ..line })

@@ -28,6 +28,13 @@ enum TwsArg {
     Sphere,
     /// The file's "task_wrenches".
     Wrenches,
+    /// The object's OWS through its enclosing ellipsoid (needs --object).
+    Ows,
+    /// The object's OWS and gravity through the ellipsoid (needs --object, a closed mesh).
+    #[value(name = "ows+gravity")]
+    OwsGravity,
+    /// The object's sampled OWS, exactly (needs --object; slower).
+    OwsExact,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -60,12 +67,75 @@ enum Command {
         /// Relative tolerance of the exact algorithm's bounds.
         #[arg(long, default_value_t = wrench::quality::DEFAULT_REL_TOL)]
         rel_tol: f64,
+        /// The object mesh (OBJ or STL) the contacts lie on, for the OWS task spaces.
+        #[arg(long)]
+        object: Option<String>,
+        #[command(flatten)]
+        object_options: ObjectArgs,
     },
+    /// Object meshes.
+    Object {
+        #[command(subcommand)]
+        command: ObjectCommand,
+    },
+}
+
+#[derive(clap::Args)]
+struct ObjectArgs {
+    /// Coordinate scale of the mesh file (0.001 for mm).
+    #[arg(long, default_value_t = 1.0)]
+    scale: f64,
+    /// OWS surface samples.
+    #[arg(long, default_value_t = 5000)]
+    samples: usize,
+    /// Seed of the OWS samples.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Density for the gravity term, in kg/m³.
+    #[arg(long, default_value_t = 1000.0)]
+    density: f64,
+    /// Weight c of gravity against a unit disturbance (eq. 6.5), in 1/N.
+    #[arg(long, default_value_t = 1.0)]
+    gravity_weight: f64,
+}
+
+#[derive(Subcommand)]
+enum ObjectCommand {
+    /// Prints a mesh's facts: size, validity, mass properties, OWS torque ellipsoid, sharp edges.
+    Info {
+        /// The mesh file (OBJ or STL).
+        file: String,
+        #[command(flatten)]
+        object_options: ObjectArgs,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn object_options(a: &ObjectArgs, gravity: bool, reference: Option<[f64; 3]>) -> cli::ObjectOptions {
+    cli::ObjectOptions {
+        scale: a.scale,
+        samples: a.samples,
+        seed: a.seed,
+        reference,
+        gravity: gravity.then_some((a.density, a.gravity_weight)),
+    }
 }
 
 fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     match args.command {
-        Command::Quality { input, method, edges, convention, tws, rel_tol } => {
+        Command::Object { command: ObjectCommand::Info { file, object_options: o, json } } => {
+            let ctx = cli::ObjectContext::load(&file, &object_options(&o, false, None))?;
+            let info = cli::ObjectInfo::new(&file, &ctx);
+            if json {
+                println!("{}", serde_json::to_string_pretty(&info)?);
+            } else {
+                print!("{}", info.text());
+            }
+            Ok(())
+        }
+        Command::Quality { input, method, edges, convention, tws, rel_tol, object, object_options: o } => {
             if !(rel_tol.is_finite() && rel_tol > 0.0) {
                 return Err(format!("--rel-tol must be positive, got {rel_tol}").into());
             }
@@ -83,11 +153,28 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                 tws: match tws {
                     TwsArg::Sphere => cli::Tws::Sphere,
                     TwsArg::Wrenches => cli::Tws::Wrenches,
+                    TwsArg::Ows => cli::Tws::Ows,
+                    TwsArg::OwsGravity => cli::Tws::OwsGravity,
+                    TwsArg::OwsExact => cli::Tws::OwsExact,
                 },
                 config: QualityConfig { rel_tol, ..QualityConfig::default() },
             };
             let file = cli::QualityInput::read(&input)?;
-            let lines = cli::evaluate(&file, &options)?;
+            let ctx = match &object {
+                Some(path) => {
+                    let gravity = matches!(tws, TwsArg::OwsGravity);
+                    let ctx = cli::ObjectContext::load(path, &object_options(&o, gravity, file.reference))?;
+                    if !ctx.report.is_closed_solid() {
+                        eprintln!(
+                            "warning: {path} is not a closed solid; r is its surface centroid ({:?})",
+                            ctx.report
+                        );
+                    }
+                    Some(ctx)
+                }
+                None => None,
+            };
+            let lines = cli::evaluate_with_object(&file, &options, ctx.as_ref())?;
             let mut out = std::io::stdout().lock();
             for line in lines {
                 writeln!(out, "{}", serde_json::to_string(&line)?)?;

@@ -1,0 +1,47 @@
+//! Suites over real third-party meshes in `../shared/data` (see its MANIFEST.md). They
+//! skip, saying why, when that folder is absent.
+
+use std::path::PathBuf;
+
+fn shared_objects() -> Option<PathBuf> {
+    let dir = tests::workspace_root().join("../shared/data/objects");
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        println!("skipped: {} is absent", dir.display());
+        None
+    }
+}
+
+#[test]
+fn real_meshes_load_validate_and_give_an_ows() {
+    let Some(dir) = shared_objects() else { return };
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "obj"))
+        .collect();
+    files.sort();
+    assert!(!files.is_empty());
+    for f in files {
+        let name = f.file_name().unwrap().to_string_lossy().to_string();
+        let opts = cli::ObjectOptions { samples: 800, ..cli::ObjectOptions::default() };
+        let ctx = cli::ObjectContext::load(f.to_str().unwrap(), &opts).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let r = &ctx.report;
+        // MANIFEST.md: the pybullet mugs are not watertight; the others are.
+        let open_expected = name.starts_with("pybullet_mug");
+        assert_eq!(!r.is_watertight(), open_expected, "{name}: {r:?}");
+        match ctx.mass.method {
+            object::MassMethod::Solid => assert!(ctx.mass.volume.unwrap() > 0.0, "{name}"),
+            object::MassMethod::SurfaceFallback => assert!(ctx.mass.volume.is_none(), "{name}"),
+        }
+        // The ellipsoid encloses the samples on open meshes too.
+        assert!(ctx.ows.wrenches().iter().all(|w| ctx.ellipsoid.level(w) <= 1.0 + 1e-9), "{name}");
+        let (lo, hi) = ctx.mesh.bounding_box();
+        let c = ctx.mass.center_of_mass;
+        for k in 0..3 {
+            assert!(lo[k] <= c[k] && c[k] <= hi[k], "{name}: centre of mass outside the box");
+        }
+        println!("{name}: {} triangles, {:?}, components {}", r.n_triangles, ctx.mass.method, r.components);
+    }
+}
