@@ -42,6 +42,35 @@ fn real_meshes_load_validate_and_give_an_ows() {
         for k in 0..3 {
             assert!(lo[k] <= c[k] && c[k] <= hi[k], "{name}: centre of mass outside the box");
         }
-        println!("{name}: {} triangles, {:?}, components {}", r.n_triangles, ctx.mass.method, r.components);
+        // Finite quality: random 4-contact grasps until one is force closure.
+        use rand::SeedableRng;
+        let sampler = object::SurfaceSampler::new(&ctx.mesh).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let friction = grasp::Friction::new(0.5).unwrap();
+        let mut found = None;
+        for _ in 0..200 {
+            let contacts = sampler
+                .samples(&ctx.mesh, 4, &mut rng)
+                .iter()
+                .map(|s| grasp::Contact::new(s.point.into(), s.normal.into_inner().into()).unwrap())
+                .collect();
+            let g = grasp::Grasp::new(contacts).unwrap();
+            let q =
+                ows_ellipsoid::ows_quality(&g, friction, &ctx.ellipsoid, &wrench::QualityConfig::default()).unwrap();
+            let b = q.quality.bounds();
+            assert!(b.lower.is_finite() && b.upper.is_finite() && b.lower <= b.upper, "{name}: {b:?}");
+            if q.quality.is_force_closure() {
+                found = Some(b);
+                break;
+            }
+        }
+        let b = found.unwrap_or_else(|| panic!("{name}: no force-closure grasp in 200"));
+        println!(
+            "{name}: {} triangles, {:?}, components {}, a Q_BF(OWS) of {:.4}",
+            r.n_triangles,
+            ctx.mass.method,
+            r.components,
+            b.mid()
+        );
     }
 }

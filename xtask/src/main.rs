@@ -11,6 +11,10 @@ const TASKS: &[(&str, &str)] = &[
         "ows-error [--grasps N] [--samples N] [--seed S]",
         "error of the OWS ellipsoid measure against the exact sampled OWS, and its change with r (docs/ows-ellipsoid.md)",
     ),
+    (
+        "bench-ows [--grasps N]",
+        "time to build the OWS ellipsoid of a 16k-triangle mesh, and Q_BF(OWS) per grasp against the sphere case (docs/benchmarks.md)",
+    ),
     ("primitives [--check]", "write the procedural test objects to objects/*.obj (or check that they are current)"),
     ("q2-error [--grasps N] [--seed S]", "error of Q1(m) and Q2(m) against the exact Q, m = 4…64 (docs/benchmarks.md)"),
     (
@@ -42,6 +46,7 @@ fn main() -> std::process::ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("primitives") => primitives(&args[1..]),
         Some("ows-error") => ows_error(&args[1..]),
+        Some("bench-ows") => bench_ows(&args[1..]),
         Some("q2-error") => q2_error(&args[1..]),
         Some("bench-quality") => bench_quality(&args[1..]),
         Some(other) => Err(format!("unknown task {other:?}")),
@@ -232,12 +237,12 @@ fn ows_error(args: &[String]) -> Result<(), String> {
         "Q_BF against the OWS ellipsoid (§6.4) and against the exact sampled OWS, {samples} surface samples per object, {n_grasps} random force-closure 4-contact grasps per object, μ = {MU}, r = centre of mass, seed {seed}."
     );
     println!(
-        "Error is (Q_exact − Q_ellipsoid)/Q_exact (the ellipsoid encloses the OWS, so it is ≥ 0 up to the tolerances). r shift: the largest relative change of Q_ellipsoid when r moves by 10 % of the object's size along x, y or z (Q_exact does not change).\n"
+        "Ratio is Q_ellipsoid / Q_exact (the ellipsoid encloses the OWS, so it is at most 1 up to the tolerances). r shift: the largest relative change of Q_ellipsoid when r moves by 10 % of the object's size along x, y or z (Q_exact does not change).\n"
     );
     println!(
-        "| object | torque rank | error median | error max | r shift median | r shift max | ms ellipsoid | ms exact |"
+        "| object | torque rank | ratio min | ratio median | ratio max | r shift median | r shift max | ms ellipsoid | ms exact |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for p in object::primitives::all() {
         let mesh = &p.mesh;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -282,7 +287,7 @@ fn ows_error(args: &[String]) -> Result<(), String> {
             let x = exact.quality(&grasp, friction, &cfg).map_err(|e| e.to_string())?.bounds;
             t_exact += t.elapsed().as_secs_f64();
             t_ell += dt_ell;
-            errors.push((x.mid() - a.mid()) / x.mid());
+            errors.push(a.mid() / x.mid());
             let worst = shifted
                 .iter()
                 .map(|e| {
@@ -294,22 +299,91 @@ fn ows_error(args: &[String]) -> Result<(), String> {
             shifts.push(worst);
         }
         if errors.is_empty() {
-            println!("| {} | {} | – | – | – | – | – | – |", p.name, ellipsoid.torque_ellipsoid().rank);
+            println!("| {} | {} | – | – | – | – | – | – | – |", p.name, ellipsoid.torque_ellipsoid().rank);
             continue;
         }
         errors.sort_by(f64::total_cmp);
         shifts.sort_by(f64::total_cmp);
         let n = errors.len() as f64;
         println!(
-            "| {} | {} | {:.1} % | {:.1} % | {:.1} % | {:.1} % | {:.1} | {:.0} |",
+            "| {} | {} | {:.3} | {:.3} | {:.3} | {:.1} % | {:.1} % | {:.1} | {:.0} |",
             p.name,
             ellipsoid.torque_ellipsoid().rank,
-            100.0 * quantile(&errors, 0.5),
-            100.0 * errors[errors.len() - 1],
+            errors[0],
+            quantile(&errors, 0.5),
+            errors[errors.len() - 1],
             100.0 * quantile(&shifts, 0.5),
             100.0 * shifts[shifts.len() - 1],
             1e3 * t_ell / n,
             1e3 * t_exact / n
+        );
+    }
+    Ok(())
+}
+
+fn bench_ows(args: &[String]) -> Result<(), String> {
+    use ows_ellipsoid::{ObjectWrenchSpace, OwsConfig, OwsEllipsoid, ows_quality};
+    let n = option(args, "--grasps", 500)? as usize;
+    let friction = Friction::new(MU).expect("valid");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut meshes = vec![("objects/sphere.obj (bundled)".to_string(), root.join("objects/sphere.obj"))];
+    let shared = root.join("../shared/data/objects/ycb_006_mustard_bottle.obj");
+    if shared.exists() {
+        meshes.push(("YCB mustard bottle (../shared/data)".to_string(), shared));
+    }
+    println!(
+        "OWS ellipsoid build (5000 surface samples, Khachiyan tolerance 1e-5) and per-grasp Q_BF, {n} random force-closure 4-contact grasps, μ = {MU}, r = centre of mass; one thread.\n"
+    );
+    println!(
+        "| mesh | triangles | sample OWS ms | ellipsoid ms | Q_BF(OWS) median µs | sphere median µs | Q_BF(OWS) FC-only median µs |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for (name, path) in meshes {
+        let mut mesh = object::Mesh::load(&path, object::LoadOptions::default()).map_err(|e| e.to_string())?;
+        mesh.orient();
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let t = Instant::now();
+        let ows = ObjectWrenchSpace::sample(&mesh, &OwsConfig::default(), &mut rng).map_err(|e| e.to_string())?;
+        let t_ows = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let e = OwsEllipsoid::new(&ows, None).map_err(|e| e.to_string())?;
+        let t_ell = t.elapsed().as_secs_f64();
+        let sphere = SphereEvaluator::new(friction, *ows.reference(), Method::Exact).expect("valid");
+        let sampler = object::SurfaceSampler::new(&mesh).ok_or("no area")?;
+        let (mut q_ows, mut q_sph, mut q_fc) = (Vec::new(), Vec::new(), Vec::new());
+        let fc_only = QualityConfig { goal: Goal::ForceClosure, ..QualityConfig::default() };
+        while q_ows.len() < n {
+            let contacts = sampler
+                .samples(&mesh, 4, &mut rng)
+                .iter()
+                .map(|s| Contact::new(s.point.into(), s.normal.into_inner().into()).expect("finite"))
+                .collect();
+            let g = Grasp::new(contacts).expect("non-empty");
+            let t = Instant::now();
+            let r = ows_quality(&g, friction, &e, &QualityConfig::default()).map_err(|e| e.to_string())?;
+            let dt = t.elapsed().as_secs_f64() * 1e6;
+            if !r.quality.is_force_closure() {
+                continue;
+            }
+            q_ows.push(dt);
+            let t = Instant::now();
+            let _ = sphere.quality(&g);
+            q_sph.push(t.elapsed().as_secs_f64() * 1e6);
+            let t = Instant::now();
+            let _ = ows_quality(&g, friction, &e, &fc_only);
+            q_fc.push(t.elapsed().as_secs_f64() * 1e6);
+        }
+        for v in [&mut q_ows, &mut q_sph, &mut q_fc] {
+            v.sort_by(f64::total_cmp);
+        }
+        println!(
+            "| {name} | {} | {:.1} | {:.1} | {:.0} | {:.0} | {:.0} |",
+            mesh.triangles().len(),
+            1e3 * t_ows,
+            1e3 * t_ell,
+            quantile(&q_ows, 0.5),
+            quantile(&q_sph, 0.5),
+            quantile(&q_fc, 0.5)
         );
     }
     Ok(())

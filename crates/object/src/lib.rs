@@ -1,5 +1,5 @@
 //! Object geometry for grasp analysis (chapter §6.2.3, §6.5, §6.6.1): triangle meshes
-//! from OBJ and STL files, validation and orientation, mass properties, area-weighted
+//! from OBJ, STL and PLY files, validation and orientation, mass properties, area-weighted
 //! surface sampling with outward normals, sharp edges for the planner's edge check, and
 //! the procedural test objects of figs. 6.12–6.13.
 //!
@@ -53,7 +53,7 @@ pub enum Error {
     #[error("cannot parse {path}: {message}")]
     Parse { path: String, message: String },
     /// The file's extension is not a supported format.
-    #[error("{path}: unsupported mesh format (use .obj or .stl)")]
+    #[error("{path}: unsupported mesh format (use .obj, .stl or .ply)")]
     Format { path: String },
     /// The scale factor must be positive and finite.
     #[error("scale must be positive and finite, got {scale}")]

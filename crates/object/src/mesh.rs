@@ -65,7 +65,7 @@ impl Mesh {
         (b - a).cross(&(c - a))
     }
 
-    /// Reads an OBJ or STL file (by extension, case-insensitive); n-gons are
+    /// Reads an OBJ, STL or PLY file (by extension, case-insensitive); n-gons are
     /// fan-triangulated and identical vertices merged.
     pub fn load(path: impl AsRef<Path>, options: LoadOptions) -> Result<Self, Error> {
         let path = path.as_ref();
@@ -88,6 +88,10 @@ impl Mesh {
                 let triangles = stl.faces.iter().map(|f| f.vertices.map(|i| i as u32)).collect();
                 Self::new(vertices, triangles).map_err(|e| e.in_file(&name))?
             }
+            Some("ply") => {
+                let file = std::fs::File::open(path).map_err(|source| Error::Io { path: name.clone(), source })?;
+                Self::from_ply_reader(&mut std::io::BufReader::new(file)).map_err(|e| e.in_file(&name))?
+            }
             _ => return Err(Error::Format { path: name }),
         };
         Ok(mesh.scaled(options.scale).welded())
@@ -106,6 +110,57 @@ impl Mesh {
             let base = vertices.len() as u32;
             vertices.extend(m.mesh.positions.chunks_exact(3).map(|p| Point3::new(p[0], p[1], p[2])));
             triangles.extend(m.mesh.indices.chunks_exact(3).map(|t| [t[0] + base, t[1] + base, t[2] + base]));
+        }
+        Self::new(vertices, triangles).map(Self::welded)
+    }
+
+    /// Parses a PLY file (ASCII or binary): `vertex` elements with `x`, `y`, `z` and `face`
+    /// elements with `vertex_indices` (or `vertex_index`); n-gons are fan-triangulated.
+    pub fn from_ply_reader(reader: &mut impl std::io::Read) -> Result<Self, Error> {
+        use ply_rs_bw::ply::Property as P;
+        let parse = |message: String| Error::Parse { path: String::new(), message };
+        let ply = ply_rs_bw::parser::Parser::<ply_rs_bw::ply::DefaultElement>::new()
+            .read_ply(reader)
+            .map_err(|e| parse(e.to_string()))?;
+        let scalar = |p: Option<&P>| -> Option<f64> {
+            Some(match p? {
+                P::Char(v) => f64::from(*v),
+                P::UChar(v) => f64::from(*v),
+                P::Short(v) => f64::from(*v),
+                P::UShort(v) => f64::from(*v),
+                P::Int(v) => f64::from(*v),
+                P::UInt(v) => f64::from(*v),
+                P::Float(v) => f64::from(*v),
+                P::Double(v) => *v,
+                _ => return None,
+            })
+        };
+        let mut vertices = Vec::new();
+        for (i, v) in ply.payload.get("vertex").map(Vec::as_slice).unwrap_or(&[]).iter().enumerate() {
+            let c = |k: &str| scalar(v.get(k)).ok_or_else(|| parse(format!("vertex {i} has no numeric {k}")));
+            vertices.push(Point3::new(c("x")?, c("y")?, c("z")?));
+        }
+        let mut triangles = Vec::new();
+        for (i, f) in ply.payload.get("face").map(Vec::as_slice).unwrap_or(&[]).iter().enumerate() {
+            let list: Vec<i64> = match f.get("vertex_indices").or_else(|| f.get("vertex_index")) {
+                Some(P::ListChar(v)) => v.iter().map(|&x| i64::from(x)).collect(),
+                Some(P::ListUChar(v)) => v.iter().map(|&x| i64::from(x)).collect(),
+                Some(P::ListShort(v)) => v.iter().map(|&x| i64::from(x)).collect(),
+                Some(P::ListUShort(v)) => v.iter().map(|&x| i64::from(x)).collect(),
+                Some(P::ListInt(v)) => v.iter().map(|&x| i64::from(x)).collect(),
+                Some(P::ListUInt(v)) => v.iter().map(|&x| i64::from(x)).collect(),
+                _ => return Err(parse(format!("face {i} has no integer vertex_indices list"))),
+            };
+            if list.len() < 3 {
+                return Err(parse(format!("face {i} has {} vertices", list.len())));
+            }
+            let idx: Vec<u32> = list
+                .iter()
+                .map(|&x| u32::try_from(x).map_err(|_| parse(format!("face {i} has index {x}"))))
+                .collect::<Result<_, _>>()?;
+            for k in 1..idx.len() - 1 {
+                triangles.push([idx[0], idx[k], idx[k + 1]]);
+            }
         }
         Self::new(vertices, triangles).map(Self::welded)
     }

@@ -127,6 +127,39 @@ fn stl_and_scale() {
 }
 
 #[test]
+fn ply_ascii_with_a_quad() {
+    // A unit cube as six quads in ASCII PLY.
+    let mut text = String::from(
+        "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n",
+    );
+    for i in 0..8 {
+        text += &format!("{} {} {}\n", i & 1, (i >> 1) & 1, (i >> 2) & 1);
+    }
+    for q in [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]] {
+        text += &format!("4 {} {} {} {}\n", q[0], q[1], q[2], q[3]);
+    }
+    let mut m = Mesh::from_ply_reader(&mut text.as_bytes()).unwrap();
+    assert_eq!(m.triangles().len(), 12);
+    m.orient().unwrap();
+    assert!((m.mass_properties().volume.unwrap() - 1.0).abs() < 1e-12);
+    let bad = text.replace("4 0 2 3 1", "4 0 2 3 -1");
+    assert!(Mesh::from_ply_reader(&mut bad.as_bytes()).is_err());
+}
+
+#[test]
+fn nan_and_zero_area_in_files() {
+    check_bad("v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "NaN vertex");
+    // A zero-area triangle loads, and the report counts it, so the mesh is not a solid.
+    let mut cube = primitives::cube().mesh.to_obj_string("");
+    cube += "f 1 1 2\n";
+    let m = Mesh::from_obj_str(&cube).unwrap();
+    let r = m.report();
+    assert_eq!(r.degenerate_triangles, 1);
+    assert!(!r.is_closed_solid());
+    assert_eq!(m.mass_properties().method, MassMethod::SurfaceFallback);
+}
+
+#[test]
 fn winding_is_reported_and_fixed() {
     let mut cube = primitives::cube().mesh;
     let good = cube.mass_properties().volume.unwrap();
