@@ -1,0 +1,172 @@
+//! The hand sidecar, `hand.toml`: what the URDF does not say about a hand.
+
+use crate::{Error, HandModel};
+use nalgebra::{Isometry3, Point3, Vector3};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The contact geometry of a fingertip, in its tip link's frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Tip {
+    /// A contact point on a pad: the point in m, the pad's outward normal and radius.
+    Pad { point: [f64; 3], normal: [f64; 3], radius: f64 },
+    /// A spherical tip: its centre in m and radius; the contact is where the object's
+    /// normal meets the sphere.
+    Sphere { center: [f64; 3], radius: f64 },
+}
+
+/// One finger.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FingerSpec {
+    /// A name, e.g. `"thumb"` or `"index"`.
+    pub name: String,
+    /// The URDF link the fingertip is fixed to.
+    pub tip_link: String,
+    /// The contact geometry.
+    pub tip: Tip,
+    /// True for the thumb (at most one finger).
+    #[serde(default)]
+    pub thumb: bool,
+    /// The largest force the fingertip can apply, in N.
+    pub max_force: f64,
+}
+
+/// The gripper constraints of the planner's second stage (§6.6.1), in m.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Constraints {
+    /// Smallest distance between two contacts.
+    pub min_contact_distance: f64,
+    /// Largest distance between two contacts.
+    pub max_contact_distance: f64,
+}
+
+/// The parsed sidecar.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sidecar {
+    /// The hand's name.
+    pub name: String,
+    /// The URDF, relative to the sidecar's folder.
+    pub urdf: String,
+    /// The fingers.
+    pub fingers: Vec<FingerSpec>,
+    /// The gripper constraints.
+    pub constraints: Constraints,
+}
+
+/// A finger resolved against the model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Finger {
+    /// Its sidecar entry.
+    pub spec: FingerSpec,
+    /// The tip link's index.
+    pub link: usize,
+}
+
+impl Finger {
+    /// The contact point in the tip link frame (for a sphere, its centre).
+    pub fn tip_point(&self) -> Vector3<f64> {
+        match self.spec.tip {
+            Tip::Pad { point, .. } => Vector3::from(point),
+            Tip::Sphere { center, .. } => Vector3::from(center),
+        }
+    }
+
+    /// The tip point in the root frame for link poses `poses`.
+    pub fn tip_in_root(&self, poses: &[Isometry3<f64>]) -> Point3<f64> {
+        poses[self.link] * Point3::from(self.tip_point())
+    }
+}
+
+/// A hand: its URDF model, fingers and constraints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hand {
+    /// The kinematic model.
+    pub model: HandModel,
+    /// The fingers, in sidecar order.
+    pub fingers: Vec<Finger>,
+    /// The gripper constraints.
+    pub constraints: Constraints,
+    /// The sidecar's name for the hand.
+    pub name: String,
+    /// The folder the hand was loaded from.
+    pub folder: PathBuf,
+}
+
+fn check_positive(what: String, value: f64) -> Result<(), Error> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::Sidecar { message: format!("{what} must be positive, got {value}") })
+    }
+}
+
+impl Hand {
+    /// Loads `hand.toml` from a hand folder (or a path to the sidecar itself) and its
+    /// URDF.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, Error> {
+        let path = path.as_ref();
+        let sidecar_path = if path.is_dir() { path.join("hand.toml") } else { path.to_path_buf() };
+        let folder = sidecar_path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        let text = std::fs::read_to_string(&sidecar_path)
+            .map_err(|source| Error::Io { path: sidecar_path.display().to_string(), source })?;
+        let sidecar: Sidecar = toml::from_str(&text)
+            .map_err(|e| Error::Sidecar { message: format!("{}: {e}", sidecar_path.display()) })?;
+        let model = HandModel::from_urdf_file(folder.join(&sidecar.urdf))?;
+        Self::new(model, sidecar, folder)
+    }
+
+    /// A hand from a model and a sidecar; checks that every tip link exists and the
+    /// numbers make sense.
+    pub fn new(model: HandModel, sidecar: Sidecar, folder: PathBuf) -> Result<Self, Error> {
+        if sidecar.fingers.is_empty() {
+            return Err(Error::Sidecar { message: "a hand needs at least one finger".into() });
+        }
+        if sidecar.fingers.iter().filter(|f| f.thumb).count() > 1 {
+            return Err(Error::Sidecar { message: "more than one finger is marked as the thumb".into() });
+        }
+        let c = sidecar.constraints;
+        check_positive("max_contact_distance".into(), c.max_contact_distance)?;
+        if !(c.min_contact_distance >= 0.0 && c.min_contact_distance <= c.max_contact_distance) {
+            return Err(Error::Sidecar {
+                message: format!(
+                    "min_contact_distance {} must lie in [0, max_contact_distance]",
+                    c.min_contact_distance
+                ),
+            });
+        }
+        let mut fingers = Vec::new();
+        for f in sidecar.fingers {
+            let link = model
+                .link_index(&f.tip_link)
+                .map_err(|_| Error::UnknownLink { joint: format!("finger {}", f.name), link: f.tip_link.clone() })?;
+            check_positive(format!("finger {} max_force", f.name), f.max_force)?;
+            match f.tip {
+                Tip::Pad { point, normal, radius } => {
+                    check_positive(format!("finger {} pad radius", f.name), radius)?;
+                    if !point.iter().all(|x| x.is_finite())
+                        || Vector3::from(normal).norm() < 1e-9
+                        || !normal.iter().all(|x| x.is_finite())
+                    {
+                        return Err(Error::Sidecar {
+                            message: format!(
+                                "finger {}: pad point {point:?} and normal {normal:?} must be finite, the normal non-zero",
+                                f.name
+                            ),
+                        });
+                    }
+                }
+                Tip::Sphere { center, radius } => {
+                    check_positive(format!("finger {} tip radius", f.name), radius)?;
+                    if !center.iter().all(|x| x.is_finite()) {
+                        return Err(Error::Sidecar {
+                            message: format!("finger {}: tip centre {center:?} must be finite", f.name),
+                        });
+                    }
+                }
+            }
+            fingers.push(Finger { spec: f, link });
+        }
+        Ok(Self { model, fingers, constraints: sidecar.constraints, name: sidecar.name, folder })
+    }
+}

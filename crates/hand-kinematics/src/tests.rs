@@ -1,0 +1,185 @@
+use super::*;
+use nalgebra::{Point3, Vector3};
+use proptest::prelude::*;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::path::{Path, PathBuf};
+
+fn hands_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../hands")
+}
+
+fn hand(name: &str) -> Hand {
+    Hand::load(hands_dir().join(name)).unwrap()
+}
+
+/// The joint vector with the named independent joints set and the rest zero.
+fn q_of(h: &Hand, values: &[(&str, f64)]) -> Vec<f64> {
+    let mut q = vec![0.0; h.model.n_dofs()];
+    for (name, v) in values {
+        let j = h.model.joint_index(name).unwrap();
+        q[h.model.joints()[j].dof.expect("independent")] = *v;
+    }
+    q
+}
+
+fn tip(h: &Hand, finger: &str, q: &[f64]) -> Point3<f64> {
+    let poses = h.model.forward(q).unwrap();
+    let f = h.fingers.iter().find(|f| f.spec.name == finger).unwrap();
+    poses[f.link] * Point3::origin()
+}
+
+fn close(a: Point3<f64>, b: [f64; 3], what: &str) {
+    // The URDFs carry angles to 9 significant digits.
+    assert!((a - Point3::from(b)).norm() < 1e-9, "{what}: {a:?} vs {b:?}");
+}
+
+#[test]
+fn dlr_forward_kinematics_by_hand() {
+    let h = hand("dlr_hand_ii");
+    assert_eq!(h.model.n_dofs(), 13, "4 × 3 finger DOF + the thumb's palm DOF");
+    // Straight middle finger: base at (0, 0, 0.1), length 75 + 40 + 40 mm along z.
+    close(tip(&h, "middle", &q_of(&h, &[])), [0.0, 0.0, 0.255], "straight");
+    // Flexion θ and medial φ (distal = φ by the 1:1 coupling): the planar chain in xz.
+    let (t, p) = (0.4, 0.3);
+    let q = q_of(&h, &[("middle_flexion", t), ("middle_medial", p)]);
+    let x = 0.075 * t.sin() + 0.04 * (t + p).sin() + 0.04 * (t + 2.0 * p).sin();
+    let z = 0.1 + 0.075 * t.cos() + 0.04 * (t + p).cos() + 0.04 * (t + 2.0 * p).cos();
+    close(tip(&h, "middle", &q), [x, 0.0, z], "flexed");
+    // Index: splayed −6° about x at y = −0.039; abduction adds to the splay.
+    let a = 0.2;
+    let q = q_of(&h, &[("index_abduction", a)]);
+    let s = (-6f64).to_radians() + a;
+    close(tip(&h, "index", &q), [0.0, -0.039 - 0.155 * s.sin(), 0.1 + 0.155 * s.cos()], "abducted");
+    // The thumb's palm DOF turns its flexion plane: at 90° it curls toward +y.
+    let q = q_of(&h, &[("thumb_palm", std::f64::consts::FRAC_PI_2), ("thumb_flexion", std::f64::consts::FRAC_PI_2)]);
+    close(tip(&h, "thumb", &q), [0.02, -0.055 + 0.155, 0.035 + 0.01], "thumb opposed");
+}
+
+#[test]
+fn barrett_forward_kinematics_by_hand() {
+    let h = hand("barrett_bh8_like");
+    assert_eq!(h.model.n_dofs(), 4, "spread + 3 flexions");
+    let mimics = h.model.joints().iter().filter(|j| j.mimic.is_some()).count();
+    assert_eq!(mimics, 4, "spread of F2 and three distal couplings");
+    // F3 flexed by θ: the distal follows by 0.3443 θ; F3 curls toward +x from x = −0.025.
+    let t = 1.0;
+    let q = q_of(&h, &[("f3_proximal", t)]);
+    let d = 0.3443 * t;
+    let x = -0.025 + 0.07 * t.sin() + 0.056 * (t + d).sin();
+    let z = 0.07 * t.cos() + 0.056 * (t + d).cos();
+    close(tip(&h, "thumb", &q), [x, 0.0, z], "F3");
+    // Spread by σ: F1 and F2 turn about the palm normal in opposite senses, symmetric in y.
+    let q = q_of(&h, &[("f1_spread", 0.5), ("f1_proximal", 0.8), ("f2_proximal", 0.8)]);
+    let (a, b) = (tip(&h, "finger1", &q), tip(&h, "finger2", &q));
+    assert!((a.x - b.x).abs() < 1e-12 && (a.y + b.y).abs() < 1e-12 && (a.z - b.z).abs() < 1e-12, "{a:?} {b:?}");
+}
+
+#[test]
+fn parallel_jaw_forward_kinematics_by_hand() {
+    let h = hand("parallel_jaw");
+    assert_eq!(h.model.n_dofs(), 1);
+    let q = q_of(&h, &[("left_slide", 0.03)]);
+    close(tip(&h, "left", &q), [0.0, 0.03, 0.04], "left");
+    close(tip(&h, "right", &q), [0.0, -0.03, 0.04], "right");
+    assert!(h.model.within_limits(&q, 0.0).unwrap());
+    assert!(!h.model.within_limits(&[0.05], 0.0).unwrap());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, rng_seed: proptest::test_runner::RngSeed::Fixed(32), ..ProptestConfig::default() })]
+
+    /// The Jacobian against central finite differences of the forward kinematics, for
+    /// every fingertip of every bundled hand.
+    #[test]
+    fn jacobian_matches_finite_differences(seed in any::<u64>(), which in 0usize..3) {
+        let h = hand(["dlr_hand_ii", "barrett_bh8_like", "parallel_jaw"][which]);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let q: Vec<f64> = h.model.limits().iter().map(|&(lo, hi)| rng.random_range(lo..=hi)).collect();
+        for f in &h.fingers {
+            let p = f.tip_point();
+            let jac = h.model.jacobian(&q, f.link, &p).unwrap();
+            for k in 0..q.len() {
+                let e = 1e-6;
+                let (mut qp, mut qm) = (q.clone(), q.clone());
+                qp[k] += e;
+                qm[k] -= e;
+                let xp = h.model.forward(&qp).unwrap()[f.link] * Point3::from(p);
+                let xm = h.model.forward(&qm).unwrap()[f.link] * Point3::from(p);
+                let fd = (xp - xm) / (2.0 * e);
+                let col = Vector3::new(jac[(0, k)], jac[(1, k)], jac[(2, k)]);
+                prop_assert!((fd - col).norm() < 1e-6, "{} dof {}: {:?} vs {:?}", f.spec.name, k, fd, col);
+            }
+        }
+    }
+}
+
+fn bad(urdf: &str) -> Error {
+    HandModel::from_urdf_str(urdf, Path::new(".")).unwrap_err()
+}
+
+const L: &str = r#"<link name="a"/><link name="b"/>"#;
+
+#[test]
+fn invalid_models_are_typed_errors() {
+    let j = |body: &str| format!(r#"<robot name="r">{L}{body}</robot>"#);
+    assert!(matches!(
+        bad(&j(r#"<joint name="j" type="floating"><parent link="a"/><child link="b"/></joint>"#)),
+        Error::UnsupportedJoint { .. }
+    ));
+    assert!(matches!(
+        bad(&j(r#"<joint name="j" type="fixed"><parent link="a"/><child link="zz"/></joint>"#)),
+        Error::UnknownLink { .. }
+    ));
+    let e = bad(&j(
+        r#"<joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="0" upper="1" effort="1" velocity="1"/><mimic joint="ghost"/></joint>"#,
+    ));
+    assert!(matches!(e, Error::UnknownJoint { ref name, .. } if name == "ghost"), "{e}");
+    assert!(matches!(
+        bad(&j(
+            r#"<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>"#
+        )),
+        Error::ZeroAxis { .. }
+    ));
+    assert!(matches!(
+        bad(&j(
+            r#"<joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="1" upper="0" effort="1" velocity="1"/></joint>"#
+        )),
+        Error::BadLimits { .. }
+    ));
+    assert!(matches!(bad(&format!(r#"<robot name="r">{L}</robot>"#)), Error::MultipleRoots { .. }));
+    assert!(matches!(bad(r#"<robot name="r"><link name="a"/><link name="a"/></robot>"#), Error::DuplicateLink { .. }));
+    // A cycle: a → b → a, no root.
+    let cyc = j(
+        r#"<joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint><joint name="j2" type="fixed"><parent link="b"/><child link="a"/></joint>"#,
+    );
+    assert!(matches!(bad(&cyc), Error::NoRoot | Error::Cycle { .. }));
+    // Mimic loop.
+    let three = r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
+      <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><limit lower="0" upper="1" effort="1" velocity="1"/><mimic joint="j2"/></joint>
+      <joint name="j2" type="revolute"><parent link="b"/><child link="c"/><limit lower="0" upper="1" effort="1" velocity="1"/><mimic joint="j1"/></joint></robot>"#;
+    assert!(matches!(bad(three), Error::MimicCycle { .. }));
+    let h = hand("parallel_jaw");
+    assert!(matches!(h.model.forward(&[0.0, 1.0]), Err(Error::JointCount { expected: 1, got: 2 })));
+    assert!(matches!(h.model.forward(&[f64::NAN]), Err(Error::NonFinite { .. })));
+    assert!(matches!(Hand::load(hands_dir().join("nonexistent")), Err(Error::Io { .. })));
+}
+
+#[test]
+fn mimic_defaults_and_package_paths() {
+    // A mimic without multiplier or offset follows 1:1; package:// paths resolve in
+    // the URDF's folder.
+    let urdf = r#"<robot name="r"><link name="a"><visual><geometry><mesh filename="package://hand/meshes/x.stl" scale="0.001 0.001 0.001"/></geometry></visual></link><link name="b"/><link name="c"/>
+      <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="j2" type="revolute"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="j1"/></joint></robot>"#;
+    let m = HandModel::from_urdf_str(urdf, Path::new("/some/hand")).unwrap();
+    assert_eq!(m.n_dofs(), 1);
+    assert_eq!(m.joint_values(&[0.3]).unwrap(), vec![0.3, 0.3]);
+    match &m.links()[0].visual[0].geometry {
+        Geometry::Mesh { path, scale } => {
+            assert_eq!(path, &PathBuf::from("/some/hand/meshes/x.stl"));
+            assert_eq!(scale, &[0.001; 3]);
+        }
+        g => panic!("{g:?}"),
+    }
+}
