@@ -1,5 +1,7 @@
 //! Workspace tests, by topic. They read only `hands/` and `objects/` and use fixed seeds.
 
 mod cli_quality;
+mod hands;
 mod objects;
 mod shared_data;
+mod shared_hands;

@@ -563,3 +563,201 @@ pub fn method(name: &str, edges: usize, convention: EdgeConvention) -> Option<Me
         _ => None,
     }
 }
+
+/// A hand as `grasp hand` reads it: a folder with `hand.toml`, a sidecar file, or a bare
+/// URDF (file, or the only `.urdf` in a folder).
+#[derive(Debug, Clone)]
+pub struct LoadedHand {
+    /// The model.
+    pub model: hand_kinematics::HandModel,
+    /// The sidecar's view, when there is one.
+    pub hand: Option<hand_kinematics::Hand>,
+}
+
+impl LoadedHand {
+    /// Loads a hand path.
+    pub fn load(path: &str) -> Result<Self, HandError> {
+        let p = std::path::Path::new(path);
+        let sidecar = if p.is_dir() { p.join("hand.toml") } else { p.to_path_buf() };
+        if sidecar.extension().is_some_and(|e| e == "toml") && sidecar.exists() {
+            let hand = hand_kinematics::Hand::load(&sidecar)?;
+            return Ok(Self { model: hand.model.clone(), hand: Some(hand) });
+        }
+        let urdf = if p.is_dir() {
+            let mut found: Vec<_> = std::fs::read_dir(p)
+                .map_err(|source| hand_kinematics::Error::Io { path: path.to_string(), source })?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.extension().is_some_and(|e| e == "urdf"))
+                .collect();
+            found.sort();
+            match found.len() {
+                1 => found.remove(0),
+                n => return Err(HandError::NoUrdf { path: path.to_string(), found: n }),
+            }
+        } else {
+            p.to_path_buf()
+        };
+        Ok(Self { model: hand_kinematics::HandModel::from_urdf_file(urdf)?, hand: None })
+    }
+}
+
+/// Errors of `grasp hand`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum HandError {
+    /// The model or sidecar failed.
+    #[error(transparent)]
+    Hand(#[from] hand_kinematics::Error),
+    /// A folder without a sidecar must hold exactly one URDF.
+    #[error("{path}: no hand.toml, and {found} .urdf files (need exactly one)")]
+    NoUrdf { path: String, found: usize },
+    /// A `--joints` entry that does not parse.
+    #[error("--joints: {message}")]
+    Joints { message: String },
+}
+
+/// One joint in `grasp hand info`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JointInfo {
+    /// Name.
+    pub name: String,
+    /// revolute, continuous, prismatic or fixed.
+    pub kind: String,
+    /// Lower limit (rad or m), when finite.
+    pub lower: Option<f64>,
+    /// Upper limit (rad or m), when finite.
+    pub upper: Option<f64>,
+    /// `(joint, multiplier, offset)` of a mimic joint.
+    pub mimic: Option<(String, f64, f64)>,
+    /// Parent and child links.
+    pub parent: String,
+    /// Child link.
+    pub child: String,
+}
+
+/// What `grasp hand info` prints.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HandInfo {
+    /// The robot (or sidecar) name.
+    pub name: String,
+    /// Link count.
+    pub links: usize,
+    /// Every joint.
+    pub joints: Vec<JointInfo>,
+    /// Independent DOF.
+    pub dofs: usize,
+    /// Movable joints, mimics included.
+    pub movable: usize,
+    /// Fingertips from the sidecar: `(finger, link, thumb, max force N)`.
+    pub fingertips: Vec<(String, String, bool, f64)>,
+    /// Leaf links: fingertip candidates when there is no sidecar.
+    pub leaf_links: Vec<String>,
+    /// Problems worth knowing: missing meshes, zero-range joints, no sidecar.
+    pub warnings: Vec<String>,
+}
+
+impl HandInfo {
+    /// Collects the facts.
+    pub fn new(h: &LoadedHand) -> Self {
+        use hand_kinematics::JointKind;
+        let m = &h.model;
+        let name_of = |l: usize| m.links()[l].name.clone();
+        let joints: Vec<JointInfo> = m
+            .joints()
+            .iter()
+            .map(|j| JointInfo {
+                name: j.name.clone(),
+                kind: format!("{:?}", j.kind).to_lowercase(),
+                lower: j.lower.is_finite().then_some(j.lower).filter(|_| j.kind != JointKind::Fixed),
+                upper: j.upper.is_finite().then_some(j.upper).filter(|_| j.kind != JointKind::Fixed),
+                mimic: j.mimic.map(|mm| (m.joints()[mm.joint].name.clone(), mm.multiplier, mm.offset)),
+                parent: name_of(j.parent),
+                child: name_of(j.child),
+            })
+            .collect();
+        let mut warnings = Vec::new();
+        for j in m.joints() {
+            if matches!(j.kind, JointKind::Revolute | JointKind::Prismatic) && j.lower == j.upper {
+                warnings.push(format!("joint {} has a zero range [{}, {}]", j.name, j.lower, j.upper));
+            }
+        }
+        for l in m.links() {
+            for s in l.collision.iter().chain(&l.visual) {
+                if let hand_kinematics::Geometry::Mesh { path, .. } = &s.geometry
+                    && !path.exists()
+                {
+                    warnings.push(format!("link {}: mesh {} is missing", l.name, path.display()));
+                }
+            }
+        }
+        if h.hand.is_none() {
+            warnings.push("no hand.toml sidecar: the leaf links are fingertip candidates".into());
+        }
+        Self {
+            name: h.hand.as_ref().map_or_else(|| m.name().to_string(), |x| x.name.clone()),
+            links: m.links().len(),
+            movable: m.joints().iter().filter(|j| j.kind != JointKind::Fixed).count(),
+            dofs: m.n_dofs(),
+            joints,
+            fingertips: h.hand.as_ref().map_or_else(Vec::new, |x| {
+                x.fingers
+                    .iter()
+                    .map(|f| (f.spec.name.clone(), f.spec.tip_link.clone(), f.spec.thumb, f.spec.max_force))
+                    .collect()
+            }),
+            leaf_links: m.leaf_links().into_iter().map(name_of).collect(),
+            warnings,
+        }
+    }
+
+    /// A human-readable summary.
+    pub fn text(&self) -> String {
+        let mut s =
+            format!("hand {}: {} links, {} movable joints, {} DOF\n", self.name, self.links, self.movable, self.dofs);
+        for j in &self.joints {
+            let range = match (j.lower, j.upper) {
+                (Some(lo), Some(hi)) => format!(" [{lo:.4}, {hi:.4}]"),
+                _ => String::new(),
+            };
+            let mimic = j.mimic.as_ref().map_or(String::new(), |(t, k, o)| format!(" mimics {t} ×{k} {o:+}"));
+            s += &format!("  joint {:28} {:10}{range}{mimic}  {} -> {}\n", j.name, j.kind, j.parent, j.child);
+        }
+        for (f, l, thumb, force) in &self.fingertips {
+            s += &format!("  finger {f:10} tip {l}{} max {force} N\n", if *thumb { " (thumb)" } else { "" });
+        }
+        s += &format!("  leaf links: {}\n", self.leaf_links.join(", "));
+        for w in &self.warnings {
+            s += &format!("  warning: {w}\n");
+        }
+        s
+    }
+}
+
+/// Parses `--joints`: either `name=value` pairs (others 0) or one value per DOF in order,
+/// comma-separated.
+pub fn parse_joints(model: &hand_kinematics::HandModel, text: &str) -> Result<Vec<f64>, HandError> {
+    let mut q = vec![0.0; model.n_dofs()];
+    if text.trim().is_empty() {
+        return Ok(q);
+    }
+    let items: Vec<&str> = text.split(',').map(str::trim).collect();
+    let num = |s: &str| s.parse::<f64>().map_err(|_| HandError::Joints { message: format!("{s:?} is not a number") });
+    if items.iter().all(|i| i.contains('=')) {
+        for i in items {
+            let (name, v) = i.split_once('=').expect("checked");
+            let j = model.joint_index(name.trim())?;
+            let dof = model.joints()[j]
+                .dof
+                .ok_or_else(|| HandError::Joints { message: format!("{name} is not an independent joint") })?;
+            q[dof] = num(v.trim())?;
+        }
+    } else {
+        if items.len() != q.len() {
+            return Err(HandError::Joints { message: format!("{} values for {} DOF", items.len(), q.len()) });
+        }
+        for (k, i) in items.iter().enumerate() {
+            q[k] = num(i)?;
+        }
+    }
+    Ok(q)
+}

@@ -73,6 +73,11 @@ enum Command {
         #[command(flatten)]
         object_options: ObjectArgs,
     },
+    /// Hand models.
+    Hand {
+        #[command(subcommand)]
+        command: HandCommand,
+    },
     /// Object meshes.
     Object {
         #[command(subcommand)]
@@ -97,6 +102,26 @@ struct ObjectArgs {
     /// Weight c of gravity against a unit disturbance (eq. 6.5), in 1/N.
     #[arg(long, default_value_t = 1.0)]
     gravity_weight: f64,
+}
+
+#[derive(Subcommand)]
+enum HandCommand {
+    /// Prints a hand: links, joints, DOF, fingertips and warnings.
+    Info {
+        /// A hand folder (with hand.toml), a sidecar, or a URDF.
+        path: String,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Prints the fingertip poses (the leaf links' without a sidecar) for joint values.
+    Fk {
+        /// A hand folder (with hand.toml), a sidecar, or a URDF.
+        path: String,
+        /// `name=value,...` (others 0) or one value per DOF in order; rad or m.
+        #[arg(long, default_value = "")]
+        joints: String,
+    },
 }
 
 #[derive(Subcommand)]
@@ -125,6 +150,51 @@ fn object_options(a: &ObjectArgs, gravity: bool, reference: Option<[f64; 3]>) ->
 
 fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     match args.command {
+        Command::Hand { command: HandCommand::Info { path, json } } => {
+            let h = cli::LoadedHand::load(&path)?;
+            let info = cli::HandInfo::new(&h);
+            if json {
+                println!("{}", serde_json::to_string_pretty(&info)?);
+            } else {
+                print!("{}", info.text());
+            }
+            Ok(())
+        }
+        Command::Hand { command: HandCommand::Fk { path, joints } } => {
+            let h = cli::LoadedHand::load(&path)?;
+            let q = cli::parse_joints(&h.model, &joints)?;
+            if !h.model.within_limits(&q, 1e-9)? {
+                eprintln!("warning: the joint values are outside the limits");
+            }
+            let poses = h.model.forward(&q)?;
+            let rows: Vec<(String, usize, nalgebra::Vector3<f64>)> = match &h.hand {
+                Some(hand) => hand.fingers.iter().map(|f| (f.spec.name.clone(), f.link, f.tip_point())).collect(),
+                None => h
+                    .model
+                    .leaf_links()
+                    .into_iter()
+                    .map(|l| (h.model.links()[l].name.clone(), l, nalgebra::Vector3::zeros()))
+                    .collect(),
+            };
+            for (name, link, p) in rows {
+                let pose = poses[link];
+                let x = pose * nalgebra::Point3::from(p);
+                let r = pose.rotation.coords;
+                println!(
+                    "{{\"finger\":{:?},\"link\":{:?},\"point\":[{:.6},{:.6},{:.6}],\"rotation_xyzw\":[{:.6},{:.6},{:.6},{:.6}]}}",
+                    name,
+                    h.model.links()[link].name,
+                    x.x,
+                    x.y,
+                    x.z,
+                    r[0],
+                    r[1],
+                    r[2],
+                    r[3]
+                );
+            }
+            Ok(())
+        }
         Command::Object { command: ObjectCommand::Info { file, object_options: o, json } } => {
             let ctx = cli::ObjectContext::load(&file, &object_options(&o, false, None))?;
             let info = cli::ObjectInfo::new(&file, &ctx);
