@@ -255,3 +255,6 @@ mod tests {
         assert_eq!(Grasp::new(vec![]), Err(Error::EmptyGrasp));
     }
 }
+
+mod configure;
+pub use configure::{HandConfiguration, HandConfigurator, Rejection};

@@ -17,9 +17,11 @@
 //! # Ok::<(), hand_kinematics::Error>(())
 //! ```
 
+mod ik;
 mod model;
 mod sidecar;
 
+pub use ik::{IkConfig, IkSolver};
 pub use model::{Geometry, HandModel, Joint, JointKind, Link, Mimic, Shape, resolve_mesh_path};
 pub use sidecar::{Constraints, Finger, FingerSpec, Hand, Sidecar, Tip};
 

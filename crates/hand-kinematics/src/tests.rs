@@ -183,3 +183,81 @@ fn mimic_defaults_and_package_paths() {
         g => panic!("{g:?}"),
     }
 }
+
+/// Random feasible configurations, their fingertip contacts (pad normals reversed), and
+/// the solver started from random joints: the fraction solved to 0.1 mm.
+fn round_trip(name: &str, samples: usize) -> (usize, usize, f64) {
+    let h = hand(name);
+    let solver = IkSolver::new(h.clone(), IkConfig { seed: 7, ..IkConfig::default() });
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let (mut solved, mut worst) = (0, 0.0f64);
+    for _ in 0..samples {
+        let q: Vec<f64> = h.model.limits().iter().map(|&(lo, hi)| rng.random_range(lo..=hi)).collect();
+        let poses = h.model.forward(&q).unwrap();
+        let palm = nalgebra::Isometry3::new(
+            Vector3::from_fn(|_, _| rng.random_range(-0.1..0.1)),
+            Vector3::from_fn(|_, _| rng.random_range(-3.0..3.0)),
+        );
+        let contacts: Vec<grasp::Contact> = h
+            .fingers
+            .iter()
+            .map(|f| {
+                let p = palm * f.tip_in_root(&poses);
+                let n = match f.spec.tip {
+                    Tip::Pad { normal, .. } => -(palm.rotation * (poses[f.link].rotation * Vector3::from(normal))),
+                    Tip::Sphere { .. } => unreachable!("bundled hands have pads"),
+                };
+                grasp::Contact::new(p.coords.into(), n.into()).unwrap()
+            })
+            .collect();
+        let assignment: Vec<usize> = (0..h.fingers.len()).collect();
+        if let Ok(c) = solver.solve_assigned(&contacts, &assignment) {
+            assert!(h.model.within_limits(&c.joints, 1e-9).unwrap());
+            worst = worst.max(c.position_residual);
+            solved += 1;
+        }
+    }
+    (solved, samples, worst)
+}
+
+#[test]
+fn ik_round_trip_on_the_bundled_hands() {
+    for name in ["parallel_jaw", "barrett_bh8_like", "dlr_hand_ii"] {
+        let (solved, n, worst) = round_trip(name, 1000);
+        println!("{name}: {solved} of {n} solved, worst residual {:.3} mm", worst * 1e3);
+        assert!(solved as f64 >= 0.99 * n as f64, "{name}: {solved} of {n}");
+        assert!(worst <= 1e-4);
+    }
+}
+
+#[test]
+fn unreachable_contacts_are_rejected() {
+    use grasp::{Contact, Grasp, HandConfigurator, Rejection};
+    let solver = IkSolver::new(hand("dlr_hand_ii"), IkConfig::default());
+    // Four contacts 1 m apart: beyond the gripper constraints.
+    let far =
+        Grasp::new((0..4).map(|i| Contact::new([i as f64, 0.0, 0.0], [0.0, 0.0, 1.0]).unwrap()).collect()).unwrap();
+    assert!(matches!(solver.configure(&far), Err(Rejection::Constraint { .. })));
+    // Within the constraints but a sphere of 17 cm diameter: more than the hand can span
+    // with pads facing inward, so the solver gives up within its iteration bound.
+    let r = 0.085;
+    let dirs = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]];
+    let big = Grasp::new(
+        dirs.iter()
+            .map(|d| {
+                let s = r / 3f64.sqrt();
+                Contact::new(d.map(|x| x * s), *d).unwrap()
+            })
+            .collect(),
+    )
+    .unwrap();
+    let e = solver.configure(&big).unwrap_err();
+    assert!(matches!(e, Rejection::Unreachable { .. }), "{e}");
+    assert!(e.to_string().contains("no IK solution"), "{e}");
+    // Too many contacts for the fingers.
+    let jaw = IkSolver::new(hand("parallel_jaw"), IkConfig::default());
+    let three =
+        Grasp::new((0..3).map(|i| Contact::new([0.0, 0.01 * i as f64, 0.0], [0.0, 1.0, 0.0]).unwrap()).collect())
+            .unwrap();
+    assert!(matches!(jaw.configure(&three), Err(Rejection::FingerCount { contacts: 3, fingers: 2 })));
+}

@@ -1,0 +1,381 @@
+//! Fingertip inverse kinematics (chapter §6.6.1, step 4): the palm pose and the joint
+//! vector that put each fingertip on its contact with the pad facing into the surface.
+//!
+//! Levenberg–Marquardt on the palm twist and the joints, with the joints clamped to
+//! their limits after every step; each restart draws a random joint vector and fits the
+//! palm pose to the contacts by a least-squares rigid fit of the fingertips (Kabsch).
+//! See `docs/ik.md`.
+
+use crate::{Finger, Hand, Tip};
+use grasp::{Contact, Grasp, HandConfiguration, HandConfigurator, Rejection};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Settings of the IK solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkConfig {
+    /// Levenberg–Marquardt iterations per restart.
+    pub max_iterations: usize,
+    /// Random restarts per finger assignment.
+    pub restarts: usize,
+    /// Finger assignments tried, best rigid fit first.
+    pub max_assignments: usize,
+    /// Accept a solution whose fingertips are all within this of their contacts, in m.
+    pub position_tolerance: f64,
+    /// Accept a solution whose pads all face the surface within this angle, in rad.
+    pub normal_tolerance: f64,
+    /// Weight of a pad-normal error against a position error, in m per rad.
+    pub normal_weight: f64,
+    /// Seed of the restarts; the same seed gives the same answer.
+    pub seed: u64,
+}
+
+impl Default for IkConfig {
+    fn default() -> Self {
+        Self {
+            max_iterations: 150,
+            restarts: 64,
+            max_assignments: 6,
+            position_tolerance: 1e-4,
+            normal_tolerance: 15f64.to_radians(),
+            normal_weight: 0.005,
+            seed: 1,
+        }
+    }
+}
+
+/// A fingertip IK solver for one hand.
+#[derive(Debug, Clone)]
+pub struct IkSolver {
+    hand: Hand,
+    config: IkConfig,
+    span: f64,
+}
+
+/// Where a finger must go: the tip point's target, and for a pad the inward normal.
+struct Target {
+    point: Vector3<f64>,
+    inward: Option<Vector3<f64>>,
+}
+
+fn target(finger: &Finger, c: &Contact) -> Target {
+    let p = c.point().coords;
+    let n = c.normal().into_inner();
+    match finger.spec.tip {
+        Tip::Pad { .. } => Target { point: p, inward: Some(-n) },
+        // A spherical tip touches the surface from outside: its centre is r along n.
+        Tip::Sphere { radius, .. } => Target { point: p + n * radius, inward: None },
+    }
+}
+
+fn pad_normal(finger: &Finger) -> Option<Vector3<f64>> {
+    match finger.spec.tip {
+        Tip::Pad { normal, .. } => Some(Vector3::from(normal).normalize()),
+        Tip::Sphere { .. } => None,
+    }
+}
+
+fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+}
+
+/// The rigid transform that best maps `from` onto `to` (Kabsch, least squares).
+fn kabsch(from: &[Vector3<f64>], to: &[Vector3<f64>]) -> Isometry3<f64> {
+    let n = from.len() as f64;
+    let cf = from.iter().sum::<Vector3<f64>>() / n;
+    let ct = to.iter().sum::<Vector3<f64>>() / n;
+    let mut h = Matrix3::zeros();
+    for (a, b) in from.iter().zip(to) {
+        h += (a - cf) * (b - ct).transpose();
+    }
+    let svd = h.svd(true, true);
+    let (u, vt) = (svd.u.expect("computed"), svd.v_t.expect("computed"));
+    let mut d = Matrix3::identity();
+    if (vt.transpose() * u.transpose()).determinant() < 0.0 {
+        d[(2, 2)] = -1.0;
+    }
+    let r = vt.transpose() * d * u.transpose();
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+    Isometry3::from_parts(Translation3::from(ct - rot * cf), rot)
+}
+
+impl IkSolver {
+    /// A solver for `hand`. Estimates the hand's span (the largest fingertip distance over
+    /// random configurations) once, for rejection messages.
+    pub fn new(hand: Hand, config: IkConfig) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+        let mut span = 0.0f64;
+        for _ in 0..256 {
+            let q = random_q(&hand, &mut rng);
+            if let Ok(poses) = hand.model.forward(&q) {
+                let tips: Vec<Point3<f64>> = hand.fingers.iter().map(|f| f.tip_in_root(&poses)).collect();
+                for a in &tips {
+                    for b in &tips {
+                        span = span.max((a - b).norm());
+                    }
+                }
+            }
+        }
+        Self { hand, config, span }
+    }
+
+    /// The hand.
+    pub fn hand(&self) -> &Hand {
+        &self.hand
+    }
+
+    /// The largest fingertip distance seen over random configurations, in m.
+    pub fn span(&self) -> f64 {
+        self.span
+    }
+
+    /// Solves for contacts with a fixed assignment (`assignment[i]` is the finger of
+    /// contact `i`), starting from `q0` and the rigid fit; returns the configuration and
+    /// whether it meets the tolerances.
+    fn solve_from(
+        &self,
+        contacts: &[Contact],
+        assignment: &[usize],
+        q0: Vec<f64>,
+    ) -> Option<(HandConfiguration, bool)> {
+        let fingers: Vec<&Finger> = assignment.iter().map(|&f| &self.hand.fingers[f]).collect();
+        let targets: Vec<Target> = fingers.iter().zip(contacts).map(|(f, c)| target(f, c)).collect();
+        let model = &self.hand.model;
+        let limits = model.limits();
+        let mut q = q0;
+        // Initial palm pose: fit tips (and a point along each pad normal) to the targets.
+        let poses = model.forward(&q).ok()?;
+        let (mut from, mut to) = (Vec::new(), Vec::new());
+        for (f, t) in fingers.iter().zip(&targets) {
+            let p = f.tip_in_root(&poses).coords;
+            from.push(p);
+            to.push(t.point);
+            if let (Some(n), Some(inward)) = (pad_normal(f), t.inward) {
+                let nh = poses[f.link].rotation * n;
+                from.push(p - nh * 0.02);
+                to.push(t.point - inward * 0.02);
+            }
+        }
+        let mut palm = kabsch(&from, &to);
+        let w = self.config.normal_weight;
+        let n = q.len();
+        let rows: usize = targets.iter().map(|t| if t.inward.is_some() { 6 } else { 3 }).sum();
+        let residual = |palm: &Isometry3<f64>, q: &[f64]| -> Option<(DVector<f64>, DMatrix<f64>, f64, f64)> {
+            let poses = model.forward(q).ok()?;
+            let mut r = DVector::zeros(rows);
+            let mut jac = DMatrix::zeros(rows, 6 + n);
+            let (mut worst_p, mut worst_n) = (0.0f64, 0.0f64);
+            let mut row = 0;
+            for (f, t) in fingers.iter().zip(&targets) {
+                let pl = f.tip_point();
+                let ph = poses[f.link] * Point3::from(pl);
+                let pw = palm * ph;
+                let e = pw.coords - t.point;
+                worst_p = worst_p.max(e.norm());
+                let jq = model.jacobian(q, f.link, &pl).ok()?;
+                let rot = palm.rotation.to_rotation_matrix();
+                let arm = pw.coords - palm.translation.vector;
+                for k in 0..3 {
+                    r[row + k] = e[k];
+                }
+                jac.view_mut((row, 0), (3, 3)).copy_from(&Matrix3::identity());
+                jac.view_mut((row, 3), (3, 3)).copy_from(&(-skew(&arm)));
+                let jl = rot.matrix() * jq.rows(0, 3);
+                jac.view_mut((row, 6), (3, n)).copy_from(&jl);
+                row += 3;
+                if let (Some(nl), Some(inward)) = (pad_normal(f), t.inward) {
+                    let nw = palm.rotation * (poses[f.link].rotation * nl);
+                    worst_n = worst_n.max(nw.dot(&inward).clamp(-1.0, 1.0).acos());
+                    let e = (nw - inward) * w;
+                    for k in 0..3 {
+                        r[row + k] = e[k];
+                    }
+                    let s = -skew(&nw) * w;
+                    jac.view_mut((row, 3), (3, 3)).copy_from(&s);
+                    let ja = s * (rot.matrix() * jq.rows(3, 3));
+                    jac.view_mut((row, 6), (3, n)).copy_from(&ja);
+                    row += 3;
+                }
+            }
+            Some((r, jac, worst_p, worst_n))
+        };
+        let (mut r, mut jac, mut wp, mut wn) = residual(&palm, &q)?;
+        let mut cost = r.norm_squared();
+        let mut lambda = 1e-3;
+        let ok = |wp: f64, wn: f64| wp <= self.config.position_tolerance && wn <= self.config.normal_tolerance;
+        for _ in 0..self.config.max_iterations {
+            if ok(wp, wn) && wp <= 0.1 * self.config.position_tolerance {
+                break;
+            }
+            let jtj = jac.transpose() * &jac;
+            let g = jac.transpose() * &r;
+            let mut a = jtj.clone();
+            for d in 0..a.nrows() {
+                a[(d, d)] += lambda * (jtj[(d, d)] + 1e-9);
+            }
+            let Some(step) = a.lu().solve(&(-g)) else { break };
+            let v = Vector3::new(step[0], step[1], step[2]);
+            let om = Vector3::new(step[3], step[4], step[5]);
+            let trial_palm = Isometry3::from_parts(
+                Translation3::from(palm.translation.vector + v),
+                UnitQuaternion::from_scaled_axis(om) * palm.rotation,
+            );
+            let trial_q: Vec<f64> = (0..n).map(|k| (q[k] + step[6 + k]).clamp(limits[k].0, limits[k].1)).collect();
+            let Some((r2, j2, wp2, wn2)) = residual(&trial_palm, &trial_q) else { break };
+            let c2 = r2.norm_squared();
+            if c2 < cost {
+                (palm, q, r, jac, wp, wn, cost) = (trial_palm, trial_q, r2, j2, wp2, wn2, c2);
+                lambda = (lambda / 3.0).max(1e-9);
+            } else {
+                lambda *= 4.0;
+                if lambda > 1e8 {
+                    break;
+                }
+            }
+        }
+        let config = HandConfiguration {
+            object_from_palm: palm,
+            joints: q,
+            assignment: assignment.to_vec(),
+            position_residual: wp,
+            normal_residual: wn,
+        };
+        Some((config, ok(wp, wn)))
+    }
+
+    /// Solves for contacts with a fixed finger assignment, with the configured restarts.
+    pub fn solve_assigned(&self, contacts: &[Contact], assignment: &[usize]) -> Result<HandConfiguration, Rejection> {
+        let mut rng = ChaCha8Rng::seed_from_u64(self.config.seed);
+        let mut best: Option<HandConfiguration> = None;
+        for _ in 0..self.config.restarts.max(1) {
+            let q0 = random_q(&self.hand, &mut rng);
+            if let Some((c, ok)) = self.solve_from(contacts, assignment, q0) {
+                if ok {
+                    return Ok(c);
+                }
+                if best.as_ref().is_none_or(|b| c.position_residual < b.position_residual) {
+                    best = Some(c);
+                }
+            }
+        }
+        Err(self.unreachable(contacts, best.map_or(f64::INFINITY, |b| b.position_residual)))
+    }
+
+    fn unreachable(&self, contacts: &[Contact], residual: f64) -> Rejection {
+        let mut apart = 0.0f64;
+        for a in contacts {
+            for b in contacts {
+                apart = apart.max((a.point() - b.point()).norm());
+            }
+        }
+        let detail = if apart > self.span {
+            format!("contacts {:.1} cm apart, hand span {:.1} cm", apart * 100.0, self.span * 100.0)
+        } else {
+            format!(
+                "contacts {:.1} cm apart, within the hand span of {:.1} cm, but no pose found",
+                apart * 100.0,
+                self.span * 100.0
+            )
+        };
+        Rejection::Unreachable { position_residual: residual, detail }
+    }
+}
+
+fn random_q(hand: &Hand, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    hand.model
+        .limits()
+        .iter()
+        .map(|&(lo, hi)| {
+            if lo.is_finite() && hi.is_finite() {
+                rng.random_range(lo..=hi)
+            } else {
+                rng.random_range(-std::f64::consts::PI..std::f64::consts::PI)
+            }
+        })
+        .collect()
+}
+
+/// Every ordered choice of `k` distinct fingers out of `n`.
+fn assignments(n: usize, k: usize) -> Vec<Vec<usize>> {
+    let mut out = Vec::new();
+    let mut cur = Vec::new();
+    fn rec(n: usize, k: usize, cur: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+        if cur.len() == k {
+            out.push(cur.clone());
+            return;
+        }
+        for f in 0..n {
+            if !cur.contains(&f) {
+                cur.push(f);
+                rec(n, k, cur, out);
+                cur.pop();
+            }
+        }
+    }
+    rec(n, k, &mut cur, &mut out);
+    out
+}
+
+impl HandConfigurator for IkSolver {
+    /// Checks the gripper constraints, then tries finger assignments in the order of how
+    /// well the fingertips of the zero configuration fit the contacts rigidly.
+    fn configure(&self, grasp: &Grasp) -> Result<HandConfiguration, Rejection> {
+        let contacts = grasp.contacts();
+        let n_fingers = self.hand.fingers.len();
+        if contacts.len() > n_fingers || contacts.len() < 2.min(n_fingers) {
+            return Err(Rejection::FingerCount { contacts: contacts.len(), fingers: n_fingers });
+        }
+        let c = self.hand.constraints;
+        for (i, a) in contacts.iter().enumerate() {
+            for b in &contacts[i + 1..] {
+                let d = (a.point() - b.point()).norm();
+                if d < c.min_contact_distance || d > c.max_contact_distance {
+                    return Err(Rejection::Constraint {
+                        detail: format!(
+                            "contacts {:.1} mm apart, allowed {:.1}–{:.1} mm",
+                            d * 1e3,
+                            c.min_contact_distance * 1e3,
+                            c.max_contact_distance * 1e3
+                        ),
+                    });
+                }
+            }
+        }
+        // Rank assignments by the rigid-fit error of the mid-range configuration.
+        let mid: Vec<f64> = self
+            .hand
+            .model
+            .limits()
+            .iter()
+            .map(|&(lo, hi)| if lo.is_finite() && hi.is_finite() { 0.5 * (lo + hi) } else { 0.0 })
+            .collect();
+        let poses = self
+            .hand
+            .model
+            .forward(&mid)
+            .map_err(|e| Rejection::Unreachable { position_residual: f64::INFINITY, detail: e.to_string() })?;
+        let mut ranked: Vec<(f64, Vec<usize>)> = assignments(n_fingers, contacts.len())
+            .into_iter()
+            .map(|a| {
+                let from: Vec<Vector3<f64>> =
+                    a.iter().map(|&f| self.hand.fingers[f].tip_in_root(&poses).coords).collect();
+                let to: Vec<Vector3<f64>> = contacts.iter().map(|c| c.point().coords).collect();
+                let t = kabsch(&from, &to);
+                let err: f64 =
+                    from.iter().zip(&to).map(|(p, q)| (t * Point3::from(*p) - Point3::from(*q)).norm_squared()).sum();
+                (err, a)
+            })
+            .collect();
+        ranked.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut best = f64::INFINITY;
+        for (_, a) in ranked.into_iter().take(self.config.max_assignments.max(1)) {
+            match self.solve_assigned(contacts, &a) {
+                Ok(c) => return Ok(c),
+                Err(Rejection::Unreachable { position_residual, .. }) => best = best.min(position_residual),
+                Err(e) => return Err(e),
+            }
+        }
+        Err(self.unreachable(contacts, best))
+    }
+}
