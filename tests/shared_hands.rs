@@ -61,3 +61,80 @@ fn real_urdfs_load_with_the_manifest_joint_counts() {
         println!("{folder}: {} links, {} DOF", m.links().len(), m.n_dofs());
     }
 }
+
+/// The IK round trip on real hands, with sidecars written here: the fingertip is the
+/// origin of each tip link with its pad facing +x of that link (a convention for the
+/// test; the URDFs carry no pad geometry).
+#[test]
+fn ik_round_trip_on_real_hands() {
+    use grasp::Contact;
+    use hand_kinematics::{Constraints, FingerSpec, Hand, IkConfig, IkSolver, Sidecar, Tip};
+    use nalgebra::{Isometry3, Vector3};
+    use rand::{RngExt, SeedableRng};
+    let dir = tests::workspace_root().join("../shared/data/hands");
+    if !dir.is_dir() {
+        println!("skipped: {} is absent", dir.display());
+        return;
+    }
+    for &(folder, file, _, _, tips) in
+        HANDS.iter().filter(|h| ["barrett_bh282_robotnik", "schunk_sdh_ipa320", "allegro_right_dexurdf"].contains(&h.0))
+    {
+        let model = HandModel::from_urdf_file(dir.join(folder).join(file)).unwrap();
+        let sidecar = Sidecar {
+            name: folder.into(),
+            urdf: file.into(),
+            fingers: tips
+                .iter()
+                .enumerate()
+                .map(|(i, t)| FingerSpec {
+                    name: t.to_string(),
+                    tip_link: t.to_string(),
+                    tip: Tip::Pad { point: [0.0; 3], normal: [1.0, 0.0, 0.0], radius: 0.01 },
+                    thumb: i == 0,
+                    max_force: 10.0,
+                })
+                .collect(),
+            constraints: Constraints { min_contact_distance: 0.0, max_contact_distance: 1.0 },
+        };
+        let hand = Hand::new(model, sidecar, dir.join(folder)).unwrap();
+        let solver = IkSolver::new(hand.clone(), IkConfig::default());
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let n = 100;
+        let mut solved = 0;
+        for _ in 0..n {
+            let q: Vec<f64> = hand
+                .model
+                .limits()
+                .iter()
+                .map(|&(lo, hi)| {
+                    if lo.is_finite() && hi.is_finite() {
+                        rng.random_range(lo..=hi)
+                    } else {
+                        rng.random_range(-3.0..3.0)
+                    }
+                })
+                .collect();
+            let poses = hand.model.forward(&q).unwrap();
+            let palm = Isometry3::new(
+                Vector3::from_fn(|_, _| rng.random_range(-0.1..0.1)),
+                Vector3::from_fn(|_, _| rng.random_range(-3.0..3.0)),
+            );
+            let contacts: Vec<Contact> = hand
+                .fingers
+                .iter()
+                .map(|f| {
+                    let p = palm * f.tip_in_root(&poses);
+                    let nn = -(palm.rotation * (poses[f.link].rotation * Vector3::x()));
+                    Contact::new(p.coords.into(), nn.into()).unwrap()
+                })
+                .collect();
+            let assignment: Vec<usize> = (0..hand.fingers.len()).collect();
+            if let Ok(c) = solver.solve_assigned(&contacts, &assignment) {
+                assert!(c.position_residual <= 1e-4);
+                solved += 1;
+            }
+        }
+        println!("{folder}: {solved} of {n} round trips solved");
+        assert!(solved >= 95, "{folder}: {solved} of {n}");
+    }
+}

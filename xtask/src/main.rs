@@ -15,6 +15,10 @@ const TASKS: &[(&str, &str)] = &[
         "bench-ows [--grasps N]",
         "time to build the OWS ellipsoid of a 16k-triangle mesh, and Q_BF(OWS) per grasp against the sphere case (docs/benchmarks.md)",
     ),
+    (
+        "bench-ik [--samples N]",
+        "fingertip IK time per grasp on the bundled hands, from random starts (docs/benchmarks.md)",
+    ),
     ("primitives [--check]", "write the procedural test objects to objects/*.obj (or check that they are current)"),
     ("q2-error [--grasps N] [--seed S]", "error of Q1(m) and Q2(m) against the exact Q, m = 4…64 (docs/benchmarks.md)"),
     (
@@ -47,6 +51,7 @@ fn main() -> std::process::ExitCode {
         Some("primitives") => primitives(&args[1..]),
         Some("ows-error") => ows_error(&args[1..]),
         Some("bench-ows") => bench_ows(&args[1..]),
+        Some("bench-ik") => bench_ik(&args[1..]),
         Some("q2-error") => q2_error(&args[1..]),
         Some("bench-quality") => bench_quality(&args[1..]),
         Some(other) => Err(format!("unknown task {other:?}")),
@@ -384,6 +389,70 @@ fn bench_ows(args: &[String]) -> Result<(), String> {
             quantile(&q_ows, 0.5),
             quantile(&q_sph, 0.5),
             quantile(&q_fc, 0.5)
+        );
+    }
+    Ok(())
+}
+
+fn bench_ik(args: &[String]) -> Result<(), String> {
+    use grasp::HandConfigurator;
+    use hand_kinematics::{Hand, IkConfig, IkSolver, Tip};
+    use nalgebra::{Isometry3, Vector3};
+    let n = option(args, "--samples", 1000)? as usize;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../hands");
+    println!(
+        "Fingertip IK from random starts: random feasible configurations and palm poses, their fingertip contacts (pads facing in), solved with the finger assignment given (`solve_assigned`) and searched (`configure`); {n} samples per hand, one thread.\n"
+    );
+    println!(
+        "| hand | fingers | DOF | solved | median µs (assigned) | p90 µs | median µs (configure) | worst residual mm |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for name in ["dlr_hand_ii", "barrett_bh8_like", "parallel_jaw"] {
+        let hand = Hand::load(root.join(name)).map_err(|e| e.to_string())?;
+        let solver = IkSolver::new(hand.clone(), IkConfig::default());
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (mut t_assigned, mut t_configure) = (Vec::new(), Vec::new());
+        let (mut solved, mut worst) = (0, 0.0f64);
+        for _ in 0..n {
+            let q: Vec<f64> = hand.model.limits().iter().map(|&(lo, hi)| rng.random_range(lo..=hi)).collect();
+            let poses = hand.model.forward(&q).map_err(|e| e.to_string())?;
+            let palm = Isometry3::new(
+                Vector3::from_fn(|_, _| rng.random_range(-0.1..0.1)),
+                Vector3::from_fn(|_, _| rng.random_range(-3.0..3.0)),
+            );
+            let contacts: Vec<Contact> = hand
+                .fingers
+                .iter()
+                .map(|f| {
+                    let p = palm * f.tip_in_root(&poses);
+                    let Tip::Pad { normal, .. } = f.spec.tip else { panic!("bundled hands have pads") };
+                    let nn = -(palm.rotation * (poses[f.link].rotation * Vector3::from(normal)));
+                    Contact::new(p.coords.into(), nn.into()).expect("finite")
+                })
+                .collect();
+            let assignment: Vec<usize> = (0..hand.fingers.len()).collect();
+            let t = Instant::now();
+            let r = solver.solve_assigned(&contacts, &assignment);
+            t_assigned.push(t.elapsed().as_secs_f64() * 1e6);
+            if let Ok(c) = r {
+                solved += 1;
+                worst = worst.max(c.position_residual);
+            }
+            let g = Grasp::new(contacts).expect("non-empty");
+            let t = Instant::now();
+            let _ = solver.configure(&g);
+            t_configure.push(t.elapsed().as_secs_f64() * 1e6);
+        }
+        t_assigned.sort_by(f64::total_cmp);
+        t_configure.sort_by(f64::total_cmp);
+        println!(
+            "| {name} | {} | {} | {solved} / {n} | {:.0} | {:.0} | {:.0} | {:.3} |",
+            hand.fingers.len(),
+            hand.model.n_dofs(),
+            quantile(&t_assigned, 0.5),
+            quantile(&t_assigned, 0.9),
+            quantile(&t_configure, 0.5),
+            worst * 1e3
         );
     }
     Ok(())
