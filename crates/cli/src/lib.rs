@@ -439,19 +439,7 @@ fn evaluate_ows(
     let line = match exact {
         None => {
             let r = ows_ellipsoid::ows_quality(&p.grasp, p.friction, &object.ellipsoid, &options.config)?;
-            let b = r.quality.bounds();
-            QualityLine {
-                index,
-                force_closure: r.quality.is_force_closure(),
-                verdict: verdict_of(&r.quality).into(),
-                lower: b.lower,
-                upper: b.upper,
-                iterations: r.iterations,
-                vertices: r.n_vertices,
-                facets: r.n_facets,
-                worst_task: None,
-                micros: 0.0,
-            }
+            report_line(index, &r)
         }
         Some(exact) => {
             let t = exact.quality(&p.grasp, p.friction, &options.config)?;
@@ -459,6 +447,22 @@ fn evaluate_ows(
         }
     };
     Ok(QualityLine { micros: start.elapsed().as_secs_f64() * 1e6, ..line })
+}
+
+fn report_line(index: usize, r: &grasp::QualityReport) -> QualityLine {
+    let b = r.quality.bounds();
+    QualityLine {
+        index,
+        force_closure: r.quality.is_force_closure(),
+        verdict: verdict_of(&r.quality).into(),
+        lower: b.lower,
+        upper: b.upper,
+        iterations: r.iterations,
+        vertices: r.n_vertices,
+        facets: r.n_facets,
+        worst_task: None,
+        micros: 0.0,
+    }
 }
 
 fn task_line(index: usize, t: &wrench::TaskQuality) -> QualityLine {
@@ -499,19 +503,7 @@ fn evaluate_one(
                 .map_err(wrench_err)?
                 .with_config(options.config);
             let r = eval.try_quality(&p.grasp).map_err(wrench_err)?;
-            let b = r.quality.bounds();
-            QualityLine {
-                index,
-                force_closure: r.quality.is_force_closure(),
-                verdict: verdict_of(&r.quality).into(),
-                lower: b.lower,
-                upper: b.upper,
-                iterations: r.iterations,
-                vertices: r.n_vertices,
-                facets: r.n_facets,
-                worst_task: None,
-                micros: 0.0,
-            }
+            report_line(index, &r)
         }
         Some(tasks) => {
             // Task wrenches are given in N and N·m: scale torques by 1/λ like the GWS.

@@ -9,7 +9,7 @@
 use crate::{Finger, Hand, Tip};
 use grasp::{Contact, Grasp, HandConfiguration, HandConfigurator, Rejection};
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 /// Settings of the IK solver.
@@ -283,17 +283,7 @@ impl IkSolver {
 }
 
 fn random_q(hand: &Hand, rng: &mut ChaCha8Rng) -> Vec<f64> {
-    hand.model
-        .limits()
-        .iter()
-        .map(|&(lo, hi)| {
-            if lo.is_finite() && hi.is_finite() {
-                rng.random_range(lo..=hi)
-            } else {
-                rng.random_range(-std::f64::consts::PI..std::f64::consts::PI)
-            }
-        })
-        .collect()
+    hand.model.random_configuration(rng)
 }
 
 /// Every ordered choice of `k` distinct fingers out of `n`.

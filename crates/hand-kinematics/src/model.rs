@@ -408,6 +408,21 @@ impl HandModel {
         self.dofs.iter().map(|&j| (self.joints[j].lower, self.joints[j].upper)).collect()
     }
 
+    /// A joint vector drawn uniformly within the limits (continuous joints in [−π, π)).
+    pub fn random_configuration(&self, rng: &mut impl rand::Rng) -> Vec<f64> {
+        use rand::RngExt;
+        self.limits()
+            .iter()
+            .map(|&(lo, hi)| {
+                if lo.is_finite() && hi.is_finite() {
+                    rng.random_range(lo..=hi)
+                } else {
+                    rng.random_range(-std::f64::consts::PI..std::f64::consts::PI)
+                }
+            })
+            .collect()
+    }
+
     /// Does `q` respect every joint's limits, mimics included, to within `tolerance`?
     pub fn within_limits(&self, q: &[f64], tolerance: f64) -> Result<bool, Error> {
         let v = self.joint_values(q)?;
