@@ -358,12 +358,20 @@ impl HandConfigurator for IkSolver {
             })
             .collect();
         ranked.sort_by(|x, y| x.0.total_cmp(&y.0));
+        ranked.truncate(self.config.max_assignments.max(1));
+        // Restarts go round the assignments, so that a right assignment found on an early
+        // restart is not kept waiting behind a wrong one's whole budget.
+        let mut rngs: Vec<ChaCha8Rng> = (0..ranked.len()).map(|i| ChaCha8Rng::seed_from_u64(self.config.seed ^ (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15))).collect();
         let mut best = f64::INFINITY;
-        for (_, a) in ranked.into_iter().take(self.config.max_assignments.max(1)) {
-            match self.solve_assigned(contacts, &a) {
-                Ok(c) => return Ok(c),
-                Err(Rejection::Unreachable { position_residual, .. }) => best = best.min(position_residual),
-                Err(e) => return Err(e),
+        for _ in 0..self.config.restarts.max(1) {
+            for ((_, a), rng) in ranked.iter().zip(rngs.iter_mut()) {
+                let q0 = random_q(&self.hand, rng);
+                if let Some((c, ok)) = self.solve_from(contacts, a, q0) {
+                    if ok {
+                        return Ok(c);
+                    }
+                    best = best.min(c.position_residual);
+                }
             }
         }
         Err(self.unreachable(contacts, best))
