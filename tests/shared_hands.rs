@@ -67,7 +67,6 @@ fn real_urdfs_load_with_the_manifest_joint_counts() {
 /// test; the URDFs carry no pad geometry).
 #[test]
 fn ik_round_trip_on_real_hands() {
-    use grasp::Contact;
     use hand_kinematics::{Constraints, FingerSpec, Hand, IkConfig, IkSolver, Sidecar, Tip};
     use nalgebra::{Isometry3, Vector3};
     use rand::{RngExt, SeedableRng};
@@ -114,20 +113,11 @@ fn ik_round_trip_on_real_hands() {
                     }
                 })
                 .collect();
-            let poses = hand.model.forward(&q).unwrap();
             let palm = Isometry3::new(
                 Vector3::from_fn(|_, _| rng.random_range(-0.1..0.1)),
                 Vector3::from_fn(|_, _| rng.random_range(-3.0..3.0)),
             );
-            let contacts: Vec<Contact> = hand
-                .fingers
-                .iter()
-                .map(|f| {
-                    let p = palm * f.tip_in_root(&poses);
-                    let nn = -(palm.rotation * (poses[f.link].rotation * Vector3::x()));
-                    Contact::new(p.coords.into(), nn.into()).unwrap()
-                })
-                .collect();
+            let contacts = hand.pad_contacts(&q, &palm).unwrap();
             let assignment: Vec<usize> = (0..hand.fingers.len()).collect();
             if let Ok(c) = solver.solve_assigned(&contacts, &assignment) {
                 assert!(c.position_residual <= 1e-4);

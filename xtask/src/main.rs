@@ -396,7 +396,7 @@ fn bench_ows(args: &[String]) -> Result<(), String> {
 
 fn bench_ik(args: &[String]) -> Result<(), String> {
     use grasp::HandConfigurator;
-    use hand_kinematics::{Hand, IkConfig, IkSolver, Tip};
+    use hand_kinematics::{Hand, IkConfig, IkSolver};
     use nalgebra::{Isometry3, Vector3};
     let n = option(args, "--samples", 1000)? as usize;
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../hands");
@@ -414,22 +414,12 @@ fn bench_ik(args: &[String]) -> Result<(), String> {
         let (mut t_assigned, mut t_configure) = (Vec::new(), Vec::new());
         let (mut solved, mut worst) = (0, 0.0f64);
         for _ in 0..n {
-            let q: Vec<f64> = hand.model.limits().iter().map(|&(lo, hi)| rng.random_range(lo..=hi)).collect();
-            let poses = hand.model.forward(&q).map_err(|e| e.to_string())?;
+            let q = hand.model.random_configuration(&mut rng);
             let palm = Isometry3::new(
                 Vector3::from_fn(|_, _| rng.random_range(-0.1..0.1)),
                 Vector3::from_fn(|_, _| rng.random_range(-3.0..3.0)),
             );
-            let contacts: Vec<Contact> = hand
-                .fingers
-                .iter()
-                .map(|f| {
-                    let p = palm * f.tip_in_root(&poses);
-                    let Tip::Pad { normal, .. } = f.spec.tip else { panic!("bundled hands have pads") };
-                    let nn = -(palm.rotation * (poses[f.link].rotation * Vector3::from(normal)));
-                    Contact::new(p.coords.into(), nn.into()).expect("finite")
-                })
-                .collect();
+            let contacts = hand.pad_contacts(&q, &palm).map_err(|e| e.to_string())?;
             let assignment: Vec<usize> = (0..hand.fingers.len()).collect();
             let t = Instant::now();
             let r = solver.solve_assigned(&contacts, &assignment);

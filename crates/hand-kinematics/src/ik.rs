@@ -361,7 +361,9 @@ impl HandConfigurator for IkSolver {
         ranked.truncate(self.config.max_assignments.max(1));
         // Restarts go round the assignments, so that a right assignment found on an early
         // restart is not kept waiting behind a wrong one's whole budget.
-        let mut rngs: Vec<ChaCha8Rng> = (0..ranked.len()).map(|i| ChaCha8Rng::seed_from_u64(self.config.seed ^ (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15))).collect();
+        let mut rngs: Vec<ChaCha8Rng> = (0..ranked.len())
+            .map(|i| ChaCha8Rng::seed_from_u64(self.config.seed ^ (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15)))
+            .collect();
         let mut best = f64::INFINITY;
         for _ in 0..self.config.restarts.max(1) {
             for ((_, a), rng) in ranked.iter().zip(rngs.iter_mut()) {

@@ -102,6 +102,26 @@ fn check_positive(what: String, value: f64) -> Result<(), Error> {
 }
 
 impl Hand {
+    /// The contacts the pads make at joint values `q` with the palm at `object_from_palm`:
+    /// each pad's point, and its normal reversed as the surface's outward normal. This is
+    /// what IK must reproduce; a spherical tip has no such contact and is an error.
+    pub fn pad_contacts(&self, q: &[f64], object_from_palm: &Isometry3<f64>) -> Result<Vec<grasp::Contact>, Error> {
+        let poses = self.model.forward(q)?;
+        self.fingers
+            .iter()
+            .map(|f| {
+                let Tip::Pad { normal, .. } = f.spec.tip else {
+                    return Err(Error::Sidecar {
+                        message: format!("finger {} has a spherical tip, not a pad", f.spec.name),
+                    });
+                };
+                let p = object_from_palm * f.tip_in_root(&poses);
+                let n = -(object_from_palm.rotation * (poses[f.link].rotation * Vector3::from(normal)));
+                grasp::Contact::new(p.coords.into(), n.into()).map_err(|e| Error::Sidecar { message: e.to_string() })
+            })
+            .collect()
+    }
+
     /// Loads `hand.toml` from a hand folder (or a path to the sidecar itself) and its
     /// URDF.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, Error> {

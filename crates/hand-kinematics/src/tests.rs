@@ -95,7 +95,7 @@ proptest! {
     fn jacobian_matches_finite_differences(seed in any::<u64>(), which in 0usize..3) {
         let h = hand(["dlr_hand_ii", "barrett_bh8_like", "parallel_jaw"][which]);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let q: Vec<f64> = h.model.limits().iter().map(|&(lo, hi)| rng.random_range(lo..=hi)).collect();
+        let q = h.model.random_configuration(&mut rng);
         for f in &h.fingers {
             let p = f.tip_point();
             let jac = h.model.jacobian(&q, f.link, &p).unwrap();
@@ -192,24 +192,12 @@ fn round_trip(name: &str, samples: usize) -> (usize, usize, f64) {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let (mut solved, mut worst) = (0, 0.0f64);
     for _ in 0..samples {
-        let q: Vec<f64> = h.model.limits().iter().map(|&(lo, hi)| rng.random_range(lo..=hi)).collect();
-        let poses = h.model.forward(&q).unwrap();
+        let q = h.model.random_configuration(&mut rng);
         let palm = nalgebra::Isometry3::new(
             Vector3::from_fn(|_, _| rng.random_range(-0.1..0.1)),
             Vector3::from_fn(|_, _| rng.random_range(-3.0..3.0)),
         );
-        let contacts: Vec<grasp::Contact> = h
-            .fingers
-            .iter()
-            .map(|f| {
-                let p = palm * f.tip_in_root(&poses);
-                let n = match f.spec.tip {
-                    Tip::Pad { normal, .. } => -(palm.rotation * (poses[f.link].rotation * Vector3::from(normal))),
-                    Tip::Sphere { .. } => unreachable!("bundled hands have pads"),
-                };
-                grasp::Contact::new(p.coords.into(), n.into()).unwrap()
-            })
-            .collect();
+        let contacts = h.pad_contacts(&q, &palm).unwrap();
         let assignment: Vec<usize> = (0..h.fingers.len()).collect();
         if let Ok(c) = solver.solve_assigned(&contacts, &assignment) {
             assert!(h.model.within_limits(&c.joints, 1e-9).unwrap());
