@@ -12,6 +12,10 @@ use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translat
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+/// A restart whose worst fingertip is still this far off (m) after a third of its
+/// iterations is abandoned.
+pub const ABANDON_RESIDUAL: f64 = 0.01;
+
 /// Settings of the IK solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IkConfig {
@@ -204,8 +208,13 @@ impl IkSolver {
         let mut cost = r.norm_squared();
         let mut lambda = 1e-3;
         let ok = |wp: f64, wn: f64| wp <= self.config.position_tolerance && wn <= self.config.normal_tolerance;
-        for _ in 0..self.config.max_iterations {
+        for iteration in 0..self.config.max_iterations {
             if ok(wp, wn) && wp <= 0.1 * self.config.position_tolerance {
+                break;
+            }
+            // A restart still a centimetre off after a third of its budget is in the wrong
+            // basin: give it up for the next one.
+            if iteration == self.config.max_iterations / 3 && wp > ABANDON_RESIDUAL {
                 break;
             }
             let jtj = jac.transpose() * &jac;
