@@ -55,6 +55,8 @@ pub struct IkSolver {
     hand: Hand,
     config: IkConfig,
     span: f64,
+    /// Fingertips of the mid-range configuration, for ranking finger assignments.
+    mid_tips: Vec<Vector3<f64>>,
 }
 
 /// Where a finger must go: the tip point's target, and for a pad the inward normal.
@@ -121,7 +123,17 @@ impl IkSolver {
                 }
             }
         }
-        Self { hand, config, span }
+        let mid: Vec<f64> = hand
+            .model
+            .limits()
+            .iter()
+            .map(|&(lo, hi)| if lo.is_finite() && hi.is_finite() { 0.5 * (lo + hi) } else { 0.0 })
+            .collect();
+        let mid_tips = match hand.model.forward(&mid) {
+            Ok(poses) => hand.fingers.iter().map(|f| f.tip_in_root(&poses).coords).collect(),
+            Err(_) => vec![Vector3::zeros(); hand.fingers.len()],
+        };
+        Self { hand, config, span, mid_tips }
     }
 
     /// The hand.
@@ -177,7 +189,7 @@ impl IkSolver {
                 let pw = palm * ph;
                 let e = pw.coords - t.point;
                 worst_p = worst_p.max(e.norm());
-                let jq = model.jacobian(q, f.link, &pl).ok()?;
+                let jq = model.jacobian_at(&poses, f.link, &pl);
                 let rot = palm.rotation.to_rotation_matrix();
                 let arm = pw.coords - palm.translation.vector;
                 for k in 0..3 {
@@ -342,23 +354,10 @@ impl HandConfigurator for IkSolver {
             }
         }
         // Rank assignments by the rigid-fit error of the mid-range configuration.
-        let mid: Vec<f64> = self
-            .hand
-            .model
-            .limits()
-            .iter()
-            .map(|&(lo, hi)| if lo.is_finite() && hi.is_finite() { 0.5 * (lo + hi) } else { 0.0 })
-            .collect();
-        let poses = self
-            .hand
-            .model
-            .forward(&mid)
-            .map_err(|e| Rejection::Unreachable { position_residual: f64::INFINITY, detail: e.to_string() })?;
         let mut ranked: Vec<(f64, Vec<usize>)> = assignments(n_fingers, contacts.len())
             .into_iter()
             .map(|a| {
-                let from: Vec<Vector3<f64>> =
-                    a.iter().map(|&f| self.hand.fingers[f].tip_in_root(&poses).coords).collect();
+                let from: Vec<Vector3<f64>> = a.iter().map(|&f| self.mid_tips[f]).collect();
                 let to: Vec<Vector3<f64>> = contacts.iter().map(|c| c.point().coords).collect();
                 let t = kabsch(&from, &to);
                 let err: f64 =

@@ -458,7 +458,12 @@ impl HandModel {
     /// frame: rows 0–2 the point's linear velocity, rows 3–5 the link's angular velocity,
     /// per unit rate of each independent joint (mimic couplings included).
     pub fn jacobian(&self, q: &[f64], link: usize, point: &Vector3<f64>) -> Result<nalgebra::DMatrix<f64>, Error> {
-        let poses = self.forward(q)?;
+        Ok(self.jacobian_at(&self.forward(q)?, link, point))
+    }
+
+    /// [`jacobian`](Self::jacobian) from link poses already computed by
+    /// [`forward`](Self::forward), so that several points share one FK pass.
+    pub fn jacobian_at(&self, poses: &[Isometry3<f64>], link: usize, point: &Vector3<f64>) -> nalgebra::DMatrix<f64> {
         let p = poses[link] * nalgebra::Point3::from(*point);
         let mut jac = nalgebra::DMatrix::zeros(6, self.dofs.len());
         let mut l = link;
@@ -481,7 +486,7 @@ impl HandModel {
             }
             l = joint.parent;
         }
-        Ok(jac)
+        jac
     }
 
     /// The independent joint driving joint `j`, and the product of mimic multipliers.

@@ -17,6 +17,7 @@ pub struct OwsEllipsoid {
     force_radius: f64,
     torque: Ellipsoid3,
     reference: TorqueReference,
+    map: Matrix6<f64>,
 }
 
 impl OwsEllipsoid {
@@ -42,7 +43,8 @@ impl OwsEllipsoid {
             floor_semi_axis: if max_torque > 0.0 { 1e-3 * max_torque } else { 1e-3 * force_radius },
         });
         let torque = mvee(&torques, &config)?;
-        Ok(Self { force_radius, torque, reference: *tws.reference() })
+        let map = unit_ball_map(force_radius, &torque);
+        Ok(Self { force_radius, torque, reference: *tws.reference(), map })
     }
 
     /// The force radius `c`, in N.
@@ -74,20 +76,24 @@ impl OwsEllipsoid {
     }
 
     /// The linear map `L` that sends the ellipsoid, moved to the origin, onto the unit
-    /// ball: `blockdiag(I / (√2 c), (W/2)^{1/2})`.
+    /// ball: `blockdiag(I / (√2 c), (W/2)^{1/2})`. Computed once, at construction.
     pub fn map(&self) -> Matrix6<f64> {
-        let eig = SymmetricEigen::new(self.torque.shape / 2.0);
-        let root: Matrix3<f64> = eig.eigenvectors
-            * Matrix3::from_diagonal(&eig.eigenvalues.map(|x| x.max(0.0).sqrt()))
-            * eig.eigenvectors.transpose();
-        let mut l = Matrix6::zeros();
-        let s = 1.0 / (2f64.sqrt() * self.force_radius);
-        for k in 0..3 {
-            l[(k, k)] = s;
-        }
-        l.fixed_view_mut::<3, 3>(3, 3).copy_from(&root);
-        l
+        self.map
     }
+}
+
+fn unit_ball_map(force_radius: f64, torque: &Ellipsoid3) -> Matrix6<f64> {
+    let eig = SymmetricEigen::new(torque.shape / 2.0);
+    let root: Matrix3<f64> = eig.eigenvectors
+        * Matrix3::from_diagonal(&eig.eigenvalues.map(|x| x.max(0.0).sqrt()))
+        * eig.eigenvectors.transpose();
+    let mut l = Matrix6::zeros();
+    let s = 1.0 / (2f64.sqrt() * force_radius);
+    for k in 0..3 {
+        l[(k, k)] = s;
+    }
+    l.fixed_view_mut::<3, 3>(3, 3).copy_from(&root);
+    l
 }
 
 /// Q_BF against the OWS ellipsoid (§6.4): the largest `k` with `k · E ⊆ GWS`, computed by
