@@ -140,9 +140,10 @@ proptest! {
         let cfg = QualityConfig::default();
         let approx = ows_quality(&grasp, mu(), &e, &cfg).unwrap();
         let exact = SampledOws::new(&ows).unwrap().quality(&grasp, mu(), &cfg).unwrap().bounds;
-        if let Some(b) = bounds(approx.quality) {
-            prop_assert!(b.lower <= exact.upper * (1.0 + 1e-9), "{name}: ellipsoid {:?} above exact {:?}", b, exact);
-        }
+        // Grasps that are not force closure have nothing to compare; they are redrawn.
+        prop_assume!(approx.quality.is_force_closure());
+        let b = bounds(approx.quality).expect("force closure");
+        prop_assert!(b.lower <= exact.upper * (1.0 + 1e-9), "{name}: ellipsoid {:?} above exact {:?}", b, exact);
         let mws = MassWrenchSpace::of_solid(&mesh, 500.0, 1.0).unwrap();
         let heavy = SampledOws::new(&ows.with_mass(&mws, 32)).unwrap().quality(&grasp, mu(), &cfg).unwrap().bounds;
         prop_assert!(heavy.lower <= exact.upper * (1.0 + 1e-9));

@@ -98,7 +98,9 @@ proptest! {
         let grasp = sphere_grasp(&mut rng, 3);
         let f = mu(mu_v);
         let report = exact(&grasp, f, reference());
-        let Quality::ForceClosure(b) = report.quality else { return Ok(()) };
+        // Only force-closure grasps have a value to bracket; others are rejected and redrawn.
+        prop_assume!(report.quality.is_force_closure());
+        let Quality::ForceClosure(b) = report.quality else { unreachable!() };
         let gws = GraspWrenchSpace::new(&grasp, f, &reference());
         // From below: a dense DGWS_Q2 with 16 unit-norm edges is inside the exact GWS.
         let points = minkowski_points(&gws, 16, EdgeConvention::UnitNorm).unwrap();
@@ -449,7 +451,8 @@ proptest! {
         let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
         let c = Wrench::new(cx, 0.0, 0.0, 0.0, ct, 0.0);
         let r = ball_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &c, &QualityConfig::default()).unwrap();
-        let Quality::ForceClosure(b) = r.quality else { return Ok(()) };
+        prop_assume!(r.quality.is_force_closure());
+        let Quality::ForceClosure(b) = r.quality else { unreachable!() };
         prop_assert!(b.gap() <= 1e-3 * b.upper + 1e-9);
         let mut above = f64::INFINITY;
         for _ in 0..5000 {
