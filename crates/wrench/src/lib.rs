@@ -59,6 +59,9 @@ pub enum Error {
     /// origin.
     #[error("the task ball's centre is at distance {norm} from the origin; it must be below 1")]
     CenterOutside { norm: f64 },
+    /// No facet of the inner hull faces a task wrench's ray: the hull is broken.
+    #[error("no hull facet bounds the ray of task wrench {task}")]
+    NoRayExit { task: usize },
     /// The hull failed.
     #[error("convex hull: {0}")]
     Hull(#[from] hull::HullError),

@@ -328,7 +328,7 @@ pub fn task_quality<S: Support>(
                 exit = ray_exit(hull.facets(), &t);
             }
             let Some((s_exit, normal, id)) = exit else {
-                return Err(Error::Hull(HullError::Degenerate { index: 0 }));
+                return Err(Error::NoRayExit { task: j });
             };
             let exit = Some((normal, id));
             exit_of[j] = exit;
