@@ -172,7 +172,7 @@
   <joint name="thumb_palm" type="revolute">
     <parent link="palm"/>
     <child link="thumb_base"/>
-    <origin xyz="0.02 -0.055 0.035" rpy="0 0 0"/>
+    <origin xyz="0.02 -0.03 0.03" rpy="0 -1.57079633 3.14159265"/>
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="1.57079633" effort="30" velocity="1"/>
   </joint>

@@ -258,3 +258,5 @@ mod tests {
 
 mod configure;
 pub use configure::{HandConfiguration, HandConfigurator, Rejection};
+mod collide;
+pub use collide::{Collision, CollisionChecker, CollisionKind, NoCollisionCheck};

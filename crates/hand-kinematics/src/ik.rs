@@ -175,6 +175,7 @@ impl IkSolver {
         }
         let mut palm = kabsch(&from, &to);
         let w = self.config.normal_weight;
+        let cone = 0.5 * self.config.normal_tolerance;
         let n = q.len();
         let rows: usize = targets.iter().map(|t| if t.inward.is_some() { 6 } else { 3 }).sum();
         let residual = |palm: &Isometry3<f64>, q: &[f64]| -> Option<(DVector<f64>, DMatrix<f64>, f64, f64)> {
@@ -202,15 +203,27 @@ impl IkSolver {
                 row += 3;
                 if let (Some(nl), Some(inward)) = (pad_normal(f), t.inward) {
                     let nw = palm.rotation * (poses[f.link].rotation * nl);
-                    worst_n = worst_n.max(nw.dot(&inward).clamp(-1.0, 1.0).acos());
-                    let e = (nw - inward) * w;
-                    for k in 0..3 {
-                        r[row + k] = e[k];
+                    let angle = nw.dot(&inward).clamp(-1.0, 1.0).acos();
+                    worst_n = worst_n.max(angle);
+                    // The pad normal only has to lie in a cone about the inward normal:
+                    // the residual is its distance to the nearest direction within half
+                    // the tolerance, so that a pad already inside leaves the positions
+                    // free to converge exactly.
+                    if angle > cone {
+                        let axis = inward.cross(&nw);
+                        let goal = match axis.try_normalize(1e-12) {
+                            Some(axis) => inward * cone.cos() + axis.cross(&inward) * cone.sin(),
+                            None => inward,
+                        };
+                        let e = (nw - goal) * w;
+                        for k in 0..3 {
+                            r[row + k] = e[k];
+                        }
+                        let s = -skew(&nw) * w;
+                        jac.view_mut((row, 3), (3, 3)).copy_from(&s);
+                        let ja = s * (rot.matrix() * jq.rows(3, 3));
+                        jac.view_mut((row, 6), (3, n)).copy_from(&ja);
                     }
-                    let s = -skew(&nw) * w;
-                    jac.view_mut((row, 3), (3, 3)).copy_from(&s);
-                    let ja = s * (rot.matrix() * jq.rows(3, 3));
-                    jac.view_mut((row, 6), (3, n)).copy_from(&ja);
                     row += 3;
                 }
             }

@@ -51,9 +51,16 @@ fn dlr_forward_kinematics_by_hand() {
     let q = q_of(&h, &[("index_abduction", a)]);
     let s = (-6f64).to_radians() + a;
     close(tip(&h, "index", &q), [0.0, -0.039 - 0.155 * s.sin(), 0.1 + 0.155 * s.cos()], "abducted");
-    // The thumb's palm DOF turns its flexion plane: at 90° it curls toward +y.
-    let q = q_of(&h, &[("thumb_palm", std::f64::consts::FRAC_PI_2), ("thumb_flexion", std::f64::consts::FRAC_PI_2)]);
-    close(tip(&h, "thumb", &q), [0.02, -0.055 + 0.155, 0.035 + 0.01], "thumb opposed");
+    // The thumb: base at (0.02, −0.03, 0.03) pointing out of the palm (+x), knuckle 1 cm
+    // further out, curling toward +z (the fingers).
+    let h90 = std::f64::consts::FRAC_PI_2;
+    close(tip(&h, "thumb", &q_of(&h, &[])), [0.02 + 0.165, -0.03, 0.03], "thumb straight");
+    let q = q_of(&h, &[("thumb_flexion", h90)]);
+    close(tip(&h, "thumb", &q), [0.03, -0.03, 0.03 + 0.155], "thumb curled toward the fingers");
+    // The thumb's palm DOF turns its flexion plane about its own axis: at 90° it curls
+    // across the palm, toward −y.
+    let q = q_of(&h, &[("thumb_palm", h90), ("thumb_flexion", h90)]);
+    close(tip(&h, "thumb", &q), [0.03, -0.03 - 0.155, 0.03], "thumb turned");
 }
 
 #[test]

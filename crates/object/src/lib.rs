@@ -20,6 +20,7 @@
 // Index loops over triangles read like the formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
+mod collada;
 mod edges;
 mod mass;
 mod mesh;
@@ -27,6 +28,7 @@ pub mod primitives;
 mod sample;
 mod topology;
 
+pub use collada::from_dae_str;
 pub use edges::{DEFAULT_SHARP_ANGLE, SharpEdges};
 pub use mass::{MassMethod, MassProperties};
 pub use mesh::{LoadOptions, Mesh};

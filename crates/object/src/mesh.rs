@@ -1,4 +1,4 @@
-//! Triangle meshes: construction, loading (OBJ, STL), welding and writing OBJ.
+//! Triangle meshes: construction, loading (OBJ, STL, PLY, COLLADA), welding and writing OBJ.
 
 use crate::Error;
 use nalgebra::{Point3, Vector3};
@@ -65,7 +65,7 @@ impl Mesh {
         (b - a).cross(&(c - a))
     }
 
-    /// Reads an OBJ, STL or PLY file (by extension, case-insensitive); n-gons are
+    /// Reads an OBJ, STL, PLY or COLLADA (`.dae`) file (by extension, case-insensitive); n-gons are
     /// fan-triangulated and identical vertices merged.
     pub fn load(path: impl AsRef<Path>, options: LoadOptions) -> Result<Self, Error> {
         let path = path.as_ref();
@@ -87,6 +87,10 @@ impl Mesh {
                     stl.vertices.iter().map(|v| Point3::new(v[0] as f64, v[1] as f64, v[2] as f64)).collect();
                 let triangles = stl.faces.iter().map(|f| f.vertices.map(|i| i as u32)).collect();
                 Self::new(vertices, triangles).map_err(|e| e.in_file(&name))?
+            }
+            Some("dae") => {
+                let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: name.clone(), source })?;
+                crate::from_dae_str(&text).map_err(|e| e.in_file(&name))?
             }
             Some("ply") => {
                 let file = std::fs::File::open(path).map_err(|source| Error::Io { path: name.clone(), source })?;

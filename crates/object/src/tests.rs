@@ -251,3 +251,53 @@ proptest! {
         prop_assert!((rotated - m1.inertia).norm() < 1e-9 * m0.inertia.norm());
     }
 }
+
+mod collada {
+    use crate::{LoadOptions, Mesh, from_dae_str};
+
+    const TWO_TRIANGLES: &str = r##"<?xml version="1.0"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit meter="0.001"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries><geometry id="g"><mesh>
+    <source id="pos"><float_array id="pos-array" count="12">0 0 0 10 0 0 0 10 0 0 0 10</float_array></source>
+    <vertices id="verts"><input semantic="POSITION" source="#pos"/></vertices>
+    <polylist count="1"><input semantic="VERTEX" source="#verts" offset="0"/><input semantic="NORMAL" source="#n" offset="1"/>
+      <vcount>4</vcount><p>0 0 1 0 2 0 3 0</p></polylist>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n1"><translate>1000 0 0</translate>
+    <instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+</COLLADA>"##;
+
+    #[test]
+    fn polylist_with_interleaved_inputs_units_and_node_transform() {
+        let m = from_dae_str(TWO_TRIANGLES).unwrap();
+        // A quad fan-triangulated into two triangles.
+        assert_eq!(m.triangles().len(), 2);
+        let (lo, hi) = m.bounding_box();
+        // 1000 mm translation and 10 mm extent, in m.
+        assert!((lo.x - 1.0).abs() < 1e-12 && (hi.x - 1.01).abs() < 1e-12, "{lo} {hi}");
+        assert!((hi.z - 0.01).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_collada_names_the_problem() {
+        let bad = TWO_TRIANGLES.replace("0 0 1 0 2 0 3 0", "0 0 1 0 2 0 9 0");
+        let e = from_dae_str(&bad).unwrap_err().to_string();
+        assert!(e.contains("vertex index 9"), "{e}");
+        let bad = TWO_TRIANGLES.replace("10 0 0 0 10", "10 zz 0 0 10");
+        let e = from_dae_str(&bad).unwrap_err().to_string();
+        assert!(e.contains("\"zz\""), "{e}");
+    }
+
+    #[test]
+    fn loads_by_extension() {
+        let dir = std::env::temp_dir().join(format!("object-dae-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("quad.DAE");
+        std::fs::write(&path, TWO_TRIANGLES).unwrap();
+        let m = Mesh::load(&path, LoadOptions { scale: 2.0 }).unwrap();
+        let (_, hi) = m.bounding_box();
+        assert!((hi.x - 2.02).abs() < 1e-12);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}

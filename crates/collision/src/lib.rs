@@ -1,0 +1,604 @@
+//! Collision checking of a configured hand against the object (chapter §6.6.1 step 5),
+//! on parry3d-f64.
+//!
+//! The chapter uses RAPID to reject grasps whose fingers intrude through the object.
+//! Here [`Checker`] poses the hand's URDF collision geometry by forward kinematics and
+//! tests every shape against the object mesh:
+//!
+//! - a shape that penetrates the object deeper than
+//!   [`CollisionConfig::penetration_tolerance`] is a collision;
+//! - so is a shape wholly inside the object, which parry's intersection tests do not
+//!   report (a shape inside a [`TriMesh`] touches no triangle): the signed distance of
+//!   the shape's centre, taken from an oriented mesh's pseudo-normals, catches it;
+//! - the link carrying a fingertip pad may sink up to [`CollisionConfig::pad_allowance`]
+//!   into the surface when the deepest point lies within [`CollisionConfig::pad_reach`]
+//!   of the contact assigned to that finger: that is the grasp touching the object;
+//! - optionally, links that are not neighbours in the tree must not overlap.
+//!
+//! The object's acceleration structure (parry's BVH over the triangles, and the
+//! pseudo-normals) is built once in [`ObjectCollider::new`] and shared by every check.
+//!
+//! **Open meshes.** "Inside" means: behind the nearest piece of surface, as seen along
+//! that piece's (pseudo-)normal. For a closed, outward-oriented mesh this is the solid.
+//! For an open mesh (a scanned cup without a bottom, a glass modelled as one sheet) it is
+//! the side the triangles' normals turn away from, locally: a point just below the rim
+//! of an open cup is "inside" the wall near it, and a point in the open mouth, nearest to
+//! the rim edge, is inside or outside by that edge's pseudo-normal. Depths are then
+//! depths below the nearest surface piece.
+//!
+//! ```
+//! use collision::{ObjectCollider, sphere_depth};
+//! let ball = object::primitives::sphere().mesh; // radius 0.04 m, centre at z = 0.04 m
+//! let collider = ObjectCollider::new(&ball)?;
+//! // The signed distance of a point 1 cm inside the surface is about −1 cm.
+//! let d = collider.signed_distance(&nalgebra::Point3::new(0.03, 0.0, 0.04));
+//! assert!((d + 0.01).abs() < 1e-3);
+//! // A 5 mm ball centred 2 mm inside sinks 7 mm.
+//! assert!((sphere_depth(&collider, &nalgebra::Point3::new(0.038, 0.0, 0.04), 0.005) - 0.007).abs() < 1e-3);
+//! # Ok::<(), collision::Error>(())
+//! ```
+
+use grasp::{Collision, CollisionChecker, CollisionKind, Grasp, HandConfiguration};
+use hand_kinematics::{Geometry, Hand};
+use nalgebra::{Isometry3, Point3, Vector3};
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::math::{Pose, Rotation, Vector};
+use parry3d_f64::query::{self, PointQuery};
+use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, Shape, TriMesh, TriMeshFlags};
+use std::path::PathBuf;
+
+/// The errors of this crate.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// The object mesh could not be turned into a collision mesh.
+    #[error("object mesh rejected by parry: {message}")]
+    ObjectMesh { message: String },
+    /// A link mesh could not be loaded.
+    #[error("collision mesh {path} of link {link}: {source}")]
+    LinkMesh { link: String, path: PathBuf, source: object::Error },
+    /// A link mesh has no 3-D convex hull (flat or degenerate).
+    #[error("collision mesh {path} of link {link} is flat or degenerate: no convex hull")]
+    FlatLinkMesh { link: String, path: PathBuf },
+    /// A collision primitive with a non-positive or non-finite dimension.
+    #[error("collision shape of link {link} has a bad dimension: {what} = {value}")]
+    Dimension { link: String, what: &'static str, value: f64 },
+    /// A tolerance that must be non-negative and finite.
+    #[error("collision tolerance {what} must be non-negative and finite, got {value} m")]
+    Tolerance { what: &'static str, value: f64 },
+    /// The hand model refused the configuration.
+    #[error(transparent)]
+    Kinematics(#[from] hand_kinematics::Error),
+}
+
+/// Tolerances of the collision stage, in m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CollisionConfig {
+    /// Depth up to which a link may touch the object anywhere (default 0.5 mm: the
+    /// fingertip IK's position tolerance is 0.1 mm, and the primitives and the object's
+    /// facets differ by about that much).
+    pub penetration_tolerance: f64,
+    /// Depth up to which a fingertip pad link may sink at its assigned contact (default
+    /// 3 mm: a pad of radius 9 mm tilted by the IK's 15° normal tolerance dips
+    /// 9 mm · sin 15° ≈ 2.3 mm into a flat surface).
+    pub pad_allowance: f64,
+    /// How far from its assigned contact a pad link's deepest point may lie and still
+    /// count as the contact (default 15 mm).
+    pub pad_reach: f64,
+    /// Also test non-adjacent links against each other (default off).
+    pub self_collision: bool,
+}
+
+impl Default for CollisionConfig {
+    fn default() -> Self {
+        Self { penetration_tolerance: 5e-4, pad_allowance: 3e-3, pad_reach: 0.015, self_collision: false }
+    }
+}
+
+impl CollisionConfig {
+    fn validate(&self) -> Result<(), Error> {
+        for (what, value) in [
+            ("penetration_tolerance", self.penetration_tolerance),
+            ("pad_allowance", self.pad_allowance),
+            ("pad_reach", self.pad_reach),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(Error::Tolerance { what, value });
+            }
+        }
+        Ok(())
+    }
+}
+
+fn vec(v: &Vector3<f64>) -> Vector {
+    Vector::new(v.x, v.y, v.z)
+}
+
+fn point(p: &Point3<f64>) -> Vector {
+    Vector::new(p.x, p.y, p.z)
+}
+
+fn back(v: Vector) -> Point3<f64> {
+    Point3::new(v.x, v.y, v.z)
+}
+
+fn pose(iso: &Isometry3<f64>) -> Pose {
+    let q = iso.rotation.quaternion();
+    Pose::from_parts(vec(&iso.translation.vector), Rotation::from_xyzw(q.i, q.j, q.k, q.w))
+}
+
+/// The object as a collision mesh, built once: parry's BVH over its triangles and the
+/// pseudo-normals of an oriented mesh for inside tests.
+pub struct ObjectCollider {
+    mesh: TriMesh,
+    aabb: Aabb,
+    closed: bool,
+}
+
+impl std::fmt::Debug for ObjectCollider {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ObjectCollider").field("triangles", &self.mesh.num_triangles()).field("closed", &self.closed).finish()
+    }
+}
+
+impl ObjectCollider {
+    /// Builds the collision mesh. A closed mesh is first oriented outward; an open one
+    /// is used with its winding as given (see the crate documentation on "inside").
+    pub fn new(mesh: &object::Mesh) -> Result<Self, Error> {
+        let mut mesh = mesh.clone();
+        let report = mesh.report();
+        let closed = report.is_watertight();
+        if closed {
+            mesh.orient();
+        }
+        let vertices = mesh.vertices().iter().map(point).collect();
+        let flags = TriMeshFlags::ORIENTED | TriMeshFlags::MERGE_DUPLICATE_VERTICES;
+        let tri = TriMesh::with_flags(vertices, mesh.triangles().to_vec(), flags)
+            .map_err(|e| Error::ObjectMesh { message: format!("{e:?}") })?;
+        let aabb = tri.local_aabb();
+        Ok(Self { mesh: tri, aabb, closed })
+    }
+
+    /// Whether the mesh is closed (watertight), so that "inside" is the solid.
+    pub fn is_closed(&self) -> bool {
+        self.closed
+    }
+
+    /// The parry mesh.
+    pub fn trimesh(&self) -> &TriMesh {
+        &self.mesh
+    }
+
+    /// The signed distance of `p` to the surface, in m: negative inside (behind the
+    /// nearest surface piece).
+    pub fn signed_distance(&self, p: &Point3<f64>) -> f64 {
+        self.nearest(p).0
+    }
+
+    /// The signed distance and the nearest surface point.
+    fn nearest(&self, p: &Point3<f64>) -> (f64, Point3<f64>) {
+        let proj = self.mesh.project_local_point(point(p), false);
+        let q = back(proj.point);
+        let d = (p - q).norm();
+        (if proj.is_inside { -d } else { d }, q)
+    }
+
+    /// A lower bound on the distance from `p` to the object's bounding box, in m.
+    fn box_distance(&self, p: &Point3<f64>) -> f64 {
+        self.aabb.distance_to_local_point(point(p), true)
+    }
+}
+
+/// How deep a ball of radius `radius` centred at `center` sinks into the object, in m
+/// (negative: its clearance).
+pub fn sphere_depth(object: &ObjectCollider, center: &Point3<f64>, radius: f64) -> f64 {
+    radius - object.signed_distance(center)
+}
+
+/// A probe: a point of a shape (in the shape frame) with the radius of the largest ball
+/// about it that the shape contains. The deepest probe gives the shape's depth.
+#[derive(Debug, Clone, Copy)]
+struct Probe {
+    local: Point3<f64>,
+    radius: f64,
+}
+
+struct LinkShape {
+    link: usize,
+    origin: Isometry3<f64>,
+    shape: Box<dyn Shape>,
+    probes: Vec<Probe>,
+    center: Point3<f64>,
+    bound: f64,
+    inner: f64,
+}
+
+fn positive(link: &str, what: &'static str, value: f64) -> Result<f64, Error> {
+    if value.is_finite() && value > 0.0 { Ok(value) } else { Err(Error::Dimension { link: link.into(), what, value }) }
+}
+
+/// Probes along a segment from `a` to `b` spaced at most `radius / 2` apart.
+fn axis_probes(a: Point3<f64>, b: Point3<f64>, radius: f64) -> Vec<Probe> {
+    let n = (((b - a).norm() / (0.5 * radius)).ceil() as usize).max(1);
+    (0..=n).map(|i| Probe { local: a + (b - a) * (i as f64 / n as f64), radius }).collect()
+}
+
+impl LinkShape {
+    fn new(link: usize, name: &str, s: &hand_kinematics::Shape) -> Result<Self, Error> {
+        let z = Vector3::z();
+        Ok(match &s.geometry {
+            Geometry::Sphere { radius } => {
+                let r = positive(name, "radius", *radius)?;
+                let probes = vec![Probe { local: Point3::origin(), radius: r }];
+                Self::primitive(link, s.origin, Box::new(Ball::new(r)), probes, r, r)
+            }
+            Geometry::Capsule { radius, length } => {
+                let r = positive(name, "radius", *radius)?;
+                let h = 0.5 * positive(name, "length", *length)?;
+                let probes = axis_probes(Point3::from(-h * z), Point3::from(h * z), r);
+                Self::primitive(link, s.origin, Box::new(Capsule::new_z(h, r)), probes, h + r, r)
+            }
+            Geometry::Cylinder { radius, length } => {
+                let r = positive(name, "radius", *radius)?;
+                let h = 0.5 * positive(name, "length", *length)?;
+                let inner = r.min(h);
+                let probes = axis_probes(Point3::from(-(h - inner) * z), Point3::from((h - inner) * z), inner);
+                // parry's cylinder is along y; URDF's along z.
+                let turn = Isometry3::rotation(Vector3::x() * std::f64::consts::FRAC_PI_2);
+                let mut shape = Self::primitive(link, s.origin, Box::new(Cylinder::new(h, r)), probes, r.hypot(h), inner);
+                shape.origin = s.origin * turn;
+                for p in &mut shape.probes {
+                    p.local = turn.inverse_transform_point(&p.local);
+                }
+                shape
+            }
+            Geometry::Box { size } => {
+                let half = Vector3::from(*size) * 0.5;
+                for v in half.iter() {
+                    positive(name, "box size", 2.0 * v)?;
+                }
+                let inner = half.min();
+                let mut probes = vec![Probe { local: Point3::origin(), radius: inner }];
+                // Corners, and the centres of the long axis' end squares, as zero-radius
+                // probes: a box's depth is at least theirs.
+                for i in 0..8 {
+                    let sign = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
+                    probes.push(Probe {
+                        local: Point3::new(sign(1) * half.x, sign(2) * half.y, sign(4) * half.z),
+                        radius: 0.0,
+                    });
+                }
+                Self::primitive(link, s.origin, Box::new(Cuboid::new(vec(&half))), probes, half.norm(), inner)
+            }
+            Geometry::Mesh { path, scale } => {
+                let mesh = object::Mesh::load(path, object::LoadOptions::default()).map_err(|source| {
+                    Error::LinkMesh { link: name.into(), path: path.clone(), source }
+                })?;
+                let points: Vec<Vector> = mesh
+                    .vertices()
+                    .iter()
+                    .map(|v| Vector::new(v.x * scale[0], v.y * scale[1], v.z * scale[2]))
+                    .collect();
+                let hull = ConvexPolyhedron::from_convex_hull(&points)
+                    .ok_or_else(|| Error::FlatLinkMesh { link: name.into(), path: path.clone() })?;
+                let vertices: Vec<Point3<f64>> = hull.points().iter().map(|p| back(*p)).collect();
+                let center = Point3::from(vertices.iter().map(|p| p.coords).sum::<Vector3<f64>>() / vertices.len() as f64);
+                let bound = vertices.iter().map(|p| (p - center).norm()).fold(0.0, f64::max);
+                let inner = (-hull.project_local_point(point(&center), false).point.distance(point(&center))).abs();
+                let mut probes = vec![Probe { local: center, radius: inner }];
+                probes.extend(vertices.iter().map(|&local| Probe { local, radius: 0.0 }));
+                Self { link, origin: s.origin, shape: Box::new(hull), probes, center, bound, inner }
+            }
+        })
+    }
+
+    fn primitive(
+        link: usize,
+        origin: Isometry3<f64>,
+        shape: Box<dyn Shape>,
+        probes: Vec<Probe>,
+        bound: f64,
+        inner: f64,
+    ) -> Self {
+        Self { link, origin, shape, probes, center: Point3::origin(), bound, inner }
+    }
+}
+
+/// The depth of one posed shape in the object, and where.
+#[derive(Debug, Clone, Copy)]
+struct Hit {
+    depth: f64,
+    surface: Point3<f64>,
+    inside: bool,
+}
+
+/// A hand's collision geometry, posed by forward kinematics, against one object.
+pub struct Checker {
+    hand: Hand,
+    object: ObjectCollider,
+    config: CollisionConfig,
+    shapes: Vec<LinkShape>,
+    /// For each finger, the link whose shapes carry its pad.
+    pad_links: Vec<usize>,
+    /// Shape index pairs tested for self-collision.
+    self_pairs: Vec<(usize, usize)>,
+}
+
+impl std::fmt::Debug for Checker {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Checker")
+            .field("hand", &self.hand.name)
+            .field("object", &self.object)
+            .field("shapes", &self.shapes.len())
+            .field("config", &self.config)
+            .finish()
+    }
+}
+
+/// One link's verdict in a full report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkReport {
+    /// The link's name.
+    pub link: String,
+    /// The deepest penetration of its shapes, in m (negative: clearance, when known
+    /// within the shapes' bounding radius; `-inf` when far).
+    pub depth: f64,
+    /// The tolerance that applied to it, in m.
+    pub allowed: f64,
+    /// Its collision, if any.
+    pub collision: Option<Collision>,
+}
+
+impl Checker {
+    /// Reads the hand's collision geometry (loading link meshes as convex hulls) and
+    /// builds the object's collision mesh.
+    pub fn new(hand: Hand, object: ObjectCollider, config: CollisionConfig) -> Result<Self, Error> {
+        config.validate()?;
+        let model = &hand.model;
+        let mut shapes = Vec::new();
+        for (i, link) in model.links().iter().enumerate() {
+            for s in &link.collision {
+                shapes.push(LinkShape::new(i, &link.name, s)?);
+            }
+        }
+        let has_shapes = |l: usize| shapes.iter().any(|s| s.link == l);
+        let parent = |l: usize| model.links()[l].parent_joint.map(|j| model.joints()[j].parent);
+        // The nearest ancestor-or-self with geometry.
+        let geometric = |mut l: usize| loop {
+            if has_shapes(l) {
+                return Some(l);
+            }
+            l = parent(l)?;
+        };
+        let pad_links = hand.fingers.iter().map(|f| geometric(f.link).unwrap_or(f.link)).collect();
+        let mut checker = Self { hand, object, config, shapes, pad_links, self_pairs: Vec::new() };
+        if config.self_collision {
+            checker.self_pairs = checker.self_collision_pairs();
+        }
+        Ok(checker)
+    }
+
+    /// A checker for a hand and an object mesh with default tolerances.
+    pub fn from_mesh(hand: Hand, mesh: &object::Mesh) -> Result<Self, Error> {
+        Self::new(hand, ObjectCollider::new(mesh)?, CollisionConfig::default())
+    }
+
+    /// The hand.
+    pub fn hand(&self) -> &Hand {
+        &self.hand
+    }
+
+    /// The object's collision mesh.
+    pub fn object(&self) -> &ObjectCollider {
+        &self.object
+    }
+
+    /// The tolerances.
+    pub fn config(&self) -> &CollisionConfig {
+        &self.config
+    }
+
+    /// Pairs of shapes on links that are not neighbours in the tree (skipping links
+    /// without geometry) and do not already overlap at the mid-range configuration, as
+    /// an SRDF's "adjacent" and "default" exclusions do.
+    fn self_collision_pairs(&self) -> Vec<(usize, usize)> {
+        let model = &self.hand.model;
+        let parent = |l: usize| model.links()[l].parent_joint.map(|j| model.joints()[j].parent);
+        let has_shapes = |l: usize| self.shapes.iter().any(|s| s.link == l);
+        let geometric_parent = |mut l: usize| loop {
+            l = parent(l)?;
+            if has_shapes(l) {
+                return Some(l);
+            }
+        };
+        let mid: Vec<f64> = model.limits().iter().map(|&(lo, hi)| if lo.is_finite() && hi.is_finite() { 0.5 * (lo + hi) } else { 0.0 }).collect();
+        let Ok(poses) = model.forward(&mid) else { return Vec::new() };
+        let mut pairs = Vec::new();
+        for i in 0..self.shapes.len() {
+            for j in i + 1..self.shapes.len() {
+                let (a, b) = (self.shapes[i].link, self.shapes[j].link);
+                if a == b || geometric_parent(a) == Some(b) || geometric_parent(b) == Some(a) {
+                    continue;
+                }
+                if self.shape_overlap(&poses, &Isometry3::identity(), i, j).is_none() {
+                    pairs.push((i, j));
+                }
+            }
+        }
+        pairs
+    }
+
+    fn shape_pose(&self, poses: &[Isometry3<f64>], palm: &Isometry3<f64>, s: &LinkShape) -> Isometry3<f64> {
+        palm * poses[s.link] * s.origin
+    }
+
+    /// The penetration depth of two shapes, if they overlap.
+    fn shape_overlap(&self, poses: &[Isometry3<f64>], palm: &Isometry3<f64>, i: usize, j: usize) -> Option<f64> {
+        let (a, b) = (&self.shapes[i], &self.shapes[j]);
+        let (pa, pb) = (self.shape_pose(poses, palm, a), self.shape_pose(poses, palm, b));
+        let ca = pa * a.center;
+        let cb = pb * b.center;
+        if (ca - cb).norm() > a.bound + b.bound {
+            return None;
+        }
+        let c = query::contact(&pose(&pa), a.shape.as_ref(), &pose(&pb), b.shape.as_ref(), 0.0).ok()??;
+        (c.dist < 0.0).then_some(-c.dist)
+    }
+
+    /// How deep a posed shape is in the object.
+    fn shape_hit(&self, s: &LinkShape, world: &Isometry3<f64>) -> Option<Hit> {
+        let tol = self.config.penetration_tolerance;
+        let center = world * s.center;
+        if self.object.box_distance(&center) > s.bound + tol {
+            return None;
+        }
+        let (sd, surface) = self.object.nearest(&center);
+        if sd > s.bound + tol {
+            return None;
+        }
+        if sd < -s.bound {
+            // Wholly inside: no triangle is touched, so parry would say "no intersection".
+            return Some(Hit { depth: -sd + s.inner, surface, inside: true });
+        }
+        let mut best = Hit { depth: f64::NEG_INFINITY, surface, inside: false };
+        for p in &s.probes {
+            let q = world * p.local;
+            let (d, surface) = self.object.nearest(&q);
+            if p.radius - d > best.depth {
+                best = Hit { depth: p.radius - d, surface, inside: false };
+            }
+        }
+        // Shallow contact between probes: parry's per-triangle contact.
+        if best.depth < tol
+            && let Ok(Some(c)) =
+                query::contact(&Pose::IDENTITY, &self.object.mesh, &pose(world), s.shape.as_ref(), 0.0)
+            && -c.dist > best.depth
+        {
+            best = Hit { depth: -c.dist, surface: back(c.point1), inside: false };
+        }
+        Some(best)
+    }
+
+    /// The tolerance for link `link` and, for a pad link, its assigned contact point.
+    fn allowance(&self, link: usize, grasp: &Grasp, configuration: &HandConfiguration) -> Vec<Point3<f64>> {
+        configuration
+            .assignment
+            .iter()
+            .enumerate()
+            .filter(|&(_, &finger)| self.pad_links.get(finger) == Some(&link))
+            .filter_map(|(contact, _)| grasp.contacts().get(contact).map(|c| c.point()))
+            .collect()
+    }
+
+    fn judge(&self, s: &LinkShape, hit: Hit, grasp: &Grasp, configuration: &HandConfiguration) -> (f64, Option<Collision>) {
+        let name = &self.hand.model.links()[s.link].name;
+        let contacts = self.allowance(s.link, grasp, configuration);
+        let at_contact = contacts.iter().any(|c| (c - hit.surface).norm() <= self.config.pad_reach);
+        let allowed = if at_contact && !hit.inside {
+            self.config.pad_allowance.max(self.config.penetration_tolerance)
+        } else {
+            self.config.penetration_tolerance
+        };
+        let collision = (hit.depth > allowed).then(|| Collision {
+            link: name.clone(),
+            depth: hit.depth,
+            kind: if hit.inside { CollisionKind::Inside } else { CollisionKind::Penetration },
+        });
+        (allowed, collision)
+    }
+
+    fn poses(&self, configuration: &HandConfiguration) -> Result<Vec<Isometry3<f64>>, Error> {
+        Ok(self.hand.model.forward(&configuration.joints)?)
+    }
+
+    /// Every link's depth and verdict, object and (if enabled) self-collision.
+    pub fn report(&self, grasp: &Grasp, configuration: &HandConfiguration) -> Result<Vec<LinkReport>, Error> {
+        let poses = self.poses(configuration)?;
+        let palm = &configuration.object_from_palm;
+        let mut reports: Vec<LinkReport> = Vec::new();
+        for s in &self.shapes {
+            let world = self.shape_pose(&poses, palm, s);
+            let (depth, allowed, collision) = match self.shape_hit(s, &world) {
+                Some(hit) => {
+                    let (allowed, collision) = self.judge(s, hit, grasp, configuration);
+                    (hit.depth, allowed, collision)
+                }
+                None => (f64::NEG_INFINITY, self.config.penetration_tolerance, None),
+            };
+            let name = &self.hand.model.links()[s.link].name;
+            match reports.iter_mut().find(|r| &r.link == name) {
+                Some(r) if depth > r.depth || (collision.is_some() && r.collision.is_none()) => {
+                    r.depth = r.depth.max(depth);
+                    if r.collision.is_none() {
+                        r.collision = collision;
+                        r.allowed = allowed;
+                    }
+                }
+                Some(_) => {}
+                None => reports.push(LinkReport { link: name.clone(), depth, allowed, collision }),
+            }
+        }
+        for &(i, j) in &self.self_pairs {
+            if let Some(depth) = self.shape_overlap(&poses, palm, i, j)
+                && depth > self.config.penetration_tolerance
+            {
+                let links = self.hand.model.links();
+                let (a, b) = (&links[self.shapes[i].link].name, &links[self.shapes[j].link].name);
+                if let Some(r) = reports.iter_mut().find(|r| &r.link == a)
+                    && r.collision.is_none()
+                {
+                    r.collision = Some(Collision {
+                        link: a.clone(),
+                        depth,
+                        kind: CollisionKind::SelfCollision { other: b.clone() },
+                    });
+                }
+            }
+        }
+        Ok(reports)
+    }
+
+    /// The first collision found, or `Ok(None)` when the configuration is clear.
+    pub fn first_collision(&self, grasp: &Grasp, configuration: &HandConfiguration) -> Result<Option<Collision>, Error> {
+        let poses = self.poses(configuration)?;
+        let palm = &configuration.object_from_palm;
+        for s in &self.shapes {
+            let world = self.shape_pose(&poses, palm, s);
+            if let Some(hit) = self.shape_hit(s, &world)
+                && let (_, Some(c)) = self.judge(s, hit, grasp, configuration)
+            {
+                return Ok(Some(c));
+            }
+        }
+        for &(i, j) in &self.self_pairs {
+            if let Some(depth) = self.shape_overlap(&poses, palm, i, j)
+                && depth > self.config.penetration_tolerance
+            {
+                let links = self.hand.model.links();
+                return Ok(Some(Collision {
+                    link: links[self.shapes[i].link].name.clone(),
+                    depth,
+                    kind: CollisionKind::SelfCollision { other: links[self.shapes[j].link].name.clone() },
+                }));
+            }
+        }
+        Ok(None)
+    }
+}
+
+impl CollisionChecker for Checker {
+    fn check(&self, grasp: &Grasp, configuration: &HandConfiguration) -> Result<(), Collision> {
+        match self.first_collision(grasp, configuration) {
+            Ok(None) => Ok(()),
+            Ok(Some(c)) => Err(c),
+            Err(e) => Err(Collision {
+                link: self.hand.model.links()[self.hand.model.root()].name.clone(),
+                depth: 0.0,
+                kind: CollisionKind::InvalidConfiguration { detail: e.to_string() },
+            }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

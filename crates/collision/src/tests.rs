@@ -1,0 +1,245 @@
+use super::*;
+use grasp::{Contact, Grasp, HandConfiguration};
+use hand_kinematics::{Constraints, FingerSpec, HandModel, Sidecar, Tip};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use std::path::Path;
+
+/// A one-link "hand": a root link carrying `geometry`, with its pad at the origin.
+fn probe_hand(geometry: &str) -> Hand {
+    let urdf = format!(
+        r#"<robot name="probe"><link name="probe"><collision><geometry>{geometry}</geometry></collision></link></robot>"#
+    );
+    let model = HandModel::from_urdf_str(&urdf, Path::new(".")).unwrap();
+    let sidecar = Sidecar {
+        name: "probe".into(),
+        urdf: "probe.urdf".into(),
+        fingers: vec![FingerSpec {
+            name: "probe".into(),
+            tip_link: "probe".into(),
+            tip: Tip::Pad { point: [0.0; 3], normal: [0.0, 0.0, 1.0], radius: 0.01 },
+            thumb: false,
+            max_force: 1.0,
+        }],
+        constraints: Constraints { min_contact_distance: 0.0, max_contact_distance: 1.0 },
+    };
+    Hand::new(model, sidecar, ".".into()).unwrap()
+}
+
+fn at(translation: [f64; 3], rotation: UnitQuaternion<f64>) -> HandConfiguration {
+    HandConfiguration {
+        object_from_palm: Isometry3::from_parts(Translation3::from(Vector3::from(translation)), rotation),
+        joints: vec![],
+        assignment: vec![],
+        position_residual: 0.0,
+        normal_residual: 0.0,
+    }
+}
+
+/// A grasp far from everything, so that no pad allowance applies.
+fn far_grasp() -> Grasp {
+    Grasp::new(vec![Contact::new([10.0, 10.0, 10.0], [0.0, 0.0, 1.0]).unwrap()]).unwrap()
+}
+
+fn cube_checker(geometry: &str) -> Checker {
+    // The bundled cube: side 0.06 m, standing on z = 0, centred on the z axis.
+    Checker::from_mesh(probe_hand(geometry), &object::primitives::cube().mesh).unwrap()
+}
+
+fn depth_of(checker: &Checker, config: &HandConfiguration) -> f64 {
+    checker.report(&far_grasp(), config).unwrap()[0].depth
+}
+
+#[test]
+fn sphere_against_a_box_at_a_known_depth() {
+    let checker = cube_checker(r#"<sphere radius="0.01"/>"#);
+    for sink in [0.001, 0.004, 0.009, 0.015] {
+        // Centre above the top face (z = 0.06) so that the ball sinks by `sink`.
+        let config = at([0.01, -0.02, 0.06 + 0.01 - sink], UnitQuaternion::identity());
+        let depth = depth_of(&checker, &config);
+        assert!((depth - sink).abs() < 1e-9, "sink {sink}: depth {depth}");
+        let c = checker.check(&far_grasp(), &config).unwrap_err();
+        assert_eq!(c.link, "probe");
+        assert_eq!(c.kind, CollisionKind::Penetration);
+    }
+    // Clear by 1 mm.
+    let config = at([0.0, 0.0, 0.071], UnitQuaternion::identity());
+    assert!(checker.check(&far_grasp(), &config).is_ok());
+    assert!(depth_of(&checker, &config) < 0.0);
+}
+
+#[test]
+fn box_corner_into_a_box() {
+    // A 2 cm cube turned 45° about x and y so that a corner points down into the +z face.
+    let checker = cube_checker(r#"<box size="0.02 0.02 0.02"/>"#);
+    let turn = UnitQuaternion::rotation_between(&Vector3::new(1.0, 1.0, 1.0), &-Vector3::z()).unwrap();
+    let half_diagonal = 0.01 * 3f64.sqrt();
+    let config = at([0.0, 0.0, 0.06 + half_diagonal - 0.002], turn);
+    let depth = depth_of(&checker, &config);
+    assert!((depth - 0.002).abs() < 1e-6, "depth {depth}");
+    let clear = at([0.0, 0.0, 0.06 + half_diagonal + 0.001], turn);
+    assert!(checker.check(&far_grasp(), &clear).is_ok());
+}
+
+#[test]
+fn capsule_inside_a_closed_mesh_is_a_collision() {
+    // Radius 9 mm, 20 mm between the sphere centres, at the centre of the 6 cm cube and of
+    // the r = 4 cm sphere: no triangle is touched.
+    for (mesh, centre) in [(object::primitives::cube().mesh, 0.03), (object::primitives::sphere().mesh, 0.04)] {
+        let checker = Checker::from_mesh(probe_hand(r#"<capsule radius="0.009" length="0.02"/>"#), &mesh).unwrap();
+        let config = at([0.0, 0.0, centre], UnitQuaternion::identity());
+        let shape_pose = pose(&config.object_from_palm);
+        let trimesh = checker.object().trimesh();
+        let capsule = Capsule::new_z(0.01, 0.009);
+        let parry_says = query::intersection_test(&Pose::IDENTITY, trimesh, &shape_pose, &capsule).unwrap();
+        assert!(!parry_says.intersecting, "parry sees no triangle");
+        let c = checker.check(&far_grasp(), &config).unwrap_err();
+        assert_eq!(c.kind, CollisionKind::Inside);
+        // The centre is 3 or 4 cm deep; plus the capsule's radius.
+        assert!((c.depth - (centre + 0.009)).abs() < 1e-3, "{c}");
+    }
+}
+
+#[test]
+fn capsule_just_touching_and_just_pushed_in() {
+    let checker = cube_checker(r#"<capsule radius="0.009" length="0.04"/>"#);
+    // Lying flat on the top face: the axis along x at height 0.06 + r.
+    let lying = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2);
+    let touching = at([0.0, 0.0, 0.069], lying);
+    assert!(checker.check(&far_grasp(), &touching).is_ok());
+    assert!(depth_of(&checker, &touching).abs() < 1e-9);
+    let pushed = at([0.0, 0.0, 0.069 - 0.001], lying);
+    let c = checker.check(&far_grasp(), &pushed).unwrap_err();
+    assert!((c.depth - 0.001).abs() < 1e-9, "{c}");
+    // Standing on its end on the face.
+    let standing = at([0.0, 0.0, 0.06 + 0.02 + 0.009 - 0.0004], UnitQuaternion::identity());
+    assert!(checker.check(&far_grasp(), &standing).is_ok(), "0.4 mm is within the 0.5 mm tolerance");
+    let standing = at([0.0, 0.0, 0.06 + 0.02 + 0.009 - 0.0006], UnitQuaternion::identity());
+    assert!(checker.check(&far_grasp(), &standing).is_err());
+}
+
+#[test]
+fn cylinder_follows_the_urdf_axis() {
+    // URDF cylinders are along z (parry's along y): a 4 cm tall cylinder of radius 5 mm
+    // standing on the face reaches 2 cm below its centre.
+    let checker = cube_checker(r#"<cylinder radius="0.005" length="0.04"/>"#);
+    let config = at([0.0, 0.0, 0.06 + 0.02 - 0.003], UnitQuaternion::identity());
+    let depth = depth_of(&checker, &config);
+    assert!((depth - 0.003).abs() < 1e-6, "depth {depth}");
+    // Its centre 6 mm above the face: lying along y (parry's axis) it would be clear.
+    let config = at([0.0, 0.0, 0.06 + 0.005 + 0.001], UnitQuaternion::identity());
+    let c = checker.check(&far_grasp(), &config).unwrap_err();
+    assert!((c.depth - 0.014).abs() < 1e-6, "{c}");
+}
+
+#[test]
+fn a_pad_may_touch_at_its_contact_but_not_elsewhere() {
+    let hand = probe_hand(r#"<sphere radius="0.009"/>"#);
+    let checker = Checker::from_mesh(hand, &object::primitives::cube().mesh).unwrap();
+    let config = HandConfiguration { assignment: vec![0], ..at([0.0, 0.0, 0.069 - 0.002], UnitQuaternion::identity()) };
+    let here = Grasp::new(vec![Contact::new([0.0, 0.0, 0.06], [0.0, 0.0, 1.0]).unwrap()]).unwrap();
+    assert!(checker.check(&here, &config).is_ok(), "2 mm at the assigned contact is the grasp");
+    let elsewhere = Grasp::new(vec![Contact::new([0.0, 0.04, 0.06], [0.0, 0.0, 1.0]).unwrap()]).unwrap();
+    assert!(checker.check(&elsewhere, &config).is_err(), "4 cm away it is an intrusion");
+    let deep = HandConfiguration { assignment: vec![0], ..at([0.0, 0.0, 0.069 - 0.004], UnitQuaternion::identity()) };
+    let c = checker.check(&here, &deep).unwrap_err();
+    assert!((c.depth - 0.004).abs() < 1e-9, "{c}");
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    let hand = probe_hand(r#"<sphere radius="0.009"/>"#);
+    let mesh = object::primitives::cube().mesh;
+    let bad = CollisionConfig { pad_allowance: f64::NAN, ..Default::default() };
+    let e = Checker::new(hand.clone(), ObjectCollider::new(&mesh).unwrap(), bad).unwrap_err();
+    assert!(e.to_string().contains("pad_allowance"), "{e}");
+    let checker = Checker::from_mesh(hand, &mesh).unwrap();
+    let wrong = HandConfiguration { joints: vec![0.1, 0.2], ..at([0.0; 3], UnitQuaternion::identity()) };
+    assert!(checker.report(&far_grasp(), &wrong).is_err());
+    let c = checker.check(&far_grasp(), &wrong).unwrap_err();
+    assert!(matches!(c.kind, CollisionKind::InvalidConfiguration { .. }), "{c:?}");
+    // A zero radius in the URDF.
+    let urdf = r#"<robot name="p"><link name="p"><collision><geometry><sphere radius="0"/></geometry></collision></link></robot>"#;
+    if let Ok(model) = HandModel::from_urdf_str(urdf, Path::new(".")) {
+        let mut sidecar_hand = probe_hand(r#"<sphere radius="0.009"/>"#);
+        sidecar_hand.model = model;
+        sidecar_hand.fingers[0].link = 0;
+        let e = Checker::from_mesh(sidecar_hand, &mesh).unwrap_err();
+        assert!(e.to_string().contains("radius = 0"), "{e}");
+    }
+}
+
+#[test]
+fn a_missing_link_mesh_names_the_file() {
+    let hand = probe_hand(r#"<mesh filename="no/such/finger.stl"/>"#);
+    let e = Checker::from_mesh(hand, &object::primitives::cube().mesh).unwrap_err();
+    assert!(e.to_string().contains("finger.stl") && e.to_string().contains("probe"), "{e}");
+}
+
+#[test]
+fn signed_distance_of_the_sphere_is_radial() {
+    let collider = ObjectCollider::new(&object::primitives::sphere().mesh).unwrap();
+    assert!(collider.is_closed());
+    // Radius 4 cm, centre at z = 4 cm.
+    for r in [0.0, 0.02, 0.039, 0.041, 0.08] {
+        for dir in [Vector3::x(), Vector3::new(1.0, -2.0, 0.5).normalize()] {
+            let d = collider.signed_distance(&(Point3::new(0.0, 0.0, 0.04) + dir * r));
+            // The tessellation lies within 0.1 mm of the true sphere.
+            assert!((d - (r - 0.04)).abs() < 2e-4, "r {r}: {d}");
+        }
+    }
+}
+
+mod dlr {
+    use super::*;
+    use hand_kinematics::{IkConfig, IkSolver};
+
+    fn workspace() -> std::path::PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    }
+
+    /// A DLR Hand II configured by IK around the bundled cylinder (r = 0.03 m, 0.1 m tall).
+    fn configured() -> (Checker, Grasp, HandConfiguration) {
+        let hand = Hand::load(workspace().join("hands/dlr_hand_ii")).unwrap();
+        let mesh = object::Mesh::load(workspace().join("objects/cylinder.obj"), Default::default()).unwrap();
+        let ik = IkSolver::new(hand.clone(), IkConfig::default());
+        let checker = Checker::from_mesh(hand, &mesh).unwrap();
+        // A four-finger precision grasp: the thumb on −x, three fingers on +x along z.
+        let r = 0.03;
+        let on = |angle: f64, z: f64| {
+            let n = Vector3::new(angle.cos(), angle.sin(), 0.0);
+            Contact::new((n * r + Vector3::z() * (0.05 + z)).into(), n.into()).unwrap()
+        };
+        let grasp = Grasp::new(vec![on(std::f64::consts::PI, 0.0), on(0.0, 0.025), on(0.0, 0.0), on(0.0, -0.025)]).unwrap();
+        let config = grasp::HandConfigurator::configure(&ik, &grasp).expect("the DLR hand reaches a cylinder grasp");
+        (checker, grasp, config)
+    }
+
+    #[test]
+    fn the_configured_hand_is_clear_and_a_finger_pushed_through_is_named() {
+        let (checker, grasp, config) = configured();
+        let report = checker.report(&grasp, &config).unwrap();
+        let hit: Vec<_> = report.iter().filter_map(|r| r.collision.clone()).collect();
+        assert!(hit.is_empty(), "configured by IK, the hand must be clear: {hit:?}");
+        // Push one finger's flexion on by 0.5 rad: its links go into the cylinder.
+        let model = &checker.hand().model;
+        let finger = config.assignment[1];
+        let tip_name = checker.hand().fingers[finger].spec.name.clone();
+        let flexion = model.joint_index(&format!("{tip_name}_flexion")).unwrap();
+        let dof = model.joints()[flexion].dof.unwrap();
+        let mut pushed = config.clone();
+        let (lo, hi) = model.limits()[dof];
+        let step = if pushed.joints[dof] + 0.5 <= hi { 0.5 } else { -0.5 };
+        assert!(pushed.joints[dof] + step >= lo);
+        pushed.joints[dof] += step;
+        let c = checker.check(&grasp, &pushed).unwrap_err();
+        assert!(c.link.starts_with(&tip_name), "the pushed finger {tip_name} is named, got {c}");
+        assert!(c.depth > 0.003, "{c}");
+        // Backed off: the palm moved 5 cm away from the object, along the palm's normal.
+        let mut backed = config.clone();
+        let away = (config.object_from_palm.translation.vector - Vector3::new(0.0, 0.0, config.object_from_palm.translation.z))
+            .normalize();
+        backed.object_from_palm.translation.vector += away * 0.05;
+        assert!(checker.check(&grasp, &backed).is_ok());
+    }
+}
+
