@@ -3,5 +3,6 @@
 mod cli_quality;
 mod hands;
 mod objects;
+mod shared_collision;
 mod shared_data;
 mod shared_hands;

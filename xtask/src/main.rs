@@ -8,6 +8,12 @@ use wrench::{EdgeConvention, Goal, Method, QualityConfig, SphereEvaluator};
 
 const TASKS: &[(&str, &str)] = &[
     (
+        "stats [--objects a,b] [--contacts 3,4,5] [--mu M] [--samples N] [--seed S] [--threads T] [--quick] [--shard i/N] [--resume] [--run NAME]",
+        "the §6.5 studies (figs. 6.14, 6.15) into target/stats/<run>/",
+    ),
+    ("stats merge DIR... [--out DIR]", "merge sharded partial results exactly"),
+    ("human [--check]", "write the human-like grasps objects/<name>.human.json (or check that they are current)"),
+    (
         "ows-error [--grasps N] [--samples N] [--seed S]",
         "error of the OWS ellipsoid measure against the exact sampled OWS, and its change with r (docs/ows-ellipsoid.md)",
     ),
@@ -49,6 +55,9 @@ fn main() -> std::process::ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("primitives") => primitives(&args[1..]),
+        Some("stats") if args.get(1).map(String::as_str) == Some("merge") => stats_merge(&args[2..]),
+        Some("stats") => stats(&args[1..]),
+        Some("human") => human(&args[1..]),
         Some("ows-error") => ows_error(&args[1..]),
         Some("bench-ows") => bench_ows(&args[1..]),
         Some("bench-ik") => bench_ik(&args[1..]),
@@ -444,6 +453,136 @@ fn bench_ik(args: &[String]) -> Result<(), String> {
             quantile(&t_configure, 0.5),
             worst * 1e3
         );
+    }
+    Ok(())
+}
+
+fn workspace_root() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn text_option<'a>(args: &'a [String], name: &str) -> Option<&'a str> {
+    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1)).map(String::as_str)
+}
+
+/// `cargo xtask stats`: the studies of §6.5.
+fn stats(args: &[String]) -> Result<(), String> {
+    let known = [
+        "--objects",
+        "--contacts",
+        "--mu",
+        "--samples",
+        "--seed",
+        "--threads",
+        "--quick",
+        "--shard",
+        "--resume",
+        "--run",
+    ];
+    let mut i = 0;
+    while i < args.len() {
+        if !known.contains(&args[i].as_str()) {
+            return Err(format!("unknown option {:?}", args[i]));
+        }
+        i += if ["--quick", "--resume"].contains(&args[i].as_str()) { 1 } else { 2 };
+    }
+    let quick = args.iter().any(|a| a == "--quick");
+    let mut config = if quick { stats::StudyConfig::quick() } else { stats::StudyConfig::full() };
+    if let Some(o) = text_option(args, "--objects") {
+        config.objects = o.split(',').map(str::to_string).collect();
+    }
+    if let Some(k) = text_option(args, "--contacts") {
+        config.contacts = k
+            .split(',')
+            .map(|x| x.parse().map_err(|_| format!("--contacts: bad number {x:?}")))
+            .collect::<Result<_, _>>()?;
+    }
+    if let Some(m) = text_option(args, "--mu") {
+        config.mu = m.parse().map_err(|_| format!("--mu: bad number {m:?}"))?;
+    }
+    config.samples = option(args, "--samples", config.samples)?;
+    config.seed = option(args, "--seed", config.seed)?;
+    if let Some(sh) = text_option(args, "--shard") {
+        let (a, b) = sh.split_once('/').ok_or(format!("--shard {sh:?}: use i/N"))?;
+        config.shard =
+            (a.parse().map_err(|_| format!("--shard {sh:?}"))?, b.parse().map_err(|_| format!("--shard {sh:?}"))?);
+    }
+    let threads = option(args, "--threads", 0)? as usize;
+    let run = text_option(args, "--run").map(str::to_string).unwrap_or_else(|| {
+        let base = if quick { "quick".to_string() } else { format!("seed{}-n{}", config.seed, config.samples) };
+        if config.shard.1 > 1 { format!("{base}-shard{}of{}", config.shard.0, config.shard.1) } else { base }
+    });
+    let root = workspace_root();
+    let options = stats::RunOptions {
+        objects_dir: root.join("objects"),
+        out: root.join("target/stats").join(run),
+        threads,
+        resume: args.iter().any(|a| a == "--resume"),
+        progress: true,
+    };
+    let start = Instant::now();
+    stats::run(&config, &options).map_err(|e| e.to_string())?;
+    eprintln!("wrote {} in {:.1} s", options.out.display(), start.elapsed().as_secs_f64());
+    print!("{}", std::fs::read_to_string(options.out.join("summary.md")).map_err(|e| e.to_string())?);
+    Ok(())
+}
+
+/// `cargo xtask stats merge DIR... [--out DIR]`.
+fn stats_merge(args: &[String]) -> Result<(), String> {
+    let mut dirs = Vec::new();
+    let mut out = None;
+    let mut i = 0;
+    while i < args.len() {
+        if args[i] == "--out" {
+            out = Some(std::path::PathBuf::from(args.get(i + 1).ok_or("--out needs a directory")?));
+            i += 2;
+        } else {
+            dirs.push(std::path::PathBuf::from(&args[i]));
+            i += 1;
+        }
+    }
+    if dirs.is_empty() {
+        return Err("stats merge needs the shard directories".into());
+    }
+    let out = out.unwrap_or_else(|| dirs[0].with_file_name("merged"));
+    stats::merge_dirs(&dirs, &out).map_err(|e| e.to_string())?;
+    eprintln!("merged {} shards into {}", dirs.len(), out.display());
+    print!("{}", std::fs::read_to_string(out.join("summary.md")).map_err(|e| e.to_string())?);
+    Ok(())
+}
+
+/// `cargo xtask human`: the human-like grasps of the bundled objects.
+fn human(args: &[String]) -> Result<(), String> {
+    let check = args.iter().any(|a| a == "--check");
+    let dir = workspace_root().join("objects");
+    for (name, grasp_type, taxonomy, specs) in stats::human::bundled_specs() {
+        let mesh =
+            object::Mesh::load(dir.join(format!("{name}.obj")), Default::default()).map_err(|e| e.to_string())?;
+        let contacts = specs
+            .iter()
+            .map(|&(finger, azimuth, z, why)| {
+                let (point, normal) = stats::human::place(&mesh, azimuth, z)
+                    .ok_or(format!("{name}: the ray at {azimuth}°, z = {z} m misses"))?;
+                let round = |v: [f64; 3]| v.map(|x| (x * 1e9).round() / 1e9);
+                Ok(stats::HumanContact {
+                    point: round(point),
+                    normal: round(normal),
+                    finger: finger.into(),
+                    why: why.into(),
+                })
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        let text = stats::HumanGrasp::new(name, grasp_type, taxonomy, MU, contacts).to_json();
+        let path = dir.join(format!("{name}.human.json"));
+        if check {
+            let old = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            if old != text {
+                return Err(format!("{} is out of date: run cargo xtask human", path.display()));
+            }
+        } else {
+            std::fs::write(&path, text).map_err(|e| e.to_string())?;
+            println!("wrote {}", path.display());
+        }
     }
     Ok(())
 }

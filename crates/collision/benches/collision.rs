@@ -24,7 +24,10 @@ fn object() -> object::Mesh {
     let rim = 0.005;
     let mut profile = vec![(0.0, 0.0)];
     let arc = |c: (f64, f64), a0: f64, a1: f64, n: usize| -> Vec<(f64, f64)> {
-        (0..=n).map(|i| a0 + (a1 - a0) * i as f64 / n as f64).map(|a| (c.0 + rim * a.cos(), c.1 + rim * a.sin())).collect()
+        (0..=n)
+            .map(|i| a0 + (a1 - a0) * i as f64 / n as f64)
+            .map(|a| (c.0 + rim * a.cos(), c.1 + rim * a.sin()))
+            .collect()
     };
     profile.extend(arc((RADIUS - rim, rim), -PI / 2.0, 0.0, 30));
     profile.extend(arc((RADIUS - rim, HEIGHT - rim), 0.0, PI / 2.0, 30));
@@ -81,11 +84,7 @@ fn bench(c: &mut Criterion) {
         cases.push((g.clone(), pushed));
     }
     let clear = cases.iter().filter(|(g, conf)| checker.check(g, conf).is_ok()).count();
-    eprintln!(
-        "{} triangles, {} configurations near the surface, {clear} clear",
-        mesh.triangles().len(),
-        cases.len()
-    );
+    eprintln!("{} triangles, {} configurations near the surface, {clear} clear", mesh.triangles().len(), cases.len());
     let mut i = 0;
     c.bench_function("check/dlr_hand_ii/16k_triangles", |b| {
         b.iter(|| {

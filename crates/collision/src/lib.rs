@@ -137,7 +137,10 @@ pub struct ObjectCollider {
 
 impl std::fmt::Debug for ObjectCollider {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("ObjectCollider").field("triangles", &self.mesh.num_triangles()).field("closed", &self.closed).finish()
+        f.debug_struct("ObjectCollider")
+            .field("triangles", &self.mesh.num_triangles())
+            .field("closed", &self.closed)
+            .finish()
     }
 }
 
@@ -203,9 +206,21 @@ struct Probe {
     radius: f64,
 }
 
+/// What a shape's depth is computed from.
+#[derive(Debug, Clone, Copy)]
+enum Core {
+    /// A ball: its centre.
+    Ball { radius: f64 },
+    /// A capsule: its axis segment, ±`half` along z.
+    Capsule { half: f64, radius: f64 },
+    /// Any other convex shape: parry's distance and contact queries.
+    Convex,
+}
+
 struct LinkShape {
     link: usize,
     origin: Isometry3<f64>,
+    core: Core,
     shape: Box<dyn Shape>,
     probes: Vec<Probe>,
     center: Point3<f64>,
@@ -230,13 +245,17 @@ impl LinkShape {
             Geometry::Sphere { radius } => {
                 let r = positive(name, "radius", *radius)?;
                 let probes = vec![Probe { local: Point3::origin(), radius: r }];
-                Self::primitive(link, s.origin, Box::new(Ball::new(r)), probes, r, r)
+                let mut shape = Self::primitive(link, s.origin, Box::new(Ball::new(r)), probes, r, r);
+                shape.core = Core::Ball { radius: r };
+                shape
             }
             Geometry::Capsule { radius, length } => {
                 let r = positive(name, "radius", *radius)?;
                 let h = 0.5 * positive(name, "length", *length)?;
                 let probes = axis_probes(Point3::from(-h * z), Point3::from(h * z), r);
-                Self::primitive(link, s.origin, Box::new(Capsule::new_z(h, r)), probes, h + r, r)
+                let mut shape = Self::primitive(link, s.origin, Box::new(Capsule::new_z(h, r)), probes, h + r, r);
+                shape.core = Core::Capsule { half: h, radius: r };
+                shape
             }
             Geometry::Cylinder { radius, length } => {
                 let r = positive(name, "radius", *radius)?;
@@ -245,7 +264,8 @@ impl LinkShape {
                 let probes = axis_probes(Point3::from(-(h - inner) * z), Point3::from((h - inner) * z), inner);
                 // parry's cylinder is along y; URDF's along z.
                 let turn = Isometry3::rotation(Vector3::x() * std::f64::consts::FRAC_PI_2);
-                let mut shape = Self::primitive(link, s.origin, Box::new(Cylinder::new(h, r)), probes, r.hypot(h), inner);
+                let mut shape =
+                    Self::primitive(link, s.origin, Box::new(Cylinder::new(h, r)), probes, r.hypot(h), inner);
                 shape.origin = s.origin * turn;
                 for p in &mut shape.probes {
                     p.local = turn.inverse_transform_point(&p.local);
@@ -271,9 +291,8 @@ impl LinkShape {
                 Self::primitive(link, s.origin, Box::new(Cuboid::new(vec(&half))), probes, half.norm(), inner)
             }
             Geometry::Mesh { path, scale } => {
-                let mesh = object::Mesh::load(path, object::LoadOptions::default()).map_err(|source| {
-                    Error::LinkMesh { link: name.into(), path: path.clone(), source }
-                })?;
+                let mesh = object::Mesh::load(path, object::LoadOptions::default())
+                    .map_err(|source| Error::LinkMesh { link: name.into(), path: path.clone(), source })?;
                 let points: Vec<Vector> = mesh
                     .vertices()
                     .iter()
@@ -282,12 +301,13 @@ impl LinkShape {
                 let hull = ConvexPolyhedron::from_convex_hull(&points)
                     .ok_or_else(|| Error::FlatLinkMesh { link: name.into(), path: path.clone() })?;
                 let vertices: Vec<Point3<f64>> = hull.points().iter().map(|p| back(*p)).collect();
-                let center = Point3::from(vertices.iter().map(|p| p.coords).sum::<Vector3<f64>>() / vertices.len() as f64);
+                let center =
+                    Point3::from(vertices.iter().map(|p| p.coords).sum::<Vector3<f64>>() / vertices.len() as f64);
                 let bound = vertices.iter().map(|p| (p - center).norm()).fold(0.0, f64::max);
                 let inner = (-hull.project_local_point(point(&center), false).point.distance(point(&center))).abs();
                 let mut probes = vec![Probe { local: center, radius: inner }];
                 probes.extend(vertices.iter().map(|&local| Probe { local, radius: 0.0 }));
-                Self { link, origin: s.origin, shape: Box::new(hull), probes, center, bound, inner }
+                Self { link, origin: s.origin, core: Core::Convex, shape: Box::new(hull), probes, center, bound, inner }
             }
         })
     }
@@ -300,7 +320,7 @@ impl LinkShape {
         bound: f64,
         inner: f64,
     ) -> Self {
-        Self { link, origin, shape, probes, center: Point3::origin(), bound, inner }
+        Self { link, origin, core: Core::Convex, shape, probes, center: Point3::origin(), bound, inner }
     }
 }
 
@@ -398,6 +418,12 @@ impl Checker {
         &self.config
     }
 
+    /// Every collision shape as (link index, centre in the link frame, bounding radius in
+    /// m), e.g. to place a link at a point.
+    pub fn shapes(&self) -> Vec<(usize, Point3<f64>, f64)> {
+        self.shapes.iter().map(|s| (s.link, s.origin * s.center, s.bound)).collect()
+    }
+
     /// Pairs of shapes on links that are not neighbours in the tree (skipping links
     /// without geometry) and do not already overlap at the mid-range configuration, as
     /// an SRDF's "adjacent" and "default" exclusions do.
@@ -411,7 +437,11 @@ impl Checker {
                 return Some(l);
             }
         };
-        let mid: Vec<f64> = model.limits().iter().map(|&(lo, hi)| if lo.is_finite() && hi.is_finite() { 0.5 * (lo + hi) } else { 0.0 }).collect();
+        let mid: Vec<f64> = model
+            .limits()
+            .iter()
+            .map(|&(lo, hi)| if lo.is_finite() && hi.is_finite() { 0.5 * (lo + hi) } else { 0.0 })
+            .collect();
         let Ok(poses) = model.forward(&mid) else { return Vec::new() };
         let mut pairs = Vec::new();
         for i in 0..self.shapes.len() {
@@ -445,7 +475,26 @@ impl Checker {
         (c.dist < 0.0).then_some(-c.dist)
     }
 
-    /// How deep a posed shape is in the object.
+    /// The deepest probe of a shape: its depth and the nearest surface point.
+    fn deepest_probe(&self, s: &LinkShape, world: &Isometry3<f64>) -> (f64, Point3<f64>) {
+        let mut best = (f64::NEG_INFINITY, Point3::origin());
+        for p in &s.probes {
+            let (d, surface) = self.object.nearest(&(world * p.local));
+            if p.radius - d > best.0 {
+                best = (p.radius - d, surface);
+            }
+        }
+        best
+    }
+
+    /// How deep a posed shape is in the object, or `None` when it is clear by more than
+    /// its bounding radius.
+    ///
+    /// The centre's signed distance settles far and wholly-inside shapes. A ball's depth
+    /// is then `r − sd(centre)`; a capsule's is `r − d(axis, surface)` from parry's exact
+    /// segment–mesh distance while the axis is outside; other convex shapes use parry's
+    /// distance and, when they touch, its contact depth. Where the core crosses the
+    /// surface, the deepest probe gives the depth.
     fn shape_hit(&self, s: &LinkShape, world: &Isometry3<f64>) -> Option<Hit> {
         let tol = self.config.penetration_tolerance;
         let center = world * s.center;
@@ -460,23 +509,48 @@ impl Checker {
             // Wholly inside: no triangle is touched, so parry would say "no intersection".
             return Some(Hit { depth: -sd + s.inner, surface, inside: true });
         }
-        let mut best = Hit { depth: f64::NEG_INFINITY, surface, inside: false };
-        for p in &s.probes {
-            let q = world * p.local;
-            let (d, surface) = self.object.nearest(&q);
-            if p.radius - d > best.depth {
-                best = Hit { depth: p.radius - d, surface, inside: false };
+        let mesh = &self.object.mesh;
+        let crossing = |(depth, surface): (f64, Point3<f64>)| Some(Hit { depth, surface, inside: false });
+        match s.core {
+            Core::Ball { radius } => Some(Hit { depth: radius - sd, surface, inside: false }),
+            Core::Capsule { half, radius } => {
+                let axis = parry3d_f64::shape::Segment::new(Vector::new(0.0, 0.0, -half), Vector::new(0.0, 0.0, half));
+                // parry's exact segment–mesh closest points, within r + tol.
+                let d = query::closest_points(&Pose::IDENTITY, mesh, &pose(world), &axis, radius + tol).ok()?;
+                match d {
+                    // The axis is more than r + tol from the surface: clear, or wholly inside.
+                    query::ClosestPoints::Disjoint if sd >= 0.0 => None,
+                    query::ClosestPoints::Disjoint => Some(Hit { depth: -sd + radius, surface, inside: true }),
+                    query::ClosestPoints::WithinMargin(on_mesh, on_axis) => {
+                        let gap = on_mesh.distance(on_axis);
+                        // The axis does not cross the surface, so it lies on the centre's side.
+                        Some(if sd >= 0.0 {
+                            Hit { depth: radius - gap, surface: back(on_mesh), inside: false }
+                        } else {
+                            Hit { depth: radius + gap, surface: back(on_mesh), inside: gap >= radius }
+                        })
+                    }
+                    query::ClosestPoints::Intersecting => crossing(self.deepest_probe(s, world)),
+                }
+            }
+            Core::Convex => {
+                let d = query::distance(&Pose::IDENTITY, mesh, &pose(world), s.shape.as_ref()).ok()?.distance;
+                if d > 0.0 {
+                    return if sd >= 0.0 {
+                        Some(Hit { depth: -d, surface, inside: false })
+                    } else {
+                        Some(Hit { depth: -sd + s.inner, surface, inside: true })
+                    };
+                }
+                let (mut depth, mut at) = self.deepest_probe(s, world);
+                if let Ok(Some(c)) = query::contact(&Pose::IDENTITY, mesh, &pose(world), s.shape.as_ref(), 0.0)
+                    && -c.dist > depth
+                {
+                    (depth, at) = (-c.dist, back(c.point1));
+                }
+                crossing((depth, at))
             }
         }
-        // Shallow contact between probes: parry's per-triangle contact.
-        if best.depth < tol
-            && let Ok(Some(c)) =
-                query::contact(&Pose::IDENTITY, &self.object.mesh, &pose(world), s.shape.as_ref(), 0.0)
-            && -c.dist > best.depth
-        {
-            best = Hit { depth: -c.dist, surface: back(c.point1), inside: false };
-        }
-        Some(best)
     }
 
     /// The tolerance for link `link` and, for a pad link, its assigned contact point.
@@ -490,7 +564,13 @@ impl Checker {
             .collect()
     }
 
-    fn judge(&self, s: &LinkShape, hit: Hit, grasp: &Grasp, configuration: &HandConfiguration) -> (f64, Option<Collision>) {
+    fn judge(
+        &self,
+        s: &LinkShape,
+        hit: Hit,
+        grasp: &Grasp,
+        configuration: &HandConfiguration,
+    ) -> (f64, Option<Collision>) {
         let name = &self.hand.model.links()[s.link].name;
         let contacts = self.allowance(s.link, grasp, configuration);
         let at_contact = contacts.iter().any(|c| (c - hit.surface).norm() <= self.config.pad_reach);
@@ -559,7 +639,11 @@ impl Checker {
     }
 
     /// The first collision found, or `Ok(None)` when the configuration is clear.
-    pub fn first_collision(&self, grasp: &Grasp, configuration: &HandConfiguration) -> Result<Option<Collision>, Error> {
+    pub fn first_collision(
+        &self,
+        grasp: &Grasp,
+        configuration: &HandConfiguration,
+    ) -> Result<Option<Collision>, Error> {
         let poses = self.poses(configuration)?;
         let palm = &configuration.object_from_palm;
         for s in &self.shapes {

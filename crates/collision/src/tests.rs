@@ -209,7 +209,8 @@ mod dlr {
             let n = Vector3::new(angle.cos(), angle.sin(), 0.0);
             Contact::new((n * r + Vector3::z() * (0.05 + z)).into(), n.into()).unwrap()
         };
-        let grasp = Grasp::new(vec![on(std::f64::consts::PI, 0.0), on(0.0, 0.025), on(0.0, 0.0), on(0.0, -0.025)]).unwrap();
+        let grasp =
+            Grasp::new(vec![on(std::f64::consts::PI, 0.0), on(0.0, 0.025), on(0.0, 0.0), on(0.0, -0.025)]).unwrap();
         let config = grasp::HandConfigurator::configure(&ik, &grasp).expect("the DLR hand reaches a cylinder grasp");
         (checker, grasp, config)
     }
@@ -236,10 +237,24 @@ mod dlr {
         assert!(c.depth > 0.003, "{c}");
         // Backed off: the palm moved 5 cm away from the object, along the palm's normal.
         let mut backed = config.clone();
-        let away = (config.object_from_palm.translation.vector - Vector3::new(0.0, 0.0, config.object_from_palm.translation.z))
-            .normalize();
+        let away = (config.object_from_palm.translation.vector
+            - Vector3::new(0.0, 0.0, config.object_from_palm.translation.z))
+        .normalize();
         backed.object_from_palm.translation.vector += away * 0.05;
         assert!(checker.check(&grasp, &backed).is_ok());
     }
 }
 
+#[test]
+fn a_long_capsule_inside_with_its_centre_near_the_surface_is_inside() {
+    // A 4 cm capsule of radius 2 mm lying 12 mm under the cube's top face: its centre is
+    // closer to the surface than its bounding radius (22 mm), and no triangle is touched.
+    let checker = cube_checker(r#"<capsule radius="0.002" length="0.04"/>"#);
+    let lying = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2);
+    let c = checker.check(&far_grasp(), &at([0.0, 0.0, 0.048], lying)).unwrap_err();
+    assert_eq!(c.kind, CollisionKind::Inside, "{c}");
+    // The same for a box (parry's distance path).
+    let checker = cube_checker(r#"<box size="0.04 0.004 0.004"/>"#);
+    let c = checker.check(&far_grasp(), &at([0.0, 0.0, 0.048], UnitQuaternion::identity())).unwrap_err();
+    assert_eq!(c.kind, CollisionKind::Inside, "{c}");
+}

@@ -1,0 +1,180 @@
+use super::*;
+use std::path::PathBuf;
+
+fn objects_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../objects")
+}
+
+fn small() -> StudyConfig {
+    // A CI-sized run: two objects, 3 chunks (the last one short) per cell.
+    StudyConfig {
+        objects: vec!["cube".into(), "cone2".into()],
+        contacts: vec![3, 4],
+        samples: 2300,
+        ows_samples: 1000,
+        ..StudyConfig::quick()
+    }
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("stats-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn options(out: &Path, threads: usize) -> RunOptions {
+    RunOptions { objects_dir: objects_dir(), out: out.to_path_buf(), threads, resume: false, progress: false }
+}
+
+fn counts(cells: &[Cell]) -> Vec<(String, CellKind, Counts)> {
+    cells.iter().map(|c| (c.object.clone(), c.kind, c.counts.without_timings())).collect()
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count_and_shards_merge_exactly() {
+    let config = small();
+    let one = tmp("one");
+    let two = tmp("two");
+    let a = run(&config, &options(&one, 1)).unwrap();
+    let b = run(&config, &options(&two, 2)).unwrap();
+    assert_eq!(counts(&a), counts(&b));
+    // Every cell drew what it had to, and the quality cells histogrammed every grasp.
+    for c in &a {
+        match c.kind {
+            CellKind::ForceClosure { .. } => assert_eq!(c.counts.drawn, 2300),
+            CellKind::Quality => {
+                assert_eq!(c.counts.force_closure, 2300);
+                assert_eq!(c.counts.histogram.iter().sum::<u64>(), 2300);
+                assert!(c.counts.drawn > 2300);
+            }
+        }
+        assert_eq!(c.counts.chunks, vec![0, 1, 2]);
+    }
+    // Shards 0/2 and 1/2, merged, equal the unsharded run.
+    let dirs: Vec<PathBuf> = (0..2).map(|i| tmp(&format!("shard{i}"))).collect();
+    for (i, d) in dirs.iter().enumerate() {
+        let sharded = StudyConfig { shard: (i as u64, 2), ..config.clone() };
+        run(&sharded, &options(d, 1)).unwrap();
+    }
+    let merged_dir = tmp("merged");
+    let merged = merge_dirs(&dirs, &merged_dir).unwrap();
+    assert_eq!(counts(&merged), counts(&a));
+    // A shard given twice, or one missing, is refused.
+    assert!(merge_dirs(&[dirs[0].clone(), dirs[0].clone()], &tmp("dup")).unwrap_err().to_string().contains("twice"));
+    assert!(merge_dirs(&dirs[..1], &tmp("gap")).unwrap_err().to_string().contains("chunks present"));
+    // The files a run writes.
+    for f in [
+        "config.json",
+        "summary.json",
+        "summary.md",
+        "fc_ratio.csv",
+        "quality_histograms.csv",
+        "quality_vs_human.csv",
+        "fig6_14_force_closure.png",
+        "fig6_14_force_closure.svg",
+        "fig6_15_quality.png",
+        "fig6_15_quality.svg",
+    ] {
+        let p = one.join(f);
+        assert!(std::fs::metadata(&p).map(|m| m.len() > 100).unwrap_or(false), "{} missing or empty", p.display());
+    }
+    let csv = std::fs::read_to_string(one.join("fc_ratio.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 4, "header and 2 objects × 2 k");
+    let svg = std::fs::read_to_string(one.join("fig6_14_force_closure.svg")).unwrap();
+    assert!(svg.contains("force-closure candidates (%)") && svg.contains("3 contacts"), "axis label and legend");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(one.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["config"]["seed"], 1);
+    assert_eq!(summary["timings"].as_array().unwrap().len(), 6);
+    for d in [one, two, merged_dir].iter().chain(&dirs) {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn resume_skips_finished_cells() {
+    let config = StudyConfig {
+        objects: vec!["cube".into()],
+        contacts: vec![3],
+        samples: 500,
+        ows_samples: 500,
+        ..StudyConfig::quick()
+    };
+    let dir = tmp("resume");
+    let first = run(&config, &options(&dir, 1)).unwrap();
+    // Mark the finished fc3 cell so that a recomputation would be visible.
+    let path = cell_path(&dir, "cube", CellKind::ForceClosure { k: 3 });
+    let mut cell: Cell = report::read_json(&path).unwrap();
+    cell.wall_seconds = -1.0;
+    report::write_json(&path, &cell).unwrap();
+    let again = run(&config, &RunOptions { resume: true, ..options(&dir, 1) }).unwrap();
+    assert_eq!(again[0].wall_seconds, -1.0, "the finished cell was read back, not recomputed");
+    assert_eq!(counts(&again), counts(&first));
+    // Without --resume it is recomputed.
+    let fresh = run(&config, &options(&dir, 1)).unwrap();
+    assert!(fresh[0].wall_seconds >= 0.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_options_are_typed_errors() {
+    let dir = tmp("bad");
+    for (config, what) in [
+        (StudyConfig { mu: 0.0, ..small() }, "--mu"),
+        (StudyConfig { mu: f64::NAN, ..small() }, "--mu"),
+        (StudyConfig { samples: 0, ..small() }, "--samples"),
+        (StudyConfig { shard: (2, 2), ..small() }, "--shard"),
+        (StudyConfig { contacts: vec![1], ..small() }, "--contacts"),
+    ] {
+        let e = run(&config, &options(&dir, 1)).unwrap_err().to_string();
+        assert!(e.contains(what), "{e}");
+    }
+    let e = run(&StudyConfig { objects: vec!["no_such_object".into()], ..small() }, &options(&dir, 1)).unwrap_err();
+    assert!(e.to_string().contains("no_such_object"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn interval_and_candidate_count_formulas() {
+    // Wilson interval: contains p, shrinks with n.
+    let (lo, hi) = wilson(50, 100);
+    assert!(lo < 0.5 && hi > 0.5 && (hi - lo - 0.192).abs() < 0.005, "{lo} {hi}");
+    let (lo2, hi2) = wilson(5000, 10000);
+    assert!(hi2 - lo2 < 0.1 * (hi - lo) + 0.01);
+    assert_eq!(wilson(0, 0), (0.0, 1.0));
+    // The chapter's rule: 1 − (1 − p)^n ≥ 0.999.
+    assert_eq!(candidates_needed(0.02, 0.999), Some(342));
+    assert_eq!(candidates_needed(0.0, 0.999), None);
+    let n = candidates_needed(0.083, 0.999).unwrap();
+    assert!(1.0 - (1.0 - 0.083f64).powi(n as i32) >= 0.999 && 1.0 - (1.0 - 0.083f64).powi(n as i32 - 1) < 0.999);
+}
+
+#[test]
+fn human_grasps_are_current_and_force_closure() {
+    for (name, _, _, specs) in human::bundled_specs() {
+        let mesh = object::Mesh::load(objects_dir().join(format!("{name}.obj")), Default::default()).unwrap();
+        let h = HumanGrasp::load(&objects_dir().join(format!("{name}.human.json"))).unwrap();
+        assert_eq!(h.contacts().len(), specs.len(), "{name}");
+        for (c, &(finger, azimuth, z, _)) in h.contacts().iter().zip(&specs) {
+            let (p, n) = human::place(&mesh, azimuth, z).unwrap();
+            assert_eq!(c.finger, finger);
+            for i in 0..3 {
+                assert!(
+                    (c.point[i] - p[i]).abs() < 1e-8 && (c.normal[i] - n[i]).abs() < 1e-8,
+                    "{name}: rerun cargo xtask human"
+                );
+            }
+        }
+        let g = h.grasp().unwrap();
+        let sphere = wrench::SphereEvaluator::new(
+            Friction::new(0.5).unwrap(),
+            grasp::TorqueReference::new([0.0, 0.0, 0.05], 0.05).unwrap(),
+            wrench::Method::Exact,
+        )
+        .unwrap();
+        assert!(
+            matches!(sphere.try_quality(&g).unwrap().quality, Quality::ForceClosure(_)),
+            "{name}'s human grasp is force closure"
+        );
+    }
+}
