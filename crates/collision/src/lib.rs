@@ -60,9 +60,6 @@ pub enum Error {
     /// A link mesh has no 3-D convex hull (flat or degenerate).
     #[error("collision mesh {path} of link {link} is flat or degenerate: no convex hull")]
     FlatLinkMesh { link: String, path: PathBuf },
-    /// A collision primitive with a non-positive or non-finite dimension.
-    #[error("collision shape of link {link} has a bad dimension: {what} = {value}")]
-    Dimension { link: String, what: &'static str, value: f64 },
     /// A tolerance that must be non-negative and finite.
     #[error("collision tolerance {what} must be non-negative and finite, got {value} m")]
     Tolerance { what: &'static str, value: f64 },
@@ -228,10 +225,6 @@ struct LinkShape {
     inner: f64,
 }
 
-fn positive(link: &str, what: &'static str, value: f64) -> Result<f64, Error> {
-    if value.is_finite() && value > 0.0 { Ok(value) } else { Err(Error::Dimension { link: link.into(), what, value }) }
-}
-
 /// Probes along a segment from `a` to `b` spaced at most `radius / 2` apart.
 fn axis_probes(a: Point3<f64>, b: Point3<f64>, radius: f64) -> Vec<Probe> {
     let n = (((b - a).norm() / (0.5 * radius)).ceil() as usize).max(1);
@@ -243,23 +236,23 @@ impl LinkShape {
         let z = Vector3::z();
         Ok(match &s.geometry {
             Geometry::Sphere { radius } => {
-                let r = positive(name, "radius", *radius)?;
+                let r = *radius;
                 let probes = vec![Probe { local: Point3::origin(), radius: r }];
                 let mut shape = Self::primitive(link, s.origin, Box::new(Ball::new(r)), probes, r, r);
                 shape.core = Core::Ball { radius: r };
                 shape
             }
             Geometry::Capsule { radius, length } => {
-                let r = positive(name, "radius", *radius)?;
-                let h = 0.5 * positive(name, "length", *length)?;
+                let r = *radius;
+                let h = 0.5 * length;
                 let probes = axis_probes(Point3::from(-h * z), Point3::from(h * z), r);
                 let mut shape = Self::primitive(link, s.origin, Box::new(Capsule::new_z(h, r)), probes, h + r, r);
                 shape.core = Core::Capsule { half: h, radius: r };
                 shape
             }
             Geometry::Cylinder { radius, length } => {
-                let r = positive(name, "radius", *radius)?;
-                let h = 0.5 * positive(name, "length", *length)?;
+                let r = *radius;
+                let h = 0.5 * length;
                 let inner = r.min(h);
                 let probes = axis_probes(Point3::from(-(h - inner) * z), Point3::from((h - inner) * z), inner);
                 // parry's cylinder is along y; URDF's along z.
@@ -274,9 +267,6 @@ impl LinkShape {
             }
             Geometry::Box { size } => {
                 let half = Vector3::from(*size) * 0.5;
-                for v in half.iter() {
-                    positive(name, "box size", 2.0 * v)?;
-                }
                 let inner = half.min();
                 let mut probes = vec![Probe { local: Point3::origin(), radius: inner }];
                 // Corners, and the centres of the long axis' end squares, as zero-radius
@@ -618,21 +608,11 @@ impl Checker {
                 None => reports.push(LinkReport { link: name.clone(), depth, allowed, collision }),
             }
         }
-        for &(i, j) in &self.self_pairs {
-            if let Some(depth) = self.shape_overlap(&poses, palm, i, j)
-                && depth > self.config.penetration_tolerance
+        for c in self.self_collisions(&poses, palm) {
+            if let Some(r) = reports.iter_mut().find(|r| r.link == c.link)
+                && r.collision.is_none()
             {
-                let links = self.hand.model.links();
-                let (a, b) = (&links[self.shapes[i].link].name, &links[self.shapes[j].link].name);
-                if let Some(r) = reports.iter_mut().find(|r| &r.link == a)
-                    && r.collision.is_none()
-                {
-                    r.collision = Some(Collision {
-                        link: a.clone(),
-                        depth,
-                        kind: CollisionKind::SelfCollision { other: b.clone() },
-                    });
-                }
+                r.collision = Some(c);
             }
         }
         Ok(reports)
@@ -654,19 +634,24 @@ impl Checker {
                 return Ok(Some(c));
             }
         }
-        for &(i, j) in &self.self_pairs {
-            if let Some(depth) = self.shape_overlap(&poses, palm, i, j)
-                && depth > self.config.penetration_tolerance
-            {
-                let links = self.hand.model.links();
-                return Ok(Some(Collision {
-                    link: links[self.shapes[i].link].name.clone(),
-                    depth,
-                    kind: CollisionKind::SelfCollision { other: links[self.shapes[j].link].name.clone() },
-                }));
-            }
-        }
-        Ok(None)
+        Ok(self.self_collisions(&poses, palm).next())
+    }
+
+    /// The overlaps of non-adjacent links beyond the tolerance (none unless enabled).
+    fn self_collisions<'a>(
+        &'a self,
+        poses: &'a [Isometry3<f64>],
+        palm: &'a Isometry3<f64>,
+    ) -> impl Iterator<Item = Collision> + 'a {
+        let links = self.hand.model.links();
+        self.self_pairs.iter().filter_map(move |&(i, j)| {
+            let depth = self.shape_overlap(poses, palm, i, j)?;
+            (depth > self.config.penetration_tolerance).then(|| Collision {
+                link: links[self.shapes[i].link].name.clone(),
+                depth,
+                kind: CollisionKind::SelfCollision { other: links[self.shapes[j].link].name.clone() },
+            })
+        })
     }
 }
 

@@ -157,15 +157,11 @@ fn bad_input_is_a_typed_error() {
     assert!(checker.report(&far_grasp(), &wrong).is_err());
     let c = checker.check(&far_grasp(), &wrong).unwrap_err();
     assert!(matches!(c.kind, CollisionKind::InvalidConfiguration { .. }), "{c:?}");
-    // A zero radius in the URDF.
+    // Dimensions are validated where the URDF is read, so every shape reaching the
+    // checker has positive sizes.
     let urdf = r#"<robot name="p"><link name="p"><collision><geometry><sphere radius="0"/></geometry></collision></link></robot>"#;
-    if let Ok(model) = HandModel::from_urdf_str(urdf, Path::new(".")) {
-        let mut sidecar_hand = probe_hand(r#"<sphere radius="0.009"/>"#);
-        sidecar_hand.model = model;
-        sidecar_hand.fingers[0].link = 0;
-        let e = Checker::from_mesh(sidecar_hand, &mesh).unwrap_err();
-        assert!(e.to_string().contains("radius = 0"), "{e}");
-    }
+    let e = HandModel::from_urdf_str(urdf, Path::new(".")).unwrap_err();
+    assert!(e.to_string().contains("radius"), "{e}");
 }
 
 #[test]
@@ -257,4 +253,29 @@ fn a_long_capsule_inside_with_its_centre_near_the_surface_is_inside() {
     let checker = cube_checker(r#"<box size="0.04 0.004 0.004"/>"#);
     let c = checker.check(&far_grasp(), &at([0.0, 0.0, 0.048], UnitQuaternion::identity())).unwrap_err();
     assert_eq!(c.kind, CollisionKind::Inside, "{c}");
+}
+
+#[test]
+fn crossed_fingers_are_a_self_collision_when_enabled() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let hand = Hand::load(root.join("hands/dlr_hand_ii")).unwrap();
+    let mesh = object::primitives::cube().mesh;
+    let config = CollisionConfig { self_collision: true, ..Default::default() };
+    let checker = Checker::new(hand.clone(), ObjectCollider::new(&mesh).unwrap(), config).unwrap();
+    let plain = Checker::from_mesh(hand, &mesh).unwrap();
+    let model = &checker.hand().model;
+    let mut q = vec![0.0; model.n_dofs()];
+    let dof = |name: &str| model.joints()[model.joint_index(name).unwrap()].dof.unwrap();
+    // Far from the object (1 m away), so only the hand itself can collide.
+    let mut pose = at([1.0, 1.0, 1.0], UnitQuaternion::identity());
+    pose.joints = q.clone();
+    assert!(checker.check(&far_grasp(), &pose).is_ok(), "straight fingers do not touch");
+    // The index swung fully toward the middle finger and the middle fully toward the index.
+    q[dof("index_abduction")] = -0.645771823;
+    q[dof("middle_abduction")] = 0.645771823;
+    pose.joints = q;
+    let c = checker.check(&far_grasp(), &pose).unwrap_err();
+    assert!(matches!(c.kind, CollisionKind::SelfCollision { .. }), "{c}");
+    assert!(c.link.starts_with("index") || c.link.starts_with("middle"), "{c}");
+    assert!(plain.check(&far_grasp(), &pose).is_ok(), "self-collision is off by default");
 }

@@ -85,17 +85,12 @@ impl HumanGrasp {
     }
 }
 
-/// Where a ray from the point `(0, 0, z)` on the object's axis, along the horizontal
-/// azimuth `azimuth` (rad from +x), leaves the mesh for the last time: the point on the
-/// outer surface and that triangle's outward normal. `None` when the ray misses.
-pub fn place_on_axis_ray(mesh: &object::Mesh, azimuth: f64, z: f64) -> Option<([f64; 3], [f64; 3])> {
-    use nalgebra::{Point3, Vector3};
-    let origin = Point3::new(0.0, 0.0, z);
-    let dir = Vector3::new(azimuth.cos(), azimuth.sin(), 0.0);
-    let mut best: Option<(f64, usize)> = None;
+/// The hits of a ray with the mesh: (distance along the ray, triangle), by
+/// Möller–Trumbore over every triangle (an offline tool: a few thousand triangles).
+fn ray_hits(mesh: &object::Mesh, origin: nalgebra::Point3<f64>, dir: nalgebra::Vector3<f64>) -> Vec<(f64, usize)> {
+    let mut hits = Vec::new();
     for t in 0..mesh.triangles().len() {
         let [a, b, c] = mesh.corners(t);
-        // Möller–Trumbore.
         let (e1, e2) = (b - a, c - a);
         let p = dir.cross(&e2);
         let det = e1.dot(&p);
@@ -110,47 +105,42 @@ pub fn place_on_axis_ray(mesh: &object::Mesh, azimuth: f64, z: f64) -> Option<([
             continue;
         }
         let dist = e2.dot(&q) / det;
-        if dist > 0.0 && best.is_none_or(|(d, _)| dist > d) {
-            best = Some((dist, t));
+        if dist > 0.0 {
+            hits.push((dist, t));
         }
     }
-    let (dist, t) = best?;
+    hits
+}
+
+fn hit_point(
+    mesh: &object::Mesh,
+    origin: nalgebra::Point3<f64>,
+    dir: nalgebra::Vector3<f64>,
+    (dist, t): (f64, usize),
+) -> ([f64; 3], [f64; 3]) {
     let point = origin + dir * dist;
     let normal = mesh.area_normal(t).normalize();
-    Some(([point.x, point.y, point.z], [normal.x, normal.y, normal.z]))
+    ([point.x, point.y, point.z], [normal.x, normal.y, normal.z])
+}
+
+/// Where a ray from the point `(0, 0, z)` on the object's axis, along the horizontal
+/// azimuth `azimuth` (rad from +x), leaves the mesh for the last time: the point on the
+/// outer surface and that triangle's outward normal. `None` when the ray misses.
+pub fn place_on_axis_ray(mesh: &object::Mesh, azimuth: f64, z: f64) -> Option<([f64; 3], [f64; 3])> {
+    let origin = nalgebra::Point3::new(0.0, 0.0, z);
+    let dir = nalgebra::Vector3::new(azimuth.cos(), azimuth.sin(), 0.0);
+    // The first triangle of the farthest hit: a ray through an edge keeps one normal.
+    let last = ray_hits(mesh, origin, dir).into_iter().reduce(|a, b| if b.0 > a.0 { b } else { a })?;
+    Some(hit_point(mesh, origin, dir, last))
 }
 
 /// Where a vertical ray from below, at distance `radius` from the axis along `azimuth`,
 /// first meets the mesh: a point on the object's underside and its outward normal.
 pub fn place_from_below(mesh: &object::Mesh, azimuth: f64, radius: f64) -> Option<([f64; 3], [f64; 3])> {
-    use nalgebra::{Point3, Vector3};
-    let origin = Point3::new(radius * azimuth.cos(), radius * azimuth.sin(), -1.0);
-    let dir = Vector3::z();
-    let mut best: Option<(f64, usize)> = None;
-    for t in 0..mesh.triangles().len() {
-        let [a, b, c] = mesh.corners(t);
-        let (e1, e2) = (b - a, c - a);
-        let p = dir.cross(&e2);
-        let det = e1.dot(&p);
-        if det.abs() < 1e-15 {
-            continue;
-        }
-        let s = origin - a;
-        let u = s.dot(&p) / det;
-        let q = s.cross(&e1);
-        let v = dir.dot(&q) / det;
-        if !(0.0..=1.0).contains(&u) || v < 0.0 || u + v > 1.0 {
-            continue;
-        }
-        let dist = e2.dot(&q) / det;
-        if dist > 0.0 && best.is_none_or(|(d, _)| dist < d) {
-            best = Some((dist, t));
-        }
-    }
-    let (dist, t) = best?;
-    let point = origin + dir * dist;
-    let normal = mesh.area_normal(t).normalize();
-    Some(([point.x, point.y, point.z], [normal.x, normal.y, normal.z]))
+    let origin = nalgebra::Point3::new(radius * azimuth.cos(), radius * azimuth.sin(), -1.0);
+    let dir = nalgebra::Vector3::z();
+    let first = ray_hits(mesh, origin, dir).into_iter().min_by(|a, b| a.0.total_cmp(&b.0))?;
+    Some(hit_point(mesh, origin, dir, first))
 }
 
 /// Places one contact of a spec: a non-negative `z` is a side contact by

@@ -158,10 +158,7 @@ pub fn write_outputs(dir: &Path, config: &StudyConfig, cells: &[Cell]) -> Result
     }
     let summary = Summary {
         config,
-        versions: serde_json::json!({
-            "stats": env!("CARGO_PKG_VERSION"),
-            "rustc": option_env!("RUSTC_VERSION").unwrap_or("see rust-toolchain"),
-        }),
+        versions: serde_json::json!({ "stats": env!("CARGO_PKG_VERSION") }),
         chunk: crate::CHUNK,
         bins: BINS,
         q_max: Q_MAX,
