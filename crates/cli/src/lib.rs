@@ -54,17 +54,8 @@ pub enum Error {
     NeedsObject { tws: &'static str },
 }
 
-/// One contact as written in files: a point in m and the outward surface normal.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ContactSpec {
-    /// The contact point in the object frame, in m.
-    pub point: [f64; 3],
-    /// The outward unit surface normal (any positive length is normalised).
-    pub normal: [f64; 3],
-    /// The finger that makes the contact, where a planner assigned one.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub finger: Option<String>,
-}
+/// One contact as written in files (shared with the planner's output).
+pub use planner::ContactSpec;
 
 /// One grasp as written in files, with optional per-grasp parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -592,6 +583,8 @@ impl LoadedHand {
         Ok(Self { model: hand_kinematics::HandModel::from_urdf_file(urdf)?, hand: None })
     }
 }
+
+pub mod plan;
 
 /// Errors of `grasp hand`.
 #[derive(Debug, thiserror::Error)]

@@ -78,11 +78,90 @@ enum Command {
         #[command(subcommand)]
         command: HandCommand,
     },
+    /// Plans precision grasps (chapter §6.6); with no arguments, the DLR Hand II on the glass.
+    Plan(Box<PlanArgs>),
     /// Object meshes.
     Object {
         #[command(subcommand)]
         command: ObjectCommand,
     },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum PlanTws {
+    /// Q_BF against the OWS ellipsoid (needs a closed mesh).
+    Ows,
+    /// The unit wrench ball.
+    Sphere,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum GeneratorArg {
+    /// One contact per finger, found by posing the hand (fingertips snapped to the surface).
+    Hand,
+    /// Independent uniform contacts (the chapter's generator).
+    Uniform,
+}
+
+#[derive(clap::Args)]
+struct PlanArgs {
+    /// The hand folder (URDF and hand.toml).
+    #[arg(long, default_value = "hands/dlr_hand_ii")]
+    hand: String,
+    /// The object mesh (OBJ, STL, PLY, DAE).
+    #[arg(long, default_value = "objects/glass.obj")]
+    object: String,
+    /// Coordinate scale of the mesh file (0.001 for mm).
+    #[arg(long, default_value_t = 1.0)]
+    scale: f64,
+    /// Stop after this many accepted grasps.
+    #[arg(long, default_value_t = 5)]
+    grasps: usize,
+    /// The seed: the same seed gives the same grasps.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Stop after this much time (2s, 500ms, 1m).
+    #[arg(long, default_value = "10s")]
+    time_limit: String,
+    /// Stop after this many candidates.
+    #[arg(long, default_value_t = 1_000_000)]
+    max_candidates: u64,
+    /// Worker threads (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Friction coefficient.
+    #[arg(long, default_value_t = 0.5)]
+    mu: f64,
+    /// The task wrench space of the quality stage.
+    #[arg(long, value_enum, default_value = "ows")]
+    tws: PlanTws,
+    /// Accept only grasps with Q certified above this (default: force closure, Q > 0).
+    #[arg(long)]
+    min_quality: Option<f64>,
+    /// Accept only grasps better than the object's human-like grasp (OBJECT.human.json, or this file).
+    #[arg(long, num_args = 0..=1, default_missing_value = "")]
+    better_than_human: Option<String>,
+    /// Smallest distance of a contact from a sharp edge, in m.
+    #[arg(long, default_value_t = 0.005)]
+    edge_distance: f64,
+    /// The contact generator.
+    #[arg(long, value_enum, default_value = "hand")]
+    generator: GeneratorArg,
+    /// Skip the collision stage.
+    #[arg(long)]
+    no_collision: bool,
+    /// Write the plan as JSON here.
+    #[arg(long)]
+    output: Option<String>,
+    /// Write the rejected candidates (stage, reason, contacts) as JSON lines here.
+    #[arg(long)]
+    rejected: Option<String>,
+    /// Draw the best grasp (object, posed hand, friction cones) to this PNG.
+    #[arg(long)]
+    render: Option<String>,
+    /// Export the same scene as glTF 2.0 (.gltf, buffers embedded).
+    #[arg(long)]
+    gltf: Option<String>,
 }
 
 #[derive(clap::Args)]
@@ -148,8 +227,84 @@ fn object_options(a: &ObjectArgs, gravity: bool, reference: Option<[f64; 3]>) ->
     }
 }
 
+fn write(path: &str, text: &str) -> Result<(), Box<dyn std::error::Error>> {
+    std::fs::write(path, text).map_err(|e| format!("cannot write {path}: {e}"))?;
+    Ok(())
+}
+
+fn plan(a: &PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
+    let time_limit = cli::plan::parse_duration(&a.time_limit)?;
+    let hand = cli::plan::bundled(&a.hand);
+    let object = cli::plan::bundled(&a.object);
+    let min_quality = match (&a.better_than_human, a.min_quality) {
+        (Some(_), Some(_)) => return Err("give --min-quality or --better-than-human, not both".into()),
+        (Some(f), None) if f.is_empty() => planner::MinQuality::Human(cli::plan::human_file(&object)),
+        (Some(f), None) => planner::MinQuality::Human(f.into()),
+        (None, Some(v)) => planner::MinQuality::Value(v),
+        (None, None) => planner::MinQuality::ForceClosure,
+    };
+    let options = planner::SetupOptions {
+        mu: a.mu,
+        scale: a.scale,
+        tws: match a.tws {
+            PlanTws::Ows => planner::TaskSpace::Ows,
+            PlanTws::Sphere => planner::TaskSpace::Sphere,
+        },
+        min_quality,
+        edge_distance: a.edge_distance,
+        generator: match a.generator {
+            GeneratorArg::Hand => planner::Generator::Hand,
+            GeneratorArg::Uniform => planner::Generator::Uniform,
+        },
+        no_collision: a.no_collision,
+        ..planner::SetupOptions::default()
+    };
+    let config = planner::PlanConfig {
+        grasps: a.grasps,
+        time_limit,
+        max_candidates: a.max_candidates,
+        seed: a.seed,
+        threads: a.threads,
+        record_rejections: a.rejected.is_some(),
+    };
+    config.validate()?;
+    let setup = planner::Setup::load(&hand, &object, options)?;
+    let result = setup.planner()?.plan(&config)?;
+    print!("{}", cli::plan::summary(&setup, &result));
+    let file = planner::PlanFile::new(&setup, &result, a.seed);
+    if let Some(path) = &a.output {
+        write(path, &(serde_json::to_string_pretty(&file)? + "\n"))?;
+        println!("wrote {path}");
+    }
+    if let Some(path) = &a.rejected {
+        let mut text = String::new();
+        for r in planner::PlanFile::rejected(&result) {
+            text += &serde_json::to_string(&r)?;
+            text += "\n";
+        }
+        write(path, &text)?;
+        println!("wrote {} rejected candidates to {path}", result.rejected.len());
+    }
+    if a.render.is_some() || a.gltf.is_some() {
+        if result.grasps.is_empty() {
+            return Err("nothing to render: no grasp was found".into());
+        }
+        let scene = planner::render::Scene::of_grasp(&setup, &result.grasps[0])?;
+        if let Some(path) = &a.render {
+            scene.write_png(std::path::Path::new(path), 960, 720)?;
+            println!("wrote {path}");
+        }
+        if let Some(path) = &a.gltf {
+            scene.write_gltf(std::path::Path::new(path))?;
+            println!("wrote {path}");
+        }
+    }
+    Ok(())
+}
+
 fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     match args.command {
+        Command::Plan(a) => plan(&a),
         Command::Hand { command: HandCommand::Info { path, json } } => {
             let h = cli::LoadedHand::load(&path)?;
             let info = cli::HandInfo::new(&h);

@@ -126,6 +126,7 @@ fn pose(iso: &Isometry3<f64>) -> Pose {
 
 /// The object as a collision mesh, built once: parry's BVH over its triangles and the
 /// pseudo-normals of an oriented mesh for inside tests.
+#[derive(Clone)]
 pub struct ObjectCollider {
     mesh: TriMesh,
     aabb: Aabb,
@@ -173,6 +174,17 @@ impl ObjectCollider {
     /// nearest surface piece).
     pub fn signed_distance(&self, p: &Point3<f64>) -> f64 {
         self.nearest(p).0
+    }
+
+    /// The nearest surface point to `p`, the outward unit normal of its triangle and the
+    /// signed distance of `p` (negative inside), in m.
+    pub fn closest(&self, p: &Point3<f64>) -> (Point3<f64>, Vector3<f64>, f64) {
+        use parry3d_f64::query::PointQueryWithLocation;
+        let (proj, (triangle, _)) = self.mesh.project_local_point_and_get_location(point(p), false);
+        let q = back(proj.point);
+        let n = self.mesh.triangle(triangle).normal().map_or(Vector3::z(), |n| Vector3::new(n.x, n.y, n.z));
+        let d = (p - q).norm();
+        (q, n, if proj.is_inside { -d } else { d })
     }
 
     /// The signed distance and the nearest surface point.

@@ -45,10 +45,21 @@ impl std::fmt::Display for Rejection {
 pub trait HandConfigurator {
     /// A configuration whose fingertips touch `grasp`'s contacts, or why there is none.
     fn configure(&self, grasp: &Grasp) -> Result<HandConfiguration, Rejection>;
+
+    /// The same, starting near `hint` (e.g. the pose a contact generator found). The
+    /// default ignores the hint.
+    fn configure_near(&self, grasp: &Grasp, hint: &HandConfiguration) -> Result<HandConfiguration, Rejection> {
+        let _ = hint;
+        self.configure(grasp)
+    }
 }
 
 impl<T: HandConfigurator + ?Sized> HandConfigurator for &T {
     fn configure(&self, grasp: &Grasp) -> Result<HandConfiguration, Rejection> {
         (**self).configure(grasp)
+    }
+
+    fn configure_near(&self, grasp: &Grasp, hint: &HandConfiguration) -> Result<HandConfiguration, Rejection> {
+        (**self).configure_near(grasp, hint)
     }
 }

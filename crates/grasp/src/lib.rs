@@ -260,3 +260,5 @@ mod configure;
 pub use configure::{HandConfiguration, HandConfigurator, Rejection};
 mod collide;
 pub use collide::{Collision, CollisionChecker, CollisionKind, NoCollisionCheck};
+mod stage;
+pub use stage::{Candidate, ContactGenerator, GraspFilter, PassAll};

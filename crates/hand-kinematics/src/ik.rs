@@ -33,6 +33,20 @@ pub struct IkConfig {
     pub normal_weight: f64,
     /// Seed of the restarts; the same seed gives the same answer.
     pub seed: u64,
+    /// Which fingers make which contacts.
+    pub assignment: Assignment,
+}
+
+/// How [`IkSolver::configure`] assigns fingers to contacts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Assignment {
+    /// Try the `max_assignments` best of every ordered choice of fingers, ranked by how
+    /// well the mid-range fingertips fit the contacts rigidly.
+    #[default]
+    Search,
+    /// Contact `i` is made by finger `i` (sidecar order), as a planner's contact
+    /// generator that draws one contact per finger produces them.
+    InOrder,
 }
 
 impl Default for IkConfig {
@@ -45,6 +59,7 @@ impl Default for IkConfig {
             normal_tolerance: 15f64.to_radians(),
             normal_weight: 0.005,
             seed: 1,
+            assignment: Assignment::Search,
         }
     }
 }
@@ -342,6 +357,33 @@ fn assignments(n: usize, k: usize) -> Vec<Vec<usize>> {
 }
 
 impl HandConfigurator for IkSolver {
+    /// Starts from the hint's joints and assignment; when that does not converge, falls
+    /// back to the configured restarts with the hint's assignment.
+    fn configure_near(&self, grasp: &Grasp, hint: &HandConfiguration) -> Result<HandConfiguration, Rejection> {
+        let contacts = grasp.contacts();
+        let n_fingers = self.hand.fingers.len();
+        let valid = hint.assignment.len() == contacts.len()
+            && hint.assignment.iter().all(|&f| f < n_fingers)
+            && hint.joints.len() == self.hand.model.n_dofs();
+        if !valid {
+            return self.configure(grasp);
+        }
+        let mut best = f64::INFINITY;
+        if let Some((c, ok)) = self.solve_from(contacts, &hint.assignment, hint.joints.clone()) {
+            if ok {
+                return Ok(c);
+            }
+            best = c.position_residual;
+        }
+        match self.solve_assigned(contacts, &hint.assignment) {
+            Ok(c) => Ok(c),
+            Err(Rejection::Unreachable { position_residual, detail }) => {
+                Err(Rejection::Unreachable { position_residual: position_residual.min(best), detail })
+            }
+            Err(e) => Err(e),
+        }
+    }
+
     /// Checks the gripper constraints, then tries finger assignments in the order of how
     /// well the fingertips of the zero configuration fit the contacts rigidly.
     fn configure(&self, grasp: &Grasp) -> Result<HandConfiguration, Rejection> {
@@ -365,6 +407,10 @@ impl HandConfigurator for IkSolver {
                     });
                 }
             }
+        }
+        if self.config.assignment == Assignment::InOrder {
+            let a: Vec<usize> = (0..contacts.len()).collect();
+            return self.solve_assigned(contacts, &a);
         }
         // Rank assignments by the rigid-fit error of the mid-range configuration.
         let mut ranked: Vec<(f64, Vec<usize>)> = assignments(n_fingers, contacts.len())

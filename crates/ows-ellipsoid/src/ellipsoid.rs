@@ -163,3 +163,27 @@ impl SampledOws {
         )?)
     }
 }
+
+/// Q_BF against an OWS ellipsoid as a [`QualityEvaluator`], for the planner's quality
+/// stage: [`ows_quality`] with fixed friction and tolerances.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OwsEvaluator {
+    /// The friction coefficient.
+    pub friction: Friction,
+    /// The ellipsoid (and with it the reference point).
+    pub ellipsoid: OwsEllipsoid,
+    /// Tolerances and goal of the incremental algorithm.
+    pub config: QualityConfig,
+}
+
+impl grasp::QualityEvaluator for OwsEvaluator {
+    /// A failure of the numerics gives `Undecided` with the trivial bounds `[0, ∞)`.
+    fn quality(&self, grasp: &Grasp) -> QualityReport {
+        ows_quality(grasp, self.friction, &self.ellipsoid, &self.config).unwrap_or(QualityReport {
+            quality: grasp::Quality::Undecided(grasp::Bounds { lower: 0.0, upper: f64::INFINITY }),
+            iterations: 0,
+            n_vertices: 0,
+            n_facets: 0,
+        })
+    }
+}

@@ -19,7 +19,7 @@ mod ellipsoid;
 mod mvee;
 mod ows;
 
-pub use ellipsoid::{OwsEllipsoid, SampledOws, ows_quality};
+pub use ellipsoid::{OwsEllipsoid, OwsEvaluator, SampledOws, ows_quality};
 pub use mvee::{Ellipsoid3, MveeConfig, mvee};
 pub use ows::{MassWrenchSpace, ObjectWrenchSpace, OwsConfig};
 

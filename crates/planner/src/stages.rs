@@ -1,0 +1,466 @@
+//! The default implementations of the planner's stages (fig. 6.16): contact generators,
+//! the gripper constraints, the heuristic force-closure test and the edge check. IK
+//! ([`hand_kinematics::IkSolver`]), quality ([`ows_ellipsoid::OwsEvaluator`],
+//! [`wrench::SphereEvaluator`]) and collision ([`collision::Checker`]) live in their own
+//! crates.
+
+use grasp::{Candidate, CollisionChecker, Contact, ContactGenerator, Friction, Grasp, GraspFilter, HandConfiguration};
+use hand_kinematics::{Constraints, FingerReach, Hand, Tip};
+use nalgebra::{Point3, Vector3};
+use object::{Mesh, SharpEdges, SurfaceSampler};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::sync::Arc;
+
+fn contact(s: &object::SurfaceSample) -> Result<Contact, String> {
+    Contact::new(s.point.coords.into(), s.normal.into_inner().into()).map_err(|e| e.to_string())
+}
+
+/// Stage 1 as in the chapter: `k` contacts drawn independently and uniformly by area.
+#[derive(Debug, Clone)]
+pub struct SurfaceContacts {
+    mesh: Arc<Mesh>,
+    sampler: SurfaceSampler,
+    contacts: usize,
+}
+
+impl SurfaceContacts {
+    /// A generator of `contacts` contacts on `mesh`; `None` when the mesh has no area.
+    pub fn new(mesh: Arc<Mesh>, contacts: usize) -> Option<Self> {
+        let sampler = SurfaceSampler::new(&mesh)?;
+        Some(Self { mesh, sampler, contacts })
+    }
+}
+
+impl ContactGenerator for SurfaceContacts {
+    fn generate(&self, seed: u64) -> Result<Candidate, String> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let contacts = (0..self.contacts)
+            .map(|_| contact(&self.sampler.sample(&self.mesh, &mut rng)))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Candidate { grasp: Grasp::new(contacts).map_err(|e| e.to_string())?, hint: None })
+    }
+}
+
+/// Stage 1, driven by the hand: one contact per finger, in finger order, found by posing
+/// the hand. The thumb's contact is uniform on the surface; a random joint vector and the
+/// best of [`ROLLS`] random rolls about the surface normal pose the palm so that the
+/// thumb's pad lies on it, facing in, with the palm outside. Each other finger then moves
+/// its own joints by [`CLOSE_STEPS`] Gauss–Newton steps towards the surface (from up to
+/// `finger_tries` random starts) until its pad is within `snap` of the surface and faces
+/// it within `snap_angle`; its contact is the nearest surface point. The configuration
+/// found is the IK's starting point.
+///
+/// The contacts are random on the surface, but not uniform: they are where this hand's
+/// fingertips land. [`SurfaceContacts`] is the chapter's uniform generator.
+pub struct HandContacts {
+    mesh: Arc<Mesh>,
+    sampler: SurfaceSampler,
+    collider: Arc<collision::ObjectCollider>,
+    hand: Arc<Hand>,
+    /// For each finger, the independent joints that move it alone.
+    chains: Vec<Vec<usize>>,
+    thumb: usize,
+    /// Rejects poses that already collide (the collision stage's checker).
+    pub checker: Option<Arc<collision::Checker>>,
+    /// Largest distance of a pad from the surface to snap it there, in m.
+    pub snap: f64,
+    /// Largest angle between a pad's normal and the inward surface normal, in rad.
+    pub snap_angle: f64,
+    /// Palm poses tried per candidate.
+    pub pose_tries: usize,
+    /// Joint draws per finger and palm pose.
+    pub finger_tries: usize,
+    /// Gauss–Newton steps towards the surface per draw.
+    pub close_steps: usize,
+}
+
+/// The independent joints (indices into the joint vector) on each finger's chain and on
+/// no other finger's.
+pub fn finger_chains(hand: &Hand) -> Vec<Vec<usize>> {
+    let model = &hand.model;
+    let path = |mut l: usize| {
+        let mut joints = Vec::new();
+        while let Some(j) = model.links()[l].parent_joint {
+            joints.push(j);
+            l = model.joints()[j].parent;
+        }
+        joints
+    };
+    let paths: Vec<Vec<usize>> = hand.fingers.iter().map(|f| path(f.link)).collect();
+    let leader = |j: usize| model.joints()[j].mimic.map_or(j, |m| m.joint);
+    paths
+        .iter()
+        .enumerate()
+        .map(|(f, p)| {
+            model
+                .dofs()
+                .iter()
+                .enumerate()
+                .filter(|&(_, &j)| {
+                    let on = |p: &Vec<usize>| p.iter().any(|&x| leader(x) == j);
+                    on(p) && paths.iter().enumerate().all(|(g, other)| g == f || !on(other))
+                })
+                .map(|(k, _)| k)
+                .collect()
+        })
+        .collect()
+}
+
+impl HandContacts {
+    /// A generator for `hand` on `mesh` (set `checker` to skip poses that already
+    /// collide); `None` when the mesh has no area.
+    pub fn new(mesh: Arc<Mesh>, collider: Arc<collision::ObjectCollider>, hand: Arc<Hand>) -> Option<Self> {
+        let sampler = SurfaceSampler::new(&mesh)?;
+        let chains = finger_chains(&hand);
+        let thumb = hand.fingers.iter().position(|f| f.spec.thumb).unwrap_or(0);
+        Some(Self {
+            mesh,
+            sampler,
+            collider,
+            hand,
+            chains,
+            thumb,
+            checker: None,
+            snap: 0.01,
+            snap_angle: 30f64.to_radians(),
+            pose_tries: 24,
+            finger_tries: 24,
+            close_steps: CLOSE_STEPS,
+        })
+    }
+
+    /// Where finger `f`'s pad is and faces, in the object frame.
+    fn pad(
+        &self,
+        f: usize,
+        poses: &[nalgebra::Isometry3<f64>],
+        palm: &nalgebra::Isometry3<f64>,
+    ) -> (nalgebra::Point3<f64>, Option<Vector3<f64>>) {
+        let finger = &self.hand.fingers[f];
+        let p = palm * finger.tip_in_root(poses);
+        let n = match finger.spec.tip {
+            Tip::Pad { normal, .. } => {
+                Some(palm.rotation * (poses[finger.link].rotation * Vector3::from(normal).normalize()))
+            }
+            Tip::Sphere { .. } => None,
+        };
+        (p, n)
+    }
+
+    /// Snaps finger `f` to the surface, or `None` when its pad is too far or askew.
+    fn snap_finger(
+        &self,
+        f: usize,
+        poses: &[nalgebra::Isometry3<f64>],
+        palm: &nalgebra::Isometry3<f64>,
+    ) -> Option<(Contact, f64, f64)> {
+        let (p, n) = self.pad(f, poses, palm);
+        let radius = match self.hand.fingers[f].spec.tip {
+            Tip::Sphere { radius, .. } => radius,
+            Tip::Pad { .. } => 0.0,
+        };
+        let (q, normal, sd) = self.collider.closest(&p);
+        let gap = (sd - radius).abs();
+        if gap > self.snap || sd - radius < -SNAP_INSIDE {
+            return None;
+        }
+        let angle = match n {
+            Some(n) => n.dot(&-normal).clamp(-1.0, 1.0).acos(),
+            None => 0.0,
+        };
+        if angle > self.snap_angle {
+            return None;
+        }
+        Some((Contact::new(q.coords.into(), normal.into()).ok()?, gap, angle))
+    }
+}
+
+impl HandContacts {
+    /// Moves finger `f`'s own joints by damped Gauss–Newton steps towards the nearest
+    /// surface point (the palm fixed), then snaps it.
+    fn close_finger(
+        &self,
+        f: usize,
+        q: &mut [f64],
+        palm: &nalgebra::Isometry3<f64>,
+        limits: &[(f64, f64)],
+    ) -> Result<Option<(Contact, f64, f64)>, String> {
+        let model = &self.hand.model;
+        let finger = &self.hand.fingers[f];
+        let chain = &self.chains[f];
+        for _ in 0..self.close_steps {
+            let poses = model.forward(q).map_err(|e| e.to_string())?;
+            if let Some(hit) = self.snap_finger(f, &poses, palm) {
+                return Ok(Some(hit));
+            }
+            if chain.is_empty() {
+                return Ok(None);
+            }
+            let (p, _) = self.pad(f, &poses, palm);
+            let (target, _, _) = self.collider.closest(&p);
+            let e = palm.inverse_transform_vector(&(target - p));
+            let j = model.jacobian_at(&poses, finger.link, &finger.tip_point());
+            let jc = nalgebra::DMatrix::from_fn(3, chain.len(), |r, c| j[(r, chain[c])]);
+            let a = jc.transpose() * &jc + nalgebra::DMatrix::identity(chain.len(), chain.len()) * 1e-4;
+            let Some(step) = a.lu().solve(&(jc.transpose() * nalgebra::DVector::from_column_slice(e.as_slice())))
+            else {
+                return Ok(None);
+            };
+            for (c, &d) in chain.iter().enumerate() {
+                q[d] = (q[d] + step[c]).clamp(limits[d].0, limits[d].1);
+            }
+        }
+        let poses = model.forward(q).map_err(|e| e.to_string())?;
+        Ok(self.snap_finger(f, &poses, palm))
+    }
+}
+
+/// A pad deeper than this inside the object is not snapped (the finger would be
+/// reaching through it), in m.
+pub const SNAP_INSIDE: f64 = 0.002;
+
+/// Rolls about the thumb contact's normal tried per palm pose in [`HandContacts`].
+pub const ROLLS: usize = 8;
+
+/// Gauss–Newton steps per finger draw in [`HandContacts`].
+pub const CLOSE_STEPS: usize = 1;
+
+impl ContactGenerator for HandContacts {
+    fn generate(&self, seed: u64) -> Result<Candidate, String> {
+        use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+        use rand::RngExt;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let model = &self.hand.model;
+        let limits = model.limits();
+        let k = self.hand.fingers.len();
+        let thumb = &self.hand.fingers[self.thumb];
+        for _ in 0..self.pose_tries {
+            let s = self.sampler.sample(&self.mesh, &mut rng);
+            let n0 = s.normal.into_inner();
+            let mut q = model.random_configuration(&mut rng);
+            let poses = model.forward(&q).map_err(|e| e.to_string())?;
+            let tip = thumb.tip_in_root(&poses);
+            let place = |roll: f64| -> Isometry3<f64> {
+                let roll = UnitQuaternion::from_scaled_axis(n0 * roll);
+                let (rotation, target) = match thumb.spec.tip {
+                    Tip::Pad { normal, .. } => {
+                        let a = poses[thumb.link].rotation * Vector3::from(normal).normalize();
+                        let align = UnitQuaternion::rotation_between(&a, &-n0).unwrap_or_else(|| {
+                            UnitQuaternion::from_scaled_axis(crate::render::perpendicular(&a) * std::f64::consts::PI)
+                        });
+                        (roll * align, s.point)
+                    }
+                    Tip::Sphere { radius, .. } => {
+                        let tilt = UnitQuaternion::rotation_between(&Vector3::z(), &n0).unwrap_or_default();
+                        (roll * tilt, s.point + n0 * radius)
+                    }
+                };
+                Isometry3::from_parts(Translation3::from(target.coords - rotation * tip.coords), rotation)
+            };
+            // Of a few rolls about the normal, keep the one whose palm is outside the
+            // object and whose other fingertips are nearest the surface.
+            let mut best: Option<(f64, Isometry3<f64>)> = None;
+            for _ in 0..ROLLS {
+                let palm = place(rng.random_range(-std::f64::consts::PI..std::f64::consts::PI));
+                if self.collider.signed_distance(&Point3::from(palm.translation.vector)) < 0.0 {
+                    continue;
+                }
+                let score: f64 = (0..k)
+                    .filter(|&f| f != self.thumb)
+                    .map(|f| self.collider.signed_distance(&self.pad(f, &poses, &palm).0).abs())
+                    .sum();
+                if best.as_ref().is_none_or(|(b, _)| score < *b) {
+                    best = Some((score, palm));
+                }
+            }
+            let Some((_, palm)) = best else { continue };
+            let mut contacts: Vec<Option<Contact>> = vec![None; k];
+            contacts[self.thumb] = Some(Contact::new(s.point.coords.into(), n0.into()).map_err(|e| e.to_string())?);
+            let (mut worst_gap, mut worst_angle) = (0.0f64, 0.0f64);
+            let mut all = true;
+            for f in (0..k).filter(|&f| f != self.thumb) {
+                let mut found = None;
+                for attempt in 0..self.finger_tries {
+                    if attempt > 0 {
+                        for &d in &self.chains[f] {
+                            let (lo, hi) = limits[d];
+                            q[d] = if lo.is_finite() && hi.is_finite() {
+                                rng.random_range(lo..=hi)
+                            } else {
+                                rng.random_range(-std::f64::consts::PI..std::f64::consts::PI)
+                            };
+                        }
+                    }
+                    if let Some(hit) = self.close_finger(f, &mut q, &palm, &limits)? {
+                        found = Some(hit);
+                        break;
+                    }
+                }
+                match found {
+                    Some((c, gap, angle)) => {
+                        contacts[f] = Some(c);
+                        worst_gap = worst_gap.max(gap);
+                        worst_angle = worst_angle.max(angle);
+                    }
+                    None => {
+                        all = false;
+                        break;
+                    }
+                }
+            }
+            if !all {
+                continue;
+            }
+            let grasp = Grasp::new(contacts.into_iter().map(|c| c.expect("every finger placed")).collect())
+                .map_err(|e| e.to_string())?;
+            let hint = HandConfiguration {
+                object_from_palm: palm,
+                joints: q,
+                assignment: (0..k).collect(),
+                position_residual: worst_gap,
+                normal_residual: worst_angle,
+            };
+            // A pose whose palm or phalanges are already in the object stays there
+            // after IK's small correction: try the next one.
+            if let Some(checker) = &self.checker
+                && checker.check(&grasp, &hint).is_err()
+            {
+                continue;
+            }
+            return Ok(Candidate { grasp, hint: Some(hint) });
+        }
+        Err(format!(
+            "no palm pose in {} put every fingertip within {:.0} mm of the surface, facing it within {:.0}°",
+            self.pose_tries,
+            self.snap * 1e3,
+            self.snap_angle.to_degrees()
+        ))
+    }
+}
+
+/// Stage 2: the gripper constraints — the sidecar's smallest and largest contact
+/// distance and, when contact `i` is finger `i`, the sampled pairwise reach.
+#[derive(Debug, Clone)]
+pub struct GripperConstraints {
+    /// The sidecar's distances.
+    pub constraints: Constraints,
+    /// The pairwise reach, for in-order grasps.
+    pub reach: Option<Arc<FingerReach>>,
+}
+
+impl GraspFilter for GripperConstraints {
+    fn test(&self, grasp: &Grasp) -> Result<(), String> {
+        let c = &self.constraints;
+        let contacts = grasp.contacts();
+        for (i, a) in contacts.iter().enumerate() {
+            for (j, b) in contacts.iter().enumerate().skip(i + 1) {
+                let d = (a.point() - b.point()).norm();
+                if d < c.min_contact_distance || d > c.max_contact_distance {
+                    return Err(format!(
+                        "contacts {i} and {j} are {:.1} mm apart; the hand allows {:.1}–{:.1} mm",
+                        d * 1e3,
+                        c.min_contact_distance * 1e3,
+                        c.max_contact_distance * 1e3
+                    ));
+                }
+            }
+        }
+        match &self.reach {
+            Some(r) => r.check_all(contacts),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Points closer than this to a common line count as collinear, in m.
+pub const COLLINEAR_TOLERANCE: f64 = 1e-6;
+
+/// Stage 3: a fast *necessary* test for force closure, in the spirit of the chapter's
+/// [40]. A grasp fails it only with a proof that it is not force closure:
+///
+/// - all contact points on one line: no contact force has a torque about that line;
+/// - a direction `u` with `n_i · u ≥ sin(atan μ)` for every outward normal: every force
+///   in every friction cone then has `f · u ≤ 0`, so the grasp cannot push along `u`.
+///   The directions tried are the normals' mean, each normal and each pair's bisector.
+///
+/// It never rejects a force-closure grasp (each rejection carries its proof); it lets
+/// through some that are not, which the quality stage then refuses.
+#[derive(Debug, Clone, Copy)]
+pub struct ConeHeuristic {
+    /// The friction coefficient of the cones.
+    pub friction: Friction,
+}
+
+impl ConeHeuristic {
+    fn separating(&self, normals: &[Vector3<f64>]) -> Option<Vector3<f64>> {
+        let s = self.friction.half_angle().sin();
+        let holds = |u: &Vector3<f64>| normals.iter().all(|n| n.dot(u) >= s);
+        let mut candidates: Vec<Vector3<f64>> = vec![normals.iter().sum()];
+        candidates.extend(normals.iter().copied());
+        for (i, a) in normals.iter().enumerate() {
+            for b in &normals[i + 1..] {
+                candidates.push(a + b);
+            }
+        }
+        candidates.into_iter().filter_map(|u| u.try_normalize(1e-12)).find(holds)
+    }
+}
+
+impl GraspFilter for ConeHeuristic {
+    fn test(&self, grasp: &Grasp) -> Result<(), String> {
+        let c = grasp.contacts();
+        let p0 = c[0].point();
+        let far = c.iter().map(|x| x.point() - p0).max_by(|a, b| a.norm().total_cmp(&b.norm()));
+        let collinear = match far.and_then(|d| d.try_normalize(1e-12)) {
+            None => true,
+            Some(axis) => c.iter().all(|x| {
+                let v = x.point() - p0;
+                (v - axis * v.dot(&axis)).norm() <= COLLINEAR_TOLERANCE
+            }),
+        };
+        if collinear {
+            return Err(format!(
+                "the {} contact points lie on one line: no torque about it (point contacts need 3 off a line)",
+                c.len()
+            ));
+        }
+        let normals: Vec<Vector3<f64>> = c.iter().map(|x| x.normal().into_inner()).collect();
+        match self.separating(&normals) {
+            Some(u) => Err(format!(
+                "every outward normal is within {:.1}° of [{:.2}, {:.2}, {:.2}]: no force along it (μ = {})",
+                90.0 - self.friction.half_angle().to_degrees(),
+                u.x,
+                u.y,
+                u.z,
+                self.friction.mu()
+            )),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Stage 5: contacts closer than `min_distance` (m) to a sharp edge are not robust.
+#[derive(Debug, Clone)]
+pub struct EdgeCheck {
+    /// The object's sharp edges.
+    pub edges: Arc<SharpEdges>,
+    /// The smallest distance from an edge, in m.
+    pub min_distance: f64,
+}
+
+impl GraspFilter for EdgeCheck {
+    fn test(&self, grasp: &Grasp) -> Result<(), String> {
+        for (i, c) in grasp.contacts().iter().enumerate() {
+            let d = self.edges.distance(&c.point());
+            if d < self.min_distance {
+                return Err(format!(
+                    "contact {i} is {:.1} mm from a sharp edge; the minimum is {:.1} mm",
+                    d * 1e3,
+                    self.min_distance * 1e3
+                ));
+            }
+        }
+        Ok(())
+    }
+}
