@@ -1,1 +1,317 @@
+use super::*;
+use crate::stages::ConeHeuristic;
+use grasp::{Contact, Friction, Grasp, GraspFilter, Quality, QualityEvaluator, TorqueReference};
+use proptest::prelude::*;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
 
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn setup(object: &str) -> Setup {
+    Setup::load(&root().join("hands/dlr_hand_ii"), &root().join(format!("objects/{object}.obj")), SetupOptions::default())
+        .unwrap()
+}
+
+fn config(grasps: usize, max_candidates: u64, threads: usize) -> PlanConfig {
+    PlanConfig {
+        grasps,
+        time_limit: Duration::from_secs(600),
+        max_candidates,
+        seed: 1,
+        threads,
+        record_rejections: true,
+    }
+}
+
+/// Recomputes every stage of an accepted grasp from scratch, with objects built here
+/// and not taken from the planner.
+fn recheck(s: &Setup, g: &PlannedGrasp) {
+    let options = SetupOptions::default();
+    let (mesh, report) = load_object(&s.object_path, 1.0).unwrap();
+    assert!(report.is_closed_solid());
+    let contacts = g.grasp.contacts();
+    // The contacts lie on the surface.
+    let collider = collision::ObjectCollider::new(&mesh).unwrap();
+    for (i, c) in contacts.iter().enumerate() {
+        let d = collider.signed_distance(&c.point());
+        assert!(d.abs() < 1e-6, "contact {i} is {d} m off the surface");
+    }
+    // Quality: a fresh OWS ellipsoid with the same samples, and Q_BF against it.
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(options.ows_seed);
+    let cfg = ows_ellipsoid::OwsConfig { samples: options.ows_samples, reference: None, torque_length: None };
+    let ows = ows_ellipsoid::ObjectWrenchSpace::sample(&mesh, &cfg, &mut rng).unwrap();
+    let ellipsoid = ows_ellipsoid::OwsEllipsoid::new(&ows, None).unwrap();
+    let friction = Friction::new(options.mu).unwrap();
+    let q = ows_ellipsoid::ows_quality(&g.grasp, friction, &ellipsoid, &wrench::QualityConfig::default()).unwrap();
+    let Quality::ForceClosure(b) = q.quality else { panic!("candidate {} is not force closure: {q:?}", g.candidate) };
+    assert!(b.lower > s.min_quality, "Q {b:?} not above {}", s.min_quality);
+    assert!(b.lower <= g.quality.upper * (1.0 + 1e-9) && g.quality.lower <= b.upper * (1.0 + 1e-9), "{b:?} vs {:?}", g.quality);
+    // Force closure also about the centre of mass with the unit-ball TWS.
+    let com = mesh.mass_properties().center_of_mass;
+    let sphere = wrench::SphereEvaluator::new(friction, TorqueReference::new(com.into(), 0.1).unwrap(), wrench::Method::Exact)
+        .unwrap();
+    assert!(sphere.quality(&g.grasp).quality.is_force_closure());
+    // IK: the posed pads touch the contacts, facing in, within the joint limits.
+    let hand = load_hand(&s.hand_path).unwrap();
+    let c = &g.configuration;
+    assert!(hand.model.within_limits(&c.joints, 1e-9).unwrap());
+    let pads = hand.pad_contacts(&c.joints, &c.object_from_palm).unwrap();
+    let tol = options.ik;
+    for (i, (contact, &finger)) in contacts.iter().zip(&c.assignment).enumerate() {
+        let pad = &pads[finger];
+        let miss = (pad.point() - contact.point()).norm();
+        assert!(miss <= tol.position_tolerance * (1.0 + 1e-6), "contact {i}: fingertip {miss} m away");
+        let angle = pad.normal().dot(&contact.normal()).clamp(-1.0, 1.0).acos();
+        assert!(angle <= tol.normal_tolerance + 1e-9, "contact {i}: pad {}° off", angle.to_degrees());
+    }
+    // Collision: a fresh checker's full report has no collision on any link.
+    let checker = collision::Checker::from_mesh(hand.clone(), &mesh).unwrap();
+    for link in checker.report(&g.grasp, c).unwrap() {
+        assert!(link.collision.is_none(), "{:?}", link.collision);
+    }
+    // Edges: brute force over every mesh edge whose two triangles' normals differ by
+    // more than the sharp angle, or that has not two triangles.
+    let mut edges: std::collections::HashMap<(u32, u32), Vec<usize>> = Default::default();
+    for (t, tri) in mesh.triangles().iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (tri[k], tri[(k + 1) % 3]);
+            edges.entry((a.min(b), a.max(b))).or_default().push(t);
+        }
+    }
+    let cos = options.sharp_angle.cos();
+    for ((a, b), ts) in edges {
+        let sharp = match ts[..] {
+            [s, t] => {
+                let (n, m) = (mesh.area_normal(s), mesh.area_normal(t));
+                n.norm() > 0.0 && m.norm() > 0.0 && n.dot(&m) / (n.norm() * m.norm()) < cos
+            }
+            _ => true,
+        };
+        if !sharp {
+            continue;
+        }
+        let (pa, pb) = (mesh.vertices()[a as usize], mesh.vertices()[b as usize]);
+        for (i, contact) in contacts.iter().enumerate() {
+            let p = contact.point();
+            let d = pb - pa;
+            let t = ((p - pa).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
+            let dist = (p - (pa + d * t)).norm();
+            assert!(dist >= options.edge_distance, "contact {i} is {dist} m from a sharp edge");
+        }
+    }
+}
+
+#[test]
+fn every_accepted_grasp_passes_an_independent_recheck() {
+    for object in ["bottle", "cylinder"] {
+        let s = setup(object);
+        let plan = s.planner().unwrap().plan(&config(2, 3000, 0)).unwrap();
+        assert!(!plan.grasps.is_empty(), "{object}: {:?}", plan.diagnosis());
+        for g in &plan.grasps {
+            recheck(&s, g);
+        }
+        // Ranked by quality.
+        assert!(plan.grasps.windows(2).all(|w| w[0].quality.lower >= w[1].quality.lower));
+        // The counters add up: what a stage passes, the next one tries.
+        for w in plan.stages[..STAGE_NAMES.len()].windows(2) {
+            assert_eq!(w[0].passed, w[1].tried, "{} → {}", w[0].name, w[1].name);
+        }
+        assert_eq!(plan.stages[0].tried, plan.candidates);
+        assert_eq!(plan.rejected.len() as u64, plan.candidates - plan.grasps.len() as u64);
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_plan_on_any_thread_count() {
+    let s = setup("bottle");
+    let planner = s.planner().unwrap();
+    let a = planner.plan(&config(50, 120, 1)).unwrap();
+    let b = planner.plan(&config(50, 120, 2)).unwrap();
+    assert_eq!(a.candidates, 120);
+    let key = |p: &Plan| {
+        (
+            p.grasps.iter().map(|g| (g.candidate, g.quality.lower.to_bits())).collect::<Vec<_>>(),
+            p.rejected.iter().map(|r| (r.candidate, r.stage, r.reason.clone())).collect::<Vec<_>>(),
+            p.stages.iter().map(|s| (s.tried, s.passed)).collect::<Vec<_>>(),
+        )
+    };
+    assert_eq!(key(&a), key(&b));
+    // Another seed draws other candidates.
+    let c = planner.plan(&PlanConfig { seed: 2, ..config(50, 120, 2) }).unwrap();
+    assert_ne!(key(&a).1, key(&c).1);
+}
+
+#[test]
+fn a_two_finger_gripper_is_told_why_it_finds_nothing() {
+    let s = Setup::load(
+        &root().join("hands/parallel_jaw"),
+        &root().join("objects/cube.obj"),
+        SetupOptions { generator: Generator::Uniform, ..SetupOptions::default() },
+    )
+    .unwrap();
+    let plan = s.planner().unwrap().plan(&config(1, 200, 0)).unwrap();
+    assert!(plan.grasps.is_empty());
+    let why = plan.diagnosis().unwrap();
+    assert!(why.contains("force_closure") && why.contains("one line"), "{why}");
+}
+
+#[test]
+fn a_time_limit_stops_the_run_and_keeps_a_prefix() {
+    let s = setup("bottle");
+    let plan = s
+        .planner()
+        .unwrap()
+        .plan(&PlanConfig { time_limit: Duration::from_millis(50), ..config(1000, u64::MAX, 2) })
+        .unwrap();
+    assert_eq!(plan.stop, StopReason::TimeLimit);
+    let mut seen: Vec<u64> = plan.rejected.iter().map(|r| r.candidate).chain(plan.grasps.iter().map(|g| g.candidate)).collect();
+    seen.sort();
+    assert_eq!(seen, (0..plan.candidates).collect::<Vec<_>>());
+}
+
+#[test]
+fn bad_input_gets_a_typed_error_naming_it() {
+    let hands = root().join("hands");
+    let objects = root().join("objects");
+    let text = |r: Result<Setup, Error>| match r {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e.to_string(),
+    };
+    let o = SetupOptions::default;
+    let e = text(Setup::load(&hands.join("no_such_hand"), &objects.join("glass.obj"), o()));
+    assert!(e.contains("no_such_hand") && e.contains("does not exist"), "{e}");
+    let e = text(Setup::load(&hands.join("dlr_hand_ii"), &objects.join("nothing.obj"), o()));
+    assert!(e.contains("nothing.obj"), "{e}");
+    // A URDF without its sidecar.
+    let e = text(Setup::load(&hands.join("dlr_hand_ii/dlr_hand_ii.urdf"), &objects.join("glass.obj"), o()));
+    assert!(e.contains("no sidecar"), "{e}");
+    let dir = std::env::temp_dir().join(format!("planner-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(hands.join("dlr_hand_ii/dlr_hand_ii.urdf"), dir.join("hand.urdf")).unwrap();
+    let e = text(Setup::load(&dir, &objects.join("glass.obj"), o()));
+    assert!(e.contains("no sidecar"), "{e}");
+    // An open mesh when the OWS needs the volume; with the sphere TWS it plans.
+    let open = dir.join("open.obj");
+    let cube = std::fs::read_to_string(objects.join("cube.obj")).unwrap();
+    let mut lines: Vec<&str> = cube.lines().collect();
+    let last_face = lines.iter().rposition(|l| l.starts_with("f ")).unwrap();
+    lines.remove(last_face);
+    std::fs::write(&open, lines.join("\n")).unwrap();
+    let e = text(Setup::load(&hands.join("dlr_hand_ii"), &open, o()));
+    assert!(e.contains("not a closed solid") && e.contains("open.obj") && e.contains("boundary_edges: 3"), "{e}");
+    assert!(Setup::load(&hands.join("dlr_hand_ii"), &open, SetupOptions { tws: TaskSpace::Sphere, ..o() }).is_ok());
+    for (what, opts) in [
+        ("mu", SetupOptions { mu: 0.0, ..o() }),
+        ("mu", SetupOptions { mu: f64::NAN, ..o() }),
+        ("edge distance", SetupOptions { edge_distance: -1.0, ..o() }),
+        ("min quality", SetupOptions { min_quality: MinQuality::Value(f64::NAN), ..o() }),
+    ] {
+        let e = text(Setup::load(&hands.join("dlr_hand_ii"), &objects.join("cube.obj"), opts));
+        assert!(e.contains(what), "{e}");
+    }
+    let e = text(Setup::load(
+        &hands.join("dlr_hand_ii"),
+        &objects.join("cube.obj"),
+        SetupOptions { min_quality: MinQuality::Human(dir.join("none.json")), ..o() },
+    ));
+    assert!(e.contains("none.json"), "{e}");
+    // A zero time limit, zero grasps.
+    let s = setup("cube");
+    let p = s.planner().unwrap();
+    let e = p.plan(&PlanConfig { time_limit: Duration::ZERO, ..PlanConfig::default() }).unwrap_err().to_string();
+    assert!(e.contains("time limit is 0 s"), "{e}");
+    let e = p.plan(&PlanConfig { grasps: 0, ..PlanConfig::default() }).unwrap_err().to_string();
+    assert!(e.contains("grasps is 0"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn better_than_human_sets_the_threshold_to_the_human_grasp() {
+    let s = Setup::load(
+        &root().join("hands/dlr_hand_ii"),
+        &root().join("objects/cylinder.obj"),
+        SetupOptions { min_quality: MinQuality::Human(root().join("objects/cylinder.human.json")), ..SetupOptions::default() },
+    )
+    .unwrap();
+    let h = s.human.as_ref().unwrap();
+    assert_eq!(s.min_quality, h.quality.upper);
+    let g = read_first_grasp(&root().join("objects/cylinder.human.json")).unwrap();
+    let Quality::ForceClosure(b) = s.measure(&g) else { panic!() };
+    assert_eq!(b, h.quality);
+}
+
+#[test]
+fn plan_files_round_trip_with_joint_names() {
+    let s = setup("bottle");
+    let plan = s.planner().unwrap().plan(&config(1, 3000, 0)).unwrap();
+    let file = PlanFile::new(&s, &plan, 1);
+    let text = serde_json::to_string(&file).unwrap();
+    let back: PlanFile = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, file);
+    let q = back.joint_vector(0, &s.hand.model).unwrap();
+    assert_eq!(q, plan.grasps[0].configuration.joints);
+    let pose = back.grasps[0].palm_pose.isometry().unwrap();
+    assert!((pose.translation.vector - plan.grasps[0].configuration.object_from_palm.translation.vector).norm() < 1e-12);
+    assert_eq!(back.grasps[0].contacts[0].finger.as_deref(), Some("thumb"));
+    let mut bad = back.clone();
+    bad.grasps[0].joints.insert("elbow".into(), 0.0);
+    assert!(bad.joint_vector(0, &s.hand.model).unwrap_err().to_string().contains("elbow"));
+}
+
+#[test]
+fn the_render_draws_every_part_and_the_gltf_holds_them() {
+    let s = setup("bottle");
+    let plan = s.planner().unwrap().plan(&config(1, 3000, 0)).unwrap();
+    let scene = render::Scene::of_grasp(&s, &plan.grasps[0]).unwrap();
+    let links_with_shapes = s.hand.model.links().iter().filter(|l| !l.collision.is_empty()).count();
+    assert_eq!(scene.parts.len(), 1 + links_with_shapes + s.hand.fingers.len());
+    let image = scene.render(160, 120);
+    assert_eq!(image.len(), 160 * 120 * 3);
+    let white = image.chunks(3).filter(|p| p == &[255, 255, 255]).count();
+    assert!(white > 160 * 120 / 4 && white < 160 * 120, "{white} white pixels");
+    let doc: serde_json::Value = serde_json::from_str(&scene.to_gltf()).unwrap();
+    assert_eq!(doc["meshes"].as_array().unwrap().len(), scene.parts.len());
+    let len = doc["buffers"][0]["byteLength"].as_u64().unwrap();
+    let triangles: usize = scene.parts.iter().map(|p| p.triangles.len()).sum();
+    assert_eq!(len as usize, triangles * 3 * 2 * 12);
+    assert_eq!(render::base64(b"foobar"), "Zm9vYmFy");
+    assert_eq!(render::base64(b"fo"), "Zm8=");
+}
+
+fn sphere_grasp(points: &[(f64, f64)]) -> Grasp {
+    Grasp::new(
+        points
+            .iter()
+            .map(|&(t, p)| {
+                let n = [p.sin() * t.cos(), p.sin() * t.sin(), p.cos()];
+                Contact::new([0.05 * n[0], 0.05 * n[1], 0.05 * n[2]], n).unwrap()
+            })
+            .collect(),
+    )
+    .unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The heuristic is necessary: whatever it rejects, the exact test proves is not
+    /// force closure.
+    #[test]
+    fn the_cone_heuristic_never_rejects_a_force_closure_grasp(
+        points in proptest::collection::vec((0.0..std::f64::consts::TAU, 0.0..std::f64::consts::PI), 2..6),
+        mu in 0.1f64..1.0,
+    ) {
+        let g = sphere_grasp(&points);
+        let friction = Friction::new(mu).unwrap();
+        let heuristic = ConeHeuristic { friction };
+        if heuristic.test(&g).is_err() {
+            let exact = wrench::SphereEvaluator::new(friction, TorqueReference::new([0.0; 3], 0.05).unwrap(), wrench::Method::Exact)
+                .unwrap()
+                .with_config(wrench::QualityConfig { goal: wrench::Goal::ForceClosure, ..Default::default() });
+            prop_assert!(!exact.quality(&g).quality.is_force_closure());
+        }
+    }
+}
