@@ -649,6 +649,29 @@ impl Checker {
         Ok(self.self_collisions(&poses, palm).next())
     }
 
+    /// The first collision of the shapes on the links `l` with `links[l]` true, against
+    /// the object only (no self-collision test): for checking a hand part by part, e.g.
+    /// one finger while a generator places it. `configuration.assignment` names the
+    /// finger of each contact of `grasp`, as in [`CollisionChecker::check`].
+    pub fn first_collision_on(
+        &self,
+        grasp: &Grasp,
+        configuration: &HandConfiguration,
+        links: &[bool],
+    ) -> Result<Option<Collision>, Error> {
+        let poses = self.poses(configuration)?;
+        let palm = &configuration.object_from_palm;
+        for s in self.shapes.iter().filter(|s| links.get(s.link).copied().unwrap_or(false)) {
+            let world = self.shape_pose(&poses, palm, s);
+            if let Some(hit) = self.shape_hit(s, &world)
+                && let (_, Some(c)) = self.judge(s, hit, grasp, configuration)
+            {
+                return Ok(Some(c));
+            }
+        }
+        Ok(None)
+    }
+
     /// The overlaps of non-adjacent links beyond the tolerance (none unless enabled).
     fn self_collisions<'a>(
         &'a self,

@@ -4,7 +4,7 @@
 //! [`wrench::SphereEvaluator`]) and collision ([`collision::Checker`]) live in their own
 //! crates.
 
-use grasp::{Candidate, CollisionChecker, Contact, ContactGenerator, Friction, Grasp, GraspFilter, HandConfiguration};
+use grasp::{Candidate, Contact, ContactGenerator, Friction, Grasp, GraspFilter, HandConfiguration};
 use hand_kinematics::{Constraints, FingerReach, Hand, Tip};
 use nalgebra::{Point3, Vector3};
 use object::{Mesh, SharpEdges, SurfaceSampler};
@@ -61,8 +61,13 @@ pub struct HandContacts {
     /// For each finger, the independent joints that move it alone.
     chains: Vec<Vec<usize>>,
     thumb: usize,
-    /// Rejects poses that already collide (the collision stage's checker).
+    /// Rejects poses that already collide (the collision stage's checker), part by
+    /// part as the hand is placed.
     pub checker: Option<Arc<collision::Checker>>,
+    /// For each finger, the links that lead to its tip alone.
+    finger_links: Vec<Vec<bool>>,
+    /// The links that lead to no finger or to several (the palm).
+    palm_links: Vec<bool>,
     /// Largest distance of a pad from the surface to snap it there, in m.
     pub snap: f64,
     /// Largest angle between a pad's normal and the inward surface normal, in rad.
@@ -71,8 +76,29 @@ pub struct HandContacts {
     pub pose_tries: usize,
     /// Joint draws per finger and palm pose.
     pub finger_tries: usize,
-    /// Gauss–Newton steps towards the surface per draw.
+    /// Steps of each closing motion.
     pub close_steps: usize,
+}
+
+/// For each finger, which links lead to its tip and to no other finger's; and which
+/// links lead to none or to several (the palm).
+pub fn link_owners(hand: &Hand) -> (Vec<Vec<bool>>, Vec<bool>) {
+    let model = &hand.model;
+    let n = model.links().len();
+    let leads_to = |link: usize, mut l: usize| loop {
+        if l == link {
+            return true;
+        }
+        match model.links()[l].parent_joint {
+            Some(j) => l = model.joints()[j].parent,
+            None => return false,
+        }
+    };
+    let owners: Vec<Vec<usize>> =
+        (0..n).map(|l| (0..hand.fingers.len()).filter(|&f| leads_to(l, hand.fingers[f].link)).collect()).collect();
+    let fingers = (0..hand.fingers.len()).map(|f| owners.iter().map(|o| o[..] == [f]).collect()).collect();
+    let palm = owners.iter().map(|o| o.len() != 1).collect();
+    (fingers, palm)
 }
 
 /// The independent joints (indices into the joint vector) on each finger's chain and on
@@ -114,7 +140,10 @@ impl HandContacts {
         let sampler = SurfaceSampler::new(&mesh)?;
         let chains = finger_chains(&hand);
         let thumb = hand.fingers.iter().position(|f| f.spec.thumb).unwrap_or(0);
+        let (finger_links, palm_links) = link_owners(&hand);
         Some(Self {
+            finger_links,
+            palm_links,
             mesh,
             sampler,
             collider,
@@ -177,44 +206,66 @@ impl HandContacts {
 }
 
 impl HandContacts {
-    /// Moves finger `f`'s own joints by damped Gauss–Newton steps towards the nearest
-    /// surface point (the palm fixed), then snaps it.
+    /// Are the links in `links` clear of the object with the hand at `q` and `palm`
+    /// (contacts `placed` made by `fingers`)? Always true without a checker.
+    fn clear(
+        &self,
+        placed: &[Contact],
+        fingers: &[usize],
+        q: &[f64],
+        palm: &nalgebra::Isometry3<f64>,
+        links: &[bool],
+    ) -> bool {
+        let Some(checker) = &self.checker else { return true };
+        let Ok(grasp) = Grasp::new(placed.to_vec()) else { return false };
+        let c = HandConfiguration {
+            object_from_palm: *palm,
+            joints: q.to_vec(),
+            assignment: fingers.to_vec(),
+            position_residual: 0.0,
+            normal_residual: 0.0,
+        };
+        matches!(checker.first_collision_on(&grasp, &c, links), Ok(None))
+    }
+
+    /// Closes finger `f`: its own joints move on a straight line in joint space from
+    /// the current values to `to`, in `close_steps` steps; the finger stops where its pad
+    /// first comes within `snap` of the surface facing it, and fails if the pad goes into
+    /// the object first or never gets there.
     fn close_finger(
         &self,
         f: usize,
         q: &mut [f64],
+        to: &[f64],
         palm: &nalgebra::Isometry3<f64>,
-        limits: &[(f64, f64)],
     ) -> Result<Option<(Contact, f64, f64)>, String> {
         let model = &self.hand.model;
-        let finger = &self.hand.fingers[f];
         let chain = &self.chains[f];
-        for _ in 0..self.close_steps {
+        let from: Vec<f64> = chain.iter().map(|&d| q[d]).collect();
+        let steps = self.close_steps.max(1);
+        for step in 0..=steps {
+            let t = step as f64 / steps as f64;
+            for (c, &d) in chain.iter().enumerate() {
+                q[d] = from[c] + t * (to[c] - from[c]);
+            }
             let poses = model.forward(q).map_err(|e| e.to_string())?;
             if let Some(hit) = self.snap_finger(f, &poses, palm) {
                 return Ok(Some(hit));
             }
-            if chain.is_empty() {
+            let (p, _) = self.pad(f, &poses, palm);
+            if self.collider.signed_distance(&p) < -SNAP_INSIDE {
                 return Ok(None);
             }
-            let (p, _) = self.pad(f, &poses, palm);
-            let (target, _, _) = self.collider.closest(&p);
-            let e = palm.inverse_transform_vector(&(target - p));
-            let j = model.jacobian_at(&poses, finger.link, &finger.tip_point());
-            let jc = nalgebra::DMatrix::from_fn(3, chain.len(), |r, c| j[(r, chain[c])]);
-            let a = jc.transpose() * &jc + nalgebra::DMatrix::identity(chain.len(), chain.len()) * 1e-4;
-            let Some(step) = a.lu().solve(&(jc.transpose() * nalgebra::DVector::from_column_slice(e.as_slice())))
-            else {
-                return Ok(None);
-            };
-            for (c, &d) in chain.iter().enumerate() {
-                q[d] = (q[d] + step[c]).clamp(limits[d].0, limits[d].1);
+            if chain.is_empty() {
+                break;
             }
         }
-        let poses = model.forward(q).map_err(|e| e.to_string())?;
-        Ok(self.snap_finger(f, &poses, palm))
+        Ok(None)
     }
 }
+
+/// Steps of a finger's closing motion in [`HandContacts`].
+pub const CLOSE_STEPS: usize = 16;
 
 /// A pad deeper than this inside the object is not snapped (the finger would be
 /// reaching through it), in m.
@@ -223,8 +274,12 @@ pub const SNAP_INSIDE: f64 = 0.002;
 /// Rolls about the thumb contact's normal tried per palm pose in [`HandContacts`].
 pub const ROLLS: usize = 8;
 
-/// Gauss–Newton steps per finger draw in [`HandContacts`].
-pub const CLOSE_STEPS: usize = 1;
+/// How much a fingertip's depth across the object from the thumb (m) counts against its
+/// distance from the surface (m) when choosing the roll.
+pub const OPPOSITION_WEIGHT: f64 = 2.0;
+
+/// Of those, the best this many by fingertip distance are checked for collision.
+pub const ROLL_CHECKS: usize = 3;
 
 impl ContactGenerator for HandContacts {
     fn generate(&self, seed: u64) -> Result<Candidate, String> {
@@ -258,43 +313,69 @@ impl ContactGenerator for HandContacts {
                 };
                 Isometry3::from_parts(Translation3::from(target.coords - rotation * tip.coords), rotation)
             };
-            // Of a few rolls about the normal, keep the one whose palm is outside the
-            // object and whose other fingertips are nearest the surface.
-            let mut best: Option<(f64, Isometry3<f64>)> = None;
+            // Of a few rolls about the normal, keep the one whose other fingertips are
+            // nearest the surface among those whose palm and thumb are clear.
+            let thumb_contact = Contact::new(s.point.coords.into(), n0.into()).map_err(|e| e.to_string())?;
+            let mut rolls: Vec<(f64, Isometry3<f64>)> = Vec::with_capacity(ROLLS);
             for _ in 0..ROLLS {
                 let palm = place(rng.random_range(-std::f64::consts::PI..std::f64::consts::PI));
                 if self.collider.signed_distance(&Point3::from(palm.translation.vector)) < 0.0 {
                     continue;
                 }
-                let score: f64 = (0..k)
-                    .filter(|&f| f != self.thumb)
-                    .map(|f| self.collider.signed_distance(&self.pad(f, &poses, &palm).0).abs())
-                    .sum();
-                if best.as_ref().is_none_or(|(b, _)| score < *b) {
-                    best = Some((score, palm));
-                }
+                let others: Vec<Point3<f64>> =
+                    (0..k).filter(|&f| f != self.thumb).map(|f| self.pad(f, &poses, &palm).0).collect();
+                let near: f64 = others.iter().map(|p| self.collider.signed_distance(p).abs()).sum();
+                // Fingers across the object from the thumb oppose it.
+                let across: f64 =
+                    others.iter().map(|p| (p - s.point).dot(&-n0)).sum::<f64>() / others.len().max(1) as f64;
+                rolls.push((near - OPPOSITION_WEIGHT * across.max(0.0).min(0.1), palm));
             }
-            let Some((_, palm)) = best else { continue };
+            rolls.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let mask: Vec<bool> =
+                self.palm_links.iter().zip(&self.finger_links[self.thumb]).map(|(a, b)| *a || *b).collect();
+            let Some(palm) = rolls
+                .iter()
+                .take(ROLL_CHECKS)
+                .map(|(_, palm)| *palm)
+                .find(|palm| self.clear(&[thumb_contact], &[self.thumb], &q, palm, &mask))
+            else {
+                continue;
+            };
+
             let mut contacts: Vec<Option<Contact>> = vec![None; k];
-            contacts[self.thumb] = Some(Contact::new(s.point.coords.into(), n0.into()).map_err(|e| e.to_string())?);
+            contacts[self.thumb] = Some(thumb_contact);
+            let (mut placed, mut fingers) = (vec![thumb_contact], vec![self.thumb]);
             let (mut worst_gap, mut worst_angle) = (0.0f64, 0.0f64);
             let mut all = true;
             for f in (0..k).filter(|&f| f != self.thumb) {
                 let mut found = None;
-                for attempt in 0..self.finger_tries {
-                    if attempt > 0 {
-                        for &d in &self.chains[f] {
-                            let (lo, hi) = limits[d];
-                            q[d] = if lo.is_finite() && hi.is_finite() {
-                                rng.random_range(lo..=hi)
-                            } else {
-                                rng.random_range(-std::f64::consts::PI..std::f64::consts::PI)
-                            };
-                        }
+                for _ in 0..self.finger_tries {
+                    let mut draw = || -> Vec<f64> {
+                        self.chains[f]
+                            .iter()
+                            .map(|&d| {
+                                let (lo, hi) = limits[d];
+                                if lo.is_finite() && hi.is_finite() {
+                                    rng.random_range(lo..=hi)
+                                } else {
+                                    rng.random_range(-std::f64::consts::PI..std::f64::consts::PI)
+                                }
+                            })
+                            .collect()
+                    };
+                    let (open, closed) = (draw(), draw());
+                    for (c, &d) in self.chains[f].iter().enumerate() {
+                        q[d] = open[c];
                     }
-                    if let Some(hit) = self.close_finger(f, &mut q, &palm, &limits)? {
-                        found = Some(hit);
-                        break;
+                    if let Some(hit) = self.close_finger(f, &mut q, &closed, &palm)? {
+                        placed.push(hit.0);
+                        fingers.push(f);
+                        if self.clear(&placed, &fingers, &q, &palm, &self.finger_links[f]) {
+                            found = Some(hit);
+                            break;
+                        }
+                        placed.pop();
+                        fingers.pop();
                     }
                 }
                 match found {
@@ -321,13 +402,6 @@ impl ContactGenerator for HandContacts {
                 position_residual: worst_gap,
                 normal_residual: worst_angle,
             };
-            // A pose whose palm or phalanges are already in the object stays there
-            // after IK's small correction: try the next one.
-            if let Some(checker) = &self.checker
-                && checker.check(&grasp, &hint).is_err()
-            {
-                continue;
-            }
             return Ok(Candidate { grasp, hint: Some(hint) });
         }
         Err(format!(

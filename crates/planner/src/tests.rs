@@ -10,8 +10,12 @@ fn root() -> PathBuf {
 }
 
 fn setup(object: &str) -> Setup {
-    Setup::load(&root().join("hands/dlr_hand_ii"), &root().join(format!("objects/{object}.obj")), SetupOptions::default())
-        .unwrap()
+    Setup::load(
+        &root().join("hands/dlr_hand_ii"),
+        &root().join(format!("objects/{object}.obj")),
+        SetupOptions::default(),
+    )
+    .unwrap()
 }
 
 fn config(grasps: usize, max_candidates: u64, threads: usize) -> PlanConfig {
@@ -48,11 +52,16 @@ fn recheck(s: &Setup, g: &PlannedGrasp) {
     let q = ows_ellipsoid::ows_quality(&g.grasp, friction, &ellipsoid, &wrench::QualityConfig::default()).unwrap();
     let Quality::ForceClosure(b) = q.quality else { panic!("candidate {} is not force closure: {q:?}", g.candidate) };
     assert!(b.lower > s.min_quality, "Q {b:?} not above {}", s.min_quality);
-    assert!(b.lower <= g.quality.upper * (1.0 + 1e-9) && g.quality.lower <= b.upper * (1.0 + 1e-9), "{b:?} vs {:?}", g.quality);
+    assert!(
+        b.lower <= g.quality.upper * (1.0 + 1e-9) && g.quality.lower <= b.upper * (1.0 + 1e-9),
+        "{b:?} vs {:?}",
+        g.quality
+    );
     // Force closure also about the centre of mass with the unit-ball TWS.
     let com = mesh.mass_properties().center_of_mass;
-    let sphere = wrench::SphereEvaluator::new(friction, TorqueReference::new(com.into(), 0.1).unwrap(), wrench::Method::Exact)
-        .unwrap();
+    let sphere =
+        wrench::SphereEvaluator::new(friction, TorqueReference::new(com.into(), 0.1).unwrap(), wrench::Method::Exact)
+            .unwrap();
     assert!(sphere.quality(&g.grasp).quality.is_force_closure());
     // IK: the posed pads touch the contacts, facing in, within the joint limits.
     let hand = load_hand(&s.hand_path).unwrap();
@@ -167,7 +176,8 @@ fn a_time_limit_stops_the_run_and_keeps_a_prefix() {
         .plan(&PlanConfig { time_limit: Duration::from_millis(50), ..config(1000, u64::MAX, 2) })
         .unwrap();
     assert_eq!(plan.stop, StopReason::TimeLimit);
-    let mut seen: Vec<u64> = plan.rejected.iter().map(|r| r.candidate).chain(plan.grasps.iter().map(|g| g.candidate)).collect();
+    let mut seen: Vec<u64> =
+        plan.rejected.iter().map(|r| r.candidate).chain(plan.grasps.iter().map(|g| g.candidate)).collect();
     seen.sort();
     assert_eq!(seen, (0..plan.candidates).collect::<Vec<_>>());
 }
@@ -233,7 +243,10 @@ fn better_than_human_sets_the_threshold_to_the_human_grasp() {
     let s = Setup::load(
         &root().join("hands/dlr_hand_ii"),
         &root().join("objects/cylinder.obj"),
-        SetupOptions { min_quality: MinQuality::Human(root().join("objects/cylinder.human.json")), ..SetupOptions::default() },
+        SetupOptions {
+            min_quality: MinQuality::Human(root().join("objects/cylinder.human.json")),
+            ..SetupOptions::default()
+        },
     )
     .unwrap();
     let h = s.human.as_ref().unwrap();
@@ -254,7 +267,9 @@ fn plan_files_round_trip_with_joint_names() {
     let q = back.joint_vector(0, &s.hand.model).unwrap();
     assert_eq!(q, plan.grasps[0].configuration.joints);
     let pose = back.grasps[0].palm_pose.isometry().unwrap();
-    assert!((pose.translation.vector - plan.grasps[0].configuration.object_from_palm.translation.vector).norm() < 1e-12);
+    assert!(
+        (pose.translation.vector - plan.grasps[0].configuration.object_from_palm.translation.vector).norm() < 1e-12
+    );
     assert_eq!(back.grasps[0].contacts[0].finger.as_deref(), Some("thumb"));
     let mut bad = back.clone();
     bad.grasps[0].joints.insert("elbow".into(), 0.0);
