@@ -328,7 +328,7 @@ impl ContactGenerator for HandContacts {
                 // Fingers across the object from the thumb oppose it.
                 let across: f64 =
                     others.iter().map(|p| (p - s.point).dot(&-n0)).sum::<f64>() / others.len().max(1) as f64;
-                rolls.push((near - OPPOSITION_WEIGHT * across.max(0.0).min(0.1), palm));
+                rolls.push((near - OPPOSITION_WEIGHT * across.clamp(0.0, 0.1), palm));
             }
             rolls.sort_by(|a, b| a.0.total_cmp(&b.0));
             let mask: Vec<bool> =
