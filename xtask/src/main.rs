@@ -25,6 +25,14 @@ const TASKS: &[(&str, &str)] = &[
         "bench-ik [--samples N]",
         "fingertip IK time per grasp on the bundled hands, from random starts (docs/benchmarks.md)",
     ),
+    (
+        "bench-plan [--seeds N] [--time-limit S] [--objects a,b]",
+        "the planner with the DLR Hand II on each bundled object: median time to the first and the 10th grasp, stage rejection rates (docs/benchmarks.md)",
+    ),
+    (
+        "fc-heuristic [--grasps N]",
+        "the planner's cone heuristic against the exact force-closure test on uniform grasps of each bundled object (docs/benchmarks.md)",
+    ),
     ("primitives [--check]", "write the procedural test objects to objects/*.obj (or check that they are current)"),
     ("q2-error [--grasps N] [--seed S]", "error of Q1(m) and Q2(m) against the exact Q, m = 4…64 (docs/benchmarks.md)"),
     (
@@ -61,6 +69,8 @@ fn main() -> std::process::ExitCode {
         Some("ows-error") => ows_error(&args[1..]),
         Some("bench-ows") => bench_ows(&args[1..]),
         Some("bench-ik") => bench_ik(&args[1..]),
+        Some("bench-plan") => bench_plan(&args[1..]),
+        Some("fc-heuristic") => fc_heuristic(&args[1..]),
         Some("q2-error") => q2_error(&args[1..]),
         Some("bench-quality") => bench_quality(&args[1..]),
         Some(other) => Err(format!("unknown task {other:?}")),
@@ -582,6 +592,132 @@ fn human(args: &[String]) -> Result<(), String> {
         } else {
             std::fs::write(&path, text).map_err(|e| e.to_string())?;
             println!("wrote {}", path.display());
+        }
+    }
+    Ok(())
+}
+
+/// The median of durations where `None` is "not reached": `None` when half or more were not.
+fn censored_median(values: &[Option<f64>]) -> Option<f64> {
+    let mut v: Vec<f64> = values.iter().map(|x| x.unwrap_or(f64::INFINITY)).collect();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let m = if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) };
+    m.is_finite().then_some(m)
+}
+
+fn bench_plan(args: &[String]) -> Result<(), String> {
+    use planner::{PlanConfig, STAGE_NAMES, Setup, SetupOptions};
+    let seeds = option(args, "--seeds", 20)?;
+    let limit = option(args, "--time-limit", 8)?;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let all = ["glass", "bottle", "cylinder", "cube", "sphere", "cone", "cone2", "torus", "mug"];
+    let objects: Vec<String> = match args.iter().position(|a| a == "--objects") {
+        Some(i) => args.get(i + 1).ok_or("--objects needs a list")?.split(',').map(str::to_string).collect(),
+        None => all.iter().map(|s| s.to_string()).collect(),
+    };
+    println!(
+        "`grasp plan` defaults (hand-driven contacts, Q_BF(OWS) > 0, edges 5 mm, IK, collision), DLR Hand II, seeds 1–{seeds}, \
+         10 grasps or {limit} s per run, all cores. Times are wall clock from the start of planning (setup not included); \
+         a median is `> {limit} s` when half the runs or more did not get there. Rejection rates are over all runs' candidates.\n"
+    );
+    print!("| object | setup ms | first grasp, median ms | 10 grasps, median s | runs with ≥ 1 / 10 grasps |");
+    for s in STAGE_NAMES {
+        print!(" {s} |");
+    }
+    println!();
+    println!("|---|---|---|---|---|{}", "---|".repeat(STAGE_NAMES.len()));
+    for name in &objects {
+        let object = root.join(format!("objects/{name}.obj"));
+        let setup = Setup::load(&root.join("hands/dlr_hand_ii"), &object, SetupOptions::default()).map_err(|e| e.to_string())?;
+        let planner = setup.planner().map_err(|e| e.to_string())?;
+        let (mut first, mut tenth) = (Vec::new(), Vec::new());
+        let mut tried = vec![0u64; STAGE_NAMES.len()];
+        let mut passed = vec![0u64; STAGE_NAMES.len()];
+        for seed in 1..=seeds {
+            let config = PlanConfig {
+                grasps: 10,
+                time_limit: std::time::Duration::from_secs(limit),
+                seed,
+                ..PlanConfig::default()
+            };
+            let plan = planner.plan(&config).map_err(|e| e.to_string())?;
+            first.push(plan.time_to_first.map(|d| d.as_secs_f64()));
+            tenth.push(plan.time_to_each.get(9).map(|d| d.as_secs_f64()));
+            for (k, s) in plan.stages.iter().take(STAGE_NAMES.len()).enumerate() {
+                tried[k] += s.tried;
+                passed[k] += s.passed;
+            }
+            eprintln!("{name} seed {seed}: {} grasps, {} candidates, first {:?}", plan.grasps.len(), plan.candidates, plan.time_to_first);
+        }
+        let ms = |v: Option<f64>| v.map_or(format!("> {}", limit * 1000), |x| format!("{:.0}", x * 1e3));
+        let s = |v: Option<f64>| v.map_or(format!("> {limit}"), |x| format!("{x:.2}"));
+        print!(
+            "| {name} | {:.0} | {} | {} | {} / {} |",
+            setup.elapsed.as_secs_f64() * 1e3,
+            ms(censored_median(&first)),
+            s(censored_median(&tenth)),
+            first.iter().filter(|x| x.is_some()).count(),
+            tenth.iter().filter(|x| x.is_some()).count()
+        );
+        for k in 0..STAGE_NAMES.len() {
+            if tried[k] == 0 {
+                print!(" – |");
+            } else {
+                print!(" {:.1} % |", 100.0 * (tried[k] - passed[k]) as f64 / tried[k] as f64);
+            }
+        }
+        println!();
+    }
+    Ok(())
+}
+
+fn fc_heuristic(args: &[String]) -> Result<(), String> {
+    use grasp::{ContactGenerator, GraspFilter};
+    use planner::stages::{ConeHeuristic, SurfaceContacts};
+    let n = option(args, "--grasps", 10_000)?;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let friction = Friction::new(MU).map_err(|e| e.to_string())?;
+    println!(
+        "The cone heuristic (stage 3) against the exact test (`Goal::ForceClosure`, torques about the centre of mass, λ = the largest vertex distance) on {n} uniform grasps per object and k, μ = {MU}.\n"
+    );
+    println!("| object | k | rejected by the heuristic | of those force closure (wrong) | passed, not force closure | µs per test |");
+    println!("|---|---|---|---|---|---|");
+    for name in ["glass", "bottle", "cylinder", "cube", "sphere", "cone", "cone2", "torus", "mug"] {
+        let (mesh, _) = planner::load_object(&root.join(format!("objects/{name}.obj")), 1.0).map_err(|e| e.to_string())?;
+        let c = mesh.mass_properties().center_of_mass;
+        let length = mesh.vertices().iter().map(|v| (v - c).norm()).fold(0.0, f64::max);
+        let reference = TorqueReference::new([c.x, c.y, c.z], length).map_err(|e| e.to_string())?;
+        let exact = SphereEvaluator::new(friction, reference, Method::Exact)
+            .map_err(|e| e.to_string())?
+            .with_config(QualityConfig { goal: Goal::ForceClosure, ..QualityConfig::default() });
+        let mesh = std::sync::Arc::new(mesh);
+        for k in [3, 4] {
+            let generator = SurfaceContacts::new(mesh.clone(), k).ok_or("no area")?;
+            let heuristic = ConeHeuristic { friction };
+            let (mut rejected, mut wrong, mut leaked, mut micros) = (0u64, 0u64, 0u64, 0.0);
+            for i in 0..n {
+                let g = generator.generate(planner::candidate_seed(7, i)).map_err(|e| e.to_string())?.grasp;
+                let t = Instant::now();
+                let verdict = heuristic.test(&g);
+                micros += t.elapsed().as_secs_f64() * 1e6;
+                let fc = matches!(exact.quality(&g).quality, Quality::ForceClosure(_));
+                match (verdict.is_err(), fc) {
+                    (true, true) => {
+                        rejected += 1;
+                        wrong += 1;
+                    }
+                    (true, false) => rejected += 1,
+                    (false, false) => leaked += 1,
+                    (false, true) => {}
+                }
+            }
+            println!(
+                "| {name} | {k} | {:.1} % | {wrong} | {:.1} % | {:.2} |",
+                100.0 * rejected as f64 / n as f64,
+                100.0 * leaked as f64 / n as f64,
+                micros / n as f64
+            );
         }
     }
     Ok(())

@@ -326,6 +326,8 @@ impl Setup {
                 let mut g = HandContacts::new(self.mesh.clone(), self.collider.clone(), Arc::new(self.hand.clone()))
                     .ok_or_else(no_area)?;
                 g.checker = self.checker.clone();
+                g.edges = Some((self.edges.clone(), self.options.edge_distance));
+                g.constraints = Some(self.hand.constraints);
                 Box::new(g)
             }
             Generator::Uniform => Box::new(SurfaceContacts::new(self.mesh.clone(), k).ok_or_else(no_area)?),

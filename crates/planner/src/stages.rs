@@ -78,6 +78,15 @@ pub struct HandContacts {
     pub finger_tries: usize,
     /// Steps of each closing motion.
     pub close_steps: usize,
+    /// Skip contacts closer than this to a sharp edge (stage 5's test, applied while
+    /// placing so that a finger is redrawn instead of the whole candidate).
+    pub edges: Option<(Arc<SharpEdges>, f64)>,
+    /// Skip contacts that break the sidecar's distances to the contacts already placed
+    /// (stage 2's first test, likewise).
+    pub constraints: Option<Constraints>,
+    /// A finger's contact normal must make at least this angle's cosine with the thumb's:
+    /// fingers oppose the thumb (0: at least 90° apart).
+    pub oppose_cos: f64,
 }
 
 /// For each finger, which links lead to its tip and to no other finger's; and which
@@ -156,6 +165,9 @@ impl HandContacts {
             pose_tries: 24,
             finger_tries: 24,
             close_steps: CLOSE_STEPS,
+            oppose_cos: 0.0,
+            edges: None,
+            constraints: None,
         })
     }
 
@@ -177,35 +189,53 @@ impl HandContacts {
         (p, n)
     }
 
-    /// Snaps finger `f` to the surface, or `None` when its pad is too far or askew.
+    /// Snaps finger `f` to the surface, or `None` when its pad is too far or askew; with
+    /// the pad's signed clearance from the surface, in m.
     fn snap_finger(
         &self,
         f: usize,
         poses: &[nalgebra::Isometry3<f64>],
         palm: &nalgebra::Isometry3<f64>,
-    ) -> Option<(Contact, f64, f64)> {
+    ) -> (Option<(Contact, f64, f64)>, f64) {
         let (p, n) = self.pad(f, poses, palm);
         let radius = match self.hand.fingers[f].spec.tip {
             Tip::Sphere { radius, .. } => radius,
             Tip::Pad { .. } => 0.0,
         };
         let (q, normal, sd) = self.collider.closest(&p);
-        let gap = (sd - radius).abs();
-        if gap > self.snap || sd - radius < -SNAP_INSIDE {
-            return None;
+        let clearance = sd - radius;
+        if clearance.abs() > self.snap || clearance < -SNAP_INSIDE {
+            return (None, clearance);
         }
         let angle = match n {
             Some(n) => n.dot(&-normal).clamp(-1.0, 1.0).acos(),
             None => 0.0,
         };
         if angle > self.snap_angle {
-            return None;
+            return (None, clearance);
         }
-        Some((Contact::new(q.coords.into(), normal.into()).ok()?, gap, angle))
+        (Contact::new(q.coords.into(), normal.into()).ok().map(|c| (c, clearance.abs(), angle)), clearance)
     }
 }
 
 impl HandContacts {
+    /// Does a contact keep its distance from the sharp edges and from the contacts
+    /// already placed?
+    fn acceptable(&self, c: &Contact, placed: &[Contact]) -> bool {
+        if let Some((edges, min)) = &self.edges
+            && edges.distance(&c.point()) < *min
+        {
+            return false;
+        }
+        match &self.constraints {
+            Some(k) => placed.iter().all(|p| {
+                let d = (p.point() - c.point()).norm();
+                d >= k.min_contact_distance && d <= k.max_contact_distance
+            }),
+            None => true,
+        }
+    }
+
     /// Are the links in `links` clear of the object with the hand at `q` and `palm`
     /// (contacts `placed` made by `fingers`)? Always true without a checker.
     fn clear(
@@ -249,12 +279,10 @@ impl HandContacts {
                 q[d] = from[c] + t * (to[c] - from[c]);
             }
             let poses = model.forward(q).map_err(|e| e.to_string())?;
-            if let Some(hit) = self.snap_finger(f, &poses, palm) {
-                return Ok(Some(hit));
-            }
-            let (p, _) = self.pad(f, &poses, palm);
-            if self.collider.signed_distance(&p) < -SNAP_INSIDE {
-                return Ok(None);
+            match self.snap_finger(f, &poses, palm) {
+                (Some(hit), _) => return Ok(Some(hit)),
+                (None, clearance) if clearance < -SNAP_INSIDE => return Ok(None),
+                _ => {}
             }
             if chain.is_empty() {
                 break;
@@ -293,6 +321,10 @@ impl ContactGenerator for HandContacts {
         for _ in 0..self.pose_tries {
             let s = self.sampler.sample(&self.mesh, &mut rng);
             let n0 = s.normal.into_inner();
+            let thumb_contact = Contact::new(s.point.coords.into(), n0.into()).map_err(|e| e.to_string())?;
+            if !self.acceptable(&thumb_contact, &[]) {
+                continue;
+            }
             let mut q = model.random_configuration(&mut rng);
             let poses = model.forward(&q).map_err(|e| e.to_string())?;
             let tip = thumb.tip_in_root(&poses);
@@ -315,7 +347,6 @@ impl ContactGenerator for HandContacts {
             };
             // Of a few rolls about the normal, keep the one whose other fingertips are
             // nearest the surface among those whose palm and thumb are clear.
-            let thumb_contact = Contact::new(s.point.coords.into(), n0.into()).map_err(|e| e.to_string())?;
             let mut rolls: Vec<(f64, Isometry3<f64>)> = Vec::with_capacity(ROLLS);
             for _ in 0..ROLLS {
                 let palm = place(rng.random_range(-std::f64::consts::PI..std::f64::consts::PI));
@@ -367,7 +398,10 @@ impl ContactGenerator for HandContacts {
                     for (c, &d) in self.chains[f].iter().enumerate() {
                         q[d] = open[c];
                     }
-                    if let Some(hit) = self.close_finger(f, &mut q, &closed, &palm)? {
+                    if let Some(hit) = self.close_finger(f, &mut q, &closed, &palm)?
+                        && hit.0.normal().dot(&n0) <= self.oppose_cos
+                        && self.acceptable(&hit.0, &placed)
+                    {
                         placed.push(hit.0);
                         fingers.push(f);
                         if self.clear(&placed, &fingers, &q, &palm, &self.finger_links[f]) {
