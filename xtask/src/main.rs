@@ -629,7 +629,8 @@ fn bench_plan(args: &[String]) -> Result<(), String> {
     println!("|---|---|---|---|---|{}", "---|".repeat(STAGE_NAMES.len()));
     for name in &objects {
         let object = root.join(format!("objects/{name}.obj"));
-        let setup = Setup::load(&root.join("hands/dlr_hand_ii"), &object, SetupOptions::default()).map_err(|e| e.to_string())?;
+        let setup = Setup::load(&root.join("hands/dlr_hand_ii"), &object, SetupOptions::default())
+            .map_err(|e| e.to_string())?;
         let planner = setup.planner().map_err(|e| e.to_string())?;
         let (mut first, mut tenth) = (Vec::new(), Vec::new());
         let mut tried = vec![0u64; STAGE_NAMES.len()];
@@ -648,7 +649,12 @@ fn bench_plan(args: &[String]) -> Result<(), String> {
                 tried[k] += s.tried;
                 passed[k] += s.passed;
             }
-            eprintln!("{name} seed {seed}: {} grasps, {} candidates, first {:?}", plan.grasps.len(), plan.candidates, plan.time_to_first);
+            eprintln!(
+                "{name} seed {seed}: {} grasps, {} candidates, first {:?}",
+                plan.grasps.len(),
+                plan.candidates,
+                plan.time_to_first
+            );
         }
         let ms = |v: Option<f64>| v.map_or(format!("> {}", limit * 1000), |x| format!("{:.0}", x * 1e3));
         let s = |v: Option<f64>| v.map_or(format!("> {limit}"), |x| format!("{x:.2}"));
@@ -681,10 +687,13 @@ fn fc_heuristic(args: &[String]) -> Result<(), String> {
     println!(
         "The cone heuristic (stage 3) against the exact test (`Goal::ForceClosure`, torques about the centre of mass, λ = the largest vertex distance) on {n} uniform grasps per object and k, μ = {MU}.\n"
     );
-    println!("| object | k | rejected by the heuristic | of those force closure (wrong) | passed, not force closure | µs per test |");
+    println!(
+        "| object | k | rejected by the heuristic | of those force closure (wrong) | passed, not force closure | µs per test |"
+    );
     println!("|---|---|---|---|---|---|");
     for name in ["glass", "bottle", "cylinder", "cube", "sphere", "cone", "cone2", "torus", "mug"] {
-        let (mesh, _) = planner::load_object(&root.join(format!("objects/{name}.obj")), 1.0).map_err(|e| e.to_string())?;
+        let (mesh, _) =
+            planner::load_object(&root.join(format!("objects/{name}.obj")), 1.0).map_err(|e| e.to_string())?;
         let c = mesh.mass_properties().center_of_mass;
         let length = mesh.vertices().iter().map(|v| (v - c).norm()).fold(0.0, f64::max);
         let reference = TorqueReference::new([c.x, c.y, c.z], length).map_err(|e| e.to_string())?;

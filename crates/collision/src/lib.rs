@@ -187,6 +187,18 @@ impl ObjectCollider {
         (q, n, if proj.is_inside { -d } else { d })
     }
 
+    /// [`Self::closest`] when the surface is within `max_distance` (m) of `p`; `None`
+    /// otherwise, found faster (the BVH prunes everything farther away).
+    pub fn closest_within(&self, p: &Point3<f64>, max_distance: f64) -> Option<(Point3<f64>, Vector3<f64>, f64)> {
+        use parry3d_f64::query::PointQueryWithLocation;
+        let (proj, (triangle, _)) =
+            self.mesh.project_local_point_and_get_location_with_max_dist(point(p), false, max_distance)?;
+        let q = back(proj.point);
+        let n = self.mesh.triangle(triangle).normal().map_or(Vector3::z(), |n| Vector3::new(n.x, n.y, n.z));
+        let d = (p - q).norm();
+        Some((q, n, if proj.is_inside { -d } else { d }))
+    }
+
     /// The signed distance and the nearest surface point.
     fn nearest(&self, p: &Point3<f64>) -> (f64, Point3<f64>) {
         let proj = self.mesh.project_local_point(point(p), false);
@@ -497,7 +509,11 @@ impl Checker {
     /// segment–mesh distance while the axis is outside; other convex shapes use parry's
     /// distance and, when they touch, its contact depth. Where the core crosses the
     /// surface, the deepest probe gives the depth.
-    fn shape_hit(&self, s: &LinkShape, world: &Isometry3<f64>) -> Option<Hit> {
+    /// How a shape meets the object, or `None` when it is clear. With `exact` false
+    /// (a yes/no check), a convex shape whose centre is outside and that does not touch
+    /// the mesh at all is settled by parry's boolean intersection test, without the
+    /// distance that a report shows.
+    fn shape_hit(&self, s: &LinkShape, world: &Isometry3<f64>, exact: bool) -> Option<Hit> {
         let tol = self.config.penetration_tolerance;
         let center = world * s.center;
         if self.object.box_distance(&center) > s.bound + tol {
@@ -536,6 +552,14 @@ impl Checker {
                 }
             }
             Core::Convex => {
+                if !exact
+                    && sd >= 0.0
+                    && !query::intersection_test(&Pose::IDENTITY, mesh, &pose(world), s.shape.as_ref())
+                        .ok()?
+                        .intersecting
+                {
+                    return None;
+                }
                 let d = query::distance(&Pose::IDENTITY, mesh, &pose(world), s.shape.as_ref()).ok()?.distance;
                 if d > 0.0 {
                     return if sd >= 0.0 {
@@ -545,6 +569,10 @@ impl Checker {
                     };
                 }
                 let (mut depth, mut at) = self.deepest_probe(s, world);
+                // A yes/no check needs no deeper point than one beyond every allowance.
+                if !exact && depth > self.config.pad_allowance.max(tol) {
+                    return crossing((depth, at));
+                }
                 if let Ok(Some(c)) = query::contact(&Pose::IDENTITY, mesh, &pose(world), s.shape.as_ref(), 0.0)
                     && -c.dist > depth
                 {
@@ -600,7 +628,7 @@ impl Checker {
         let mut reports: Vec<LinkReport> = Vec::new();
         for s in &self.shapes {
             let world = self.shape_pose(&poses, palm, s);
-            let (depth, allowed, collision) = match self.shape_hit(s, &world) {
+            let (depth, allowed, collision) = match self.shape_hit(s, &world, true) {
                 Some(hit) => {
                     let (allowed, collision) = self.judge(s, hit, grasp, configuration);
                     (hit.depth, allowed, collision)
@@ -640,7 +668,7 @@ impl Checker {
         let palm = &configuration.object_from_palm;
         for s in &self.shapes {
             let world = self.shape_pose(&poses, palm, s);
-            if let Some(hit) = self.shape_hit(s, &world)
+            if let Some(hit) = self.shape_hit(s, &world, false)
                 && let (_, Some(c)) = self.judge(s, hit, grasp, configuration)
             {
                 return Ok(Some(c));
@@ -663,7 +691,7 @@ impl Checker {
         let palm = &configuration.object_from_palm;
         for s in self.shapes.iter().filter(|s| links.get(s.link).copied().unwrap_or(false)) {
             let world = self.shape_pose(&poses, palm, s);
-            if let Some(hit) = self.shape_hit(s, &world)
+            if let Some(hit) = self.shape_hit(s, &world, false)
                 && let (_, Some(c)) = self.judge(s, hit, grasp, configuration)
             {
                 return Ok(Some(c));

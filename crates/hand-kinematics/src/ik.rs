@@ -16,6 +16,10 @@ use rand_chacha::ChaCha8Rng;
 /// iterations is abandoned.
 pub const ABANDON_RESIDUAL: f64 = 0.01;
 
+/// Half-width of the joint perturbation of [`IkSolver::configure_near`]'s restarts, in
+/// rad (or m for prismatic joints).
+pub const NEAR_SPREAD: f64 = 0.15;
+
 /// Settings of the IK solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IkConfig {
@@ -357,8 +361,8 @@ fn assignments(n: usize, k: usize) -> Vec<Vec<usize>> {
 }
 
 impl HandConfigurator for IkSolver {
-    /// Starts from the hint's joints and assignment; when that does not converge, falls
-    /// back to the configured restarts with the hint's assignment.
+    /// Starts from the hint's joints and assignment; when that does not converge, restarts
+    /// from the hint's joints perturbed by up to [`NEAR_SPREAD`], `restarts` times.
     fn configure_near(&self, grasp: &Grasp, hint: &HandConfiguration) -> Result<HandConfiguration, Rejection> {
         let contacts = grasp.contacts();
         let n_fingers = self.hand.fingers.len();
@@ -375,13 +379,26 @@ impl HandConfigurator for IkSolver {
             }
             best = c.position_residual;
         }
-        match self.solve_assigned(contacts, &hint.assignment) {
-            Ok(c) => Ok(c),
-            Err(Rejection::Unreachable { position_residual, detail }) => {
-                Err(Rejection::Unreachable { position_residual: position_residual.min(best), detail })
+        // Restart near the hint, so that the solution keeps its posture (which the
+        // caller may have checked for collisions), not from anywhere in the joint space.
+        use rand::RngExt;
+        let mut rng = ChaCha8Rng::seed_from_u64(self.config.seed);
+        let limits = self.hand.model.limits();
+        for _ in 0..self.config.restarts {
+            let q0: Vec<f64> = hint
+                .joints
+                .iter()
+                .zip(&limits)
+                .map(|(&x, &(lo, hi))| (x + rng.random_range(-NEAR_SPREAD..NEAR_SPREAD)).clamp(lo, hi))
+                .collect();
+            if let Some((c, ok)) = self.solve_from(contacts, &hint.assignment, q0) {
+                if ok {
+                    return Ok(c);
+                }
+                best = best.min(c.position_residual);
             }
-            Err(e) => Err(e),
         }
+        Err(self.unreachable(contacts, best))
     }
 
     /// Checks the gripper constraints, then tries finger assignments in the order of how

@@ -68,6 +68,9 @@ pub struct HandContacts {
     finger_links: Vec<Vec<bool>>,
     /// The links that lead to no finger or to several (the palm).
     palm_links: Vec<bool>,
+    /// Joint vectors whose thumb pad faces the other fingertips (drawn at random for
+    /// each palm pose; empty when the thumb has no pad, and then uniform vectors).
+    postures: Vec<Vec<f64>>,
     /// Largest distance of a pad from the surface to snap it there, in m.
     pub snap: f64,
     /// Largest angle between a pad's normal and the inward surface normal, in rad.
@@ -88,6 +91,54 @@ pub struct HandContacts {
     /// fingers oppose the thumb (0: at least 90° apart).
     pub oppose_cos: f64,
 }
+
+/// Joint vectors drawn uniformly within the limits (seeded) whose thumb pad normal points
+/// at the other fingertips' centroid within [`OPPOSITION_ANGLE`]: the hand's opposing
+/// postures, up to [`POSTURES`] of them from [`POSTURE_DRAWS`] draws.
+pub fn opposition_postures(hand: &Hand, thumb: usize) -> Vec<Vec<f64>> {
+    let Some(finger) = hand.fingers.get(thumb) else { return Vec::new() };
+    let Tip::Pad { normal, .. } = finger.spec.tip else { return Vec::new() };
+    if hand.fingers.len() < 2 {
+        return Vec::new();
+    }
+    let normal = Vector3::from(normal).normalize();
+    let cos = OPPOSITION_ANGLE.cos();
+    let mut rng = ChaCha8Rng::seed_from_u64(0x6f70_706f_7365);
+    let mut out = Vec::new();
+    for _ in 0..POSTURE_DRAWS {
+        let q = hand.model.random_configuration(&mut rng);
+        let Ok(poses) = hand.model.forward(&q) else { continue };
+        let tip = finger.tip_in_root(&poses);
+        let others: Vector3<f64> = hand
+            .fingers
+            .iter()
+            .enumerate()
+            .filter(|&(f, _)| f != thumb)
+            .map(|(_, f)| f.tip_in_root(&poses).coords)
+            .sum::<Vector3<f64>>()
+            / (hand.fingers.len() - 1) as f64;
+        let facing = poses[finger.link].rotation * normal;
+        if let Some(v) = (others - tip.coords).try_normalize(1e-9)
+            && facing.dot(&v) >= cos
+        {
+            out.push(q);
+            if out.len() >= POSTURES {
+                break;
+            }
+        }
+    }
+    out
+}
+
+/// Largest angle between the thumb pad's normal and the direction to the other
+/// fingertips in an opposing posture, in rad.
+pub const OPPOSITION_ANGLE: f64 = 40.0 * std::f64::consts::PI / 180.0;
+
+/// Opposing postures kept per hand.
+pub const POSTURES: usize = 512;
+
+/// Joint vectors drawn to find them.
+pub const POSTURE_DRAWS: usize = 50_000;
 
 /// For each finger, which links lead to its tip and to no other finger's; and which
 /// links lead to none or to several (the palm).
@@ -150,7 +201,9 @@ impl HandContacts {
         let chains = finger_chains(&hand);
         let thumb = hand.fingers.iter().position(|f| f.spec.thumb).unwrap_or(0);
         let (finger_links, palm_links) = link_owners(&hand);
+        let postures = opposition_postures(&hand, thumb);
         Some(Self {
+            postures,
             finger_links,
             palm_links,
             mesh,
@@ -202,7 +255,11 @@ impl HandContacts {
             Tip::Sphere { radius, .. } => radius,
             Tip::Pad { .. } => 0.0,
         };
-        let (q, normal, sd) = self.collider.closest(&p);
+        // Farther than this, the pad is neither snapped nor deep inside: a sweep step moves
+        // it far less than twice this, so it cannot jump from outside to deep inside.
+        let Some((q, normal, sd)) = self.collider.closest_within(&p, FAR + radius) else {
+            return (None, f64::INFINITY);
+        };
         let clearance = sd - radius;
         if clearance.abs() > self.snap || clearance < -SNAP_INSIDE {
             return (None, clearance);
@@ -292,6 +349,9 @@ impl HandContacts {
     }
 }
 
+/// Beyond this distance from the surface a pad counts as far, in m.
+pub const FAR: f64 = 0.03;
+
 /// Steps of a finger's closing motion in [`HandContacts`].
 pub const CLOSE_STEPS: usize = 16;
 
@@ -325,7 +385,11 @@ impl ContactGenerator for HandContacts {
             if !self.acceptable(&thumb_contact, &[]) {
                 continue;
             }
-            let mut q = model.random_configuration(&mut rng);
+            let mut q = if self.postures.is_empty() {
+                model.random_configuration(&mut rng)
+            } else {
+                self.postures[rng.random_range(0..self.postures.len())].clone()
+            };
             let poses = model.forward(&q).map_err(|e| e.to_string())?;
             let tip = thumb.tip_in_root(&poses);
             let place = |roll: f64| -> Isometry3<f64> {
@@ -362,8 +426,7 @@ impl ContactGenerator for HandContacts {
                 rolls.push((near - OPPOSITION_WEIGHT * across.clamp(0.0, 0.1), palm));
             }
             rolls.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let mask: Vec<bool> =
-                self.palm_links.iter().zip(&self.finger_links[self.thumb]).map(|(a, b)| *a || *b).collect();
+            let mask: Vec<bool> = self.palm_links.iter().zip(&self.finger_links[self.thumb]).map(|(_, b)| *b).collect();
             let Some(palm) = rolls
                 .iter()
                 .take(ROLL_CHECKS)
