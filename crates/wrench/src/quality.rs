@@ -78,8 +78,8 @@ impl QualityConfig {
     fn settled(&self, lower: f64, upper: f64) -> bool {
         match self.goal {
             Goal::Value => self.converged(lower, upper),
-            Goal::ForceClosure => lower > 0.0,
-            Goal::Threshold(t) => lower > t || upper <= t || self.converged(lower, upper),
+            Goal::ForceClosure => lower > self.zero_support,
+            Goal::Threshold(t) => lower > t.max(self.zero_support) || upper <= t || self.converged(lower, upper),
         }
     }
 }
@@ -188,7 +188,9 @@ pub fn ball_quality<S: Support>(
     let mut lower = 0.0f64;
     for iteration in 0..=config.max_iterations {
         let nearest = hull.nearest_facet();
-        let inside = nearest.offset > 0.0;
+        // A facet through the origin to rounding (offset ≤ zero_support) does not prove
+        // the origin inside: it may lie on the boundary, as for contacts on one face.
+        let inside = nearest.offset > config.zero_support;
         // Once the origin is inside, refine the facet that limits k most.
         let (b, id, normal) = if inside && !centred {
             hull.facets()
@@ -226,7 +228,7 @@ pub fn ball_quality<S: Support>(
         }
     }
     let bounds = Bounds { lower, upper };
-    let q = if lower > 0.0 { Quality::ForceClosure(bounds) } else { Quality::Undecided(bounds) };
+    let q = if lower > config.zero_support { Quality::ForceClosure(bounds) } else { Quality::Undecided(bounds) };
     Ok(report(q, config.max_iterations, Some(&hull)))
 }
 

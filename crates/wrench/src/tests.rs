@@ -512,3 +512,25 @@ fn every_task_bound_is_certified() {
         }
     }
 }
+
+/// Three contacts on one face with the same normal lie on the boundary of force closure
+/// (the GWS touches the origin along −n): no goal may call them force closure. Found
+/// when the planner's cone heuristic was checked against the exact test on `cone2.obj`.
+#[test]
+fn contacts_on_one_face_are_not_force_closure_for_any_goal() {
+    let down = [0.0, 0.0, -1.0];
+    let grasp = Grasp::new(vec![
+        c([-0.015263111644037135, -0.03926661171989081, 0.0], down),
+        c([0.03988785845854282, -0.011290301826476608, 0.0], down),
+        c([0.02541585045384498, 0.02448771113755964, 0.0], down),
+    ])
+    .unwrap();
+    let r = TorqueReference::new([0.0, 0.0, 0.00625], 0.05).unwrap();
+    for goal in [Goal::Value, Goal::ForceClosure, Goal::Threshold(0.0)] {
+        let e = SphereEvaluator::new(mu(0.5), r, Method::Exact)
+            .unwrap()
+            .with_config(QualityConfig { goal, ..QualityConfig::default() });
+        let q = e.try_quality(&grasp).unwrap().quality;
+        assert!(!q.is_force_closure(), "{goal:?}: {q:?}");
+    }
+}
