@@ -6,3 +6,14 @@ use std::path::PathBuf;
 pub fn workspace_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().expect("tests/ has a parent").to_path_buf()
 }
+
+/// `../shared/data/<sub>` when it exists; otherwise prints why the suite skips.
+pub fn shared_data(sub: &str) -> Option<PathBuf> {
+    let dir = workspace_root().join("../shared/data").join(sub);
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        println!("skipped: {} is absent", dir.display());
+        None
+    }
+}

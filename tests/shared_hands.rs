@@ -27,11 +27,7 @@ const HANDS: &[(&str, &str, usize, usize, &[&str])] = &[
 
 #[test]
 fn real_urdfs_load_with_the_manifest_joint_counts() {
-    let dir = tests::workspace_root().join("../shared/data/hands");
-    if !dir.is_dir() {
-        println!("skipped: {} is absent", dir.display());
-        return;
-    }
+    let Some(dir) = tests::shared_data("hands") else { return };
     for &(folder, file, movable, mimic, tips) in HANDS {
         let path = dir.join(folder).join(file);
         let m = HandModel::from_urdf_file(&path).unwrap_or_else(|e| panic!("{folder}: {e}"));
@@ -70,11 +66,7 @@ fn ik_round_trip_on_real_hands() {
     use hand_kinematics::{Constraints, FingerSpec, Hand, IkConfig, IkSolver, Sidecar, Tip};
     use nalgebra::{Isometry3, Vector3};
     use rand::{RngExt, SeedableRng};
-    let dir = tests::workspace_root().join("../shared/data/hands");
-    if !dir.is_dir() {
-        println!("skipped: {} is absent", dir.display());
-        return;
-    }
+    let Some(dir) = tests::shared_data("hands") else { return };
     for &(folder, file, _, _, tips) in
         HANDS.iter().filter(|h| ["barrett_bh282_robotnik", "schunk_sdh_ipa320", "allegro_right_dexurdf"].contains(&h.0))
     {

@@ -63,11 +63,7 @@ fn toml_text(s: &Sidecar) -> String {
 
 #[test]
 fn real_hands_plan_on_real_objects_or_say_why_not() {
-    let data = tests::workspace_root().join("../shared/data");
-    if !data.is_dir() {
-        println!("skipped: {} is absent", data.display());
-        return;
-    }
+    let Some(data) = tests::shared_data("") else { return };
     for &(folder, urdf, tips) in HANDS {
         // Without a sidecar the planner refuses the hand by name.
         match Setup::load(

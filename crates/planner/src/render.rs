@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 /// Height of a drawn friction cone, in m.
-pub const CONE_HEIGHT: f64 = 0.02;
+pub const CONE_HEIGHT: f64 = 0.03;
 
 /// One coloured triangle mesh of the scene, in the object frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,6 +20,8 @@ pub struct Part {
     pub color: [f64; 3],
     /// Triangles, corners counter-clockwise seen from outside.
     pub triangles: Vec<[Point3<f64>; 3]>,
+    /// Drawn over everything else (the friction cones, which sit inside the fingertips).
+    pub overlay: bool,
 }
 
 /// A scene to draw or export.
@@ -164,26 +166,12 @@ impl Scene {
             name: "object".into(),
             color: [0.72, 0.72, 0.75],
             triangles: (0..mesh.triangles().len()).map(|t| mesh.corners(t)).collect(),
+            overlay: false,
         }];
         let poses = hand.model.forward(q).map_err(|source| Error::Hand { path: hand.folder.clone(), source })?;
         // Colour a link by the finger whose tip it leads to, when it leads to one only.
-        let model = &hand.model;
-        let leads_to = |link: usize, mut l: usize| loop {
-            if l == link {
-                return true;
-            }
-            match model.links()[l].parent_joint {
-                Some(j) => l = model.joints()[j].parent,
-                None => return false,
-            }
-        };
-        let finger_of = |link: usize| {
-            let mut it = hand.fingers.iter().enumerate().filter(|(_, f)| leads_to(link, f.link)).map(|(k, _)| k);
-            match (it.next(), it.next()) {
-                (Some(k), None) => Some(k),
-                _ => None,
-            }
-        };
+        let (finger_links, _) = crate::stages::link_owners(hand);
+        let finger_of = |link: usize| finger_links.iter().position(|own| own[link]);
         for (i, link) in hand.model.links().iter().enumerate() {
             let mut triangles = Vec::new();
             for s in &link.collision {
@@ -195,7 +183,7 @@ impl Scene {
                     let c = finger_color(f);
                     [0.5 * c[0] + 0.25, 0.5 * c[1] + 0.25, 0.5 * c[2] + 0.25]
                 });
-                parts.push(Part { name: link.name.clone(), color, triangles });
+                parts.push(Part { name: link.name.clone(), color, triangles, overlay: false });
             }
         }
         let half = mu.atan();
@@ -205,6 +193,7 @@ impl Scene {
                 name,
                 color: finger_color(finger.unwrap_or(k)),
                 triangles: cone(c.point(), c.normal().into_inner(), CONE_HEIGHT, half, 24),
+                overlay: true,
             });
         }
         Ok(Self { parts })
@@ -229,7 +218,8 @@ impl Scene {
     }
 
     /// Renders a `width × height` RGB image: perspective from 35° azimuth and 25°
-    /// elevation, the whole scene in view, flat Lambert shading, 2×2 supersampling.
+    /// elevation, the whole scene in view, flat Lambert shading, 2×2 supersampling;
+    /// overlay parts are drawn last, hidden only by each other.
     pub fn render(&self, width: usize, height: usize) -> Vec<u8> {
         let ss = 2;
         let (w, h) = (width * ss, height * ss);
@@ -253,7 +243,13 @@ impl Scene {
         let mut depth = vec![f64::INFINITY; w * h];
         let mut color = vec![[1.0f64, 1.0, 1.0]; w * h];
         let light = (dir + up * 0.5 + right * 0.3).normalize();
-        for part in &self.parts {
+        let mut order: Vec<&Part> = self.parts.iter().filter(|p| !p.overlay).collect();
+        let first_overlay = order.len();
+        order.extend(self.parts.iter().filter(|p| p.overlay));
+        for (index, part) in order.into_iter().enumerate() {
+            if index == first_overlay {
+                depth.fill(f64::INFINITY);
+            }
             for t in &part.triangles {
                 let n = (t[1] - t[0]).cross(&(t[2] - t[0]));
                 let Some(n) = n.try_normalize(1e-18) else { continue };
