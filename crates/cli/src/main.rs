@@ -269,8 +269,11 @@ fn plan(a: &PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
     };
     config.validate()?;
     let setup = planner::Setup::load(&hand, &object, options)?;
-    let result = setup.planner()?.plan(&config)?;
-    print!("{}", cli::plan::summary(&setup, &result));
+    let built = std::time::Instant::now();
+    let planner = setup.planner()?;
+    let stages_built = built.elapsed();
+    let result = planner.plan(&config)?;
+    print!("{}", cli::plan::summary(&setup, stages_built, &result));
     let file = planner::PlanFile::new(&setup, &result, a.seed);
     if let Some(path) = &a.output {
         write(path, &(serde_json::to_string_pretty(&file)? + "\n"))?;

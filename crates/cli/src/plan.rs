@@ -48,7 +48,7 @@ fn ms(d: Duration) -> String {
 
 /// The summary table: stage counts and times, the best qualities and the time to the
 /// first grasp.
-pub fn summary(setup: &Setup, plan: &Plan) -> String {
+pub fn summary(setup: &Setup, stages_built: Duration, plan: &Plan) -> String {
     let mut out = String::new();
     out += &format!(
         "hand {} ({} fingers), object {} ({} triangles), mu {}, tws {}, threshold Q > {:.4}{}\n",
@@ -64,7 +64,11 @@ pub fn summary(setup: &Setup, plan: &Plan) -> String {
             None => String::new(),
         }
     );
-    out += &format!("setup {}\n\n", ms(setup.elapsed));
+    out += &format!(
+        "setup {} (loading, OWS ellipsoid, edges, collider), stages {} (the hand's postures)\n\n",
+        ms(setup.elapsed),
+        ms(stages_built)
+    );
     out += &format!(
         "{:<14} {:>9} {:>9} {:>9} {:>11} {:>10}\n",
         "stage", "tried", "passed", "rejected", "cpu time", "per try"

@@ -37,20 +37,6 @@ pub struct IkConfig {
     pub normal_weight: f64,
     /// Seed of the restarts; the same seed gives the same answer.
     pub seed: u64,
-    /// Which fingers make which contacts.
-    pub assignment: Assignment,
-}
-
-/// How [`IkSolver::configure`] assigns fingers to contacts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Assignment {
-    /// Try the `max_assignments` best of every ordered choice of fingers, ranked by how
-    /// well the mid-range fingertips fit the contacts rigidly.
-    #[default]
-    Search,
-    /// Contact `i` is made by finger `i` (sidecar order), as a planner's contact
-    /// generator that draws one contact per finger produces them.
-    InOrder,
 }
 
 impl Default for IkConfig {
@@ -63,7 +49,6 @@ impl Default for IkConfig {
             normal_tolerance: 15f64.to_radians(),
             normal_weight: 0.005,
             seed: 1,
-            assignment: Assignment::Search,
         }
     }
 }
@@ -424,10 +409,6 @@ impl HandConfigurator for IkSolver {
                     });
                 }
             }
-        }
-        if self.config.assignment == Assignment::InOrder {
-            let a: Vec<usize> = (0..contacts.len()).collect();
-            return self.solve_assigned(contacts, &a);
         }
         // Rank assignments by the rigid-fit error of the mid-range configuration.
         let mut ranked: Vec<(f64, Vec<usize>)> = assignments(n_fingers, contacts.len())

@@ -19,12 +19,10 @@
 
 mod ik;
 mod model;
-mod reach;
 mod sidecar;
 
-pub use ik::{Assignment, IkConfig, IkSolver};
+pub use ik::{IkConfig, IkSolver};
 pub use model::{Geometry, HandModel, Joint, JointKind, Link, Mimic, Shape, resolve_mesh_path};
-pub use reach::{FingerReach, PairReach};
 pub use sidecar::{Constraints, Finger, FingerSpec, Hand, Sidecar, Tip};
 
 /// The errors of hand loading and kinematics, each naming what is wrong.

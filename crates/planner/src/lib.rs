@@ -5,8 +5,7 @@
 //! collision check):
 //!
 //! 1. contact generation ([`grasp::ContactGenerator`]): one contact per finger on the surface;
-//! 2. gripper constraints ([`grasp::GraspFilter`]): the sidecar's contact distances and the
-//!    fingers' sampled pairwise reach;
+//! 2. gripper constraints ([`grasp::GraspFilter`]): the sidecar's contact distances;
 //! 3. a heuristic force-closure test ([`grasp::GraspFilter`]): necessary, never wrong when
 //!    it rejects;
 //! 4. the quality Q_BF ([`grasp::QualityEvaluator`]) above a threshold;

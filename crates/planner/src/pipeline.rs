@@ -49,28 +49,26 @@ impl Stage {
     }
 }
 
-type Shared<T> = Box<T>;
-
 /// The swappable stages. Each is one of the core crate's small traits.
 pub struct Stages {
     /// 1: draws candidate contacts.
-    pub generator: Shared<dyn ContactGenerator + Send + Sync>,
+    pub generator: Box<dyn ContactGenerator + Send + Sync>,
     /// 2: gripper constraints.
-    pub constraints: Shared<dyn GraspFilter + Send + Sync>,
+    pub constraints: Box<dyn GraspFilter + Send + Sync>,
     /// 3: the heuristic force-closure test.
-    pub force_closure: Shared<dyn GraspFilter + Send + Sync>,
+    pub force_closure: Box<dyn GraspFilter + Send + Sync>,
     /// 4: the screening quality evaluator (may stop as soon as the threshold is settled).
-    pub quality: Shared<dyn QualityEvaluator + Send + Sync>,
+    pub quality: Box<dyn QualityEvaluator + Send + Sync>,
     /// 4: a candidate passes when its certified lower bound exceeds this.
     pub min_quality: f64,
     /// The evaluator for the reported bounds of accepted grasps (tighter tolerance).
-    pub measure: Shared<dyn QualityEvaluator + Send + Sync>,
+    pub measure: Box<dyn QualityEvaluator + Send + Sync>,
     /// 5: the edge check.
-    pub edges: Shared<dyn GraspFilter + Send + Sync>,
+    pub edges: Box<dyn GraspFilter + Send + Sync>,
     /// 6: fingertip IK.
-    pub ik: Shared<dyn HandConfigurator + Send + Sync>,
+    pub ik: Box<dyn HandConfigurator + Send + Sync>,
     /// 7: collision.
-    pub collision: Shared<dyn CollisionChecker + Send + Sync>,
+    pub collision: Box<dyn CollisionChecker + Send + Sync>,
 }
 
 /// When to stop and how to run.

@@ -5,7 +5,7 @@ use crate::stages::{ConeHeuristic, EdgeCheck, GripperConstraints, HandContacts, 
 use crate::{Error, Stages};
 use collision::{Checker, CollisionConfig, ObjectCollider};
 use grasp::{Bounds, Friction, Grasp, Quality, QualityEvaluator, TorqueReference};
-use hand_kinematics::{Assignment, FingerReach, Hand, IkConfig, IkSolver};
+use hand_kinematics::{Hand, IkConfig, IkSolver};
 use object::{Mesh, MeshReport, SharpEdges};
 use ows_ellipsoid::{ObjectWrenchSpace, OwsConfig, OwsEllipsoid, OwsEvaluator};
 use rand::SeedableRng;
@@ -80,8 +80,6 @@ pub struct SetupOptions {
     pub sharp_angle: f64,
     /// The contact generator.
     pub generator: Generator,
-    /// Joint-space samples for the pairwise reach table.
-    pub reach_samples: usize,
     /// The IK settings.
     pub ik: IkConfig,
     /// The collision tolerances.
@@ -103,8 +101,7 @@ impl Default for SetupOptions {
             edge_distance: 0.005,
             sharp_angle: object::DEFAULT_SHARP_ANGLE,
             generator: Generator::Hand,
-            reach_samples: 20_000,
-            ik: IkConfig { restarts: 8, assignment: Assignment::InOrder, ..IkConfig::default() },
+            ik: IkConfig { restarts: 8, ..IkConfig::default() },
             collision: CollisionConfig::default(),
             no_collision: false,
         }
@@ -143,8 +140,6 @@ pub struct Setup {
     pub ellipsoid: Option<OwsEllipsoid>,
     /// The sharp edges.
     pub edges: Arc<SharpEdges>,
-    /// The pairwise reach of the fingers.
-    pub reach: Arc<FingerReach>,
     /// The threshold of stage 4.
     pub min_quality: f64,
     /// The human-like grasp, when it sets the threshold.
@@ -232,13 +227,6 @@ impl Setup {
             }
         };
         let edges = Arc::new(SharpEdges::new(&mesh, options.sharp_angle));
-        let reach = Arc::new(FingerReach::new(
-            &hand,
-            options.reach_samples,
-            options.ik.seed,
-            0.003,
-            2.0 * options.ik.normal_tolerance + 5f64.to_radians(),
-        ));
         let collider = ObjectCollider::new(&mesh)?;
         let checker = if options.no_collision {
             None
@@ -255,7 +243,6 @@ impl Setup {
             reference,
             ellipsoid,
             edges,
-            reach,
             min_quality: 0.0,
             human: None,
             options,
@@ -309,18 +296,13 @@ impl Setup {
 
     /// The IK solver of the setup.
     pub fn ik(&self) -> IkSolver {
-        let mut ik = self.options.ik;
-        if self.options.generator == Generator::Uniform {
-            ik.assignment = hand_kinematics::Assignment::Search;
-        }
-        IkSolver::new(self.hand.clone(), ik)
+        IkSolver::new(self.hand.clone(), self.options.ik)
     }
 
     /// The default stages.
     pub fn stages(&self) -> Result<Stages, Error> {
         let k = self.hand.fingers.len();
         let no_area = || Error::NoArea { path: self.object_path.clone() };
-        let in_order = self.options.generator == Generator::Hand;
         let generator: Box<dyn grasp::ContactGenerator + Send + Sync> = match self.options.generator {
             Generator::Hand => {
                 let mut g = HandContacts::new(self.mesh.clone(), self.collider.clone(), Arc::new(self.hand.clone()))
@@ -338,10 +320,7 @@ impl Setup {
         };
         Ok(Stages {
             generator,
-            constraints: Box::new(GripperConstraints {
-                constraints: self.hand.constraints,
-                reach: in_order.then(|| self.reach.clone()),
-            }),
+            constraints: Box::new(GripperConstraints { constraints: self.hand.constraints }),
             force_closure: Box::new(ConeHeuristic { friction: self.friction }),
             quality: self.evaluator(SCREEN_REL_TOL, Goal::Threshold(self.min_quality)),
             min_quality: self.min_quality,

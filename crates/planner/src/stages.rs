@@ -5,7 +5,7 @@
 //! crates.
 
 use grasp::{Candidate, Contact, ContactGenerator, Friction, Grasp, GraspFilter, HandConfiguration};
-use hand_kinematics::{Constraints, FingerReach, Hand, Tip};
+use hand_kinematics::{Constraints, Hand, Tip};
 use nalgebra::{Point3, Vector3};
 use object::{Mesh, SharpEdges, SurfaceSampler};
 use rand::SeedableRng;
@@ -511,13 +511,11 @@ impl ContactGenerator for HandContacts {
 }
 
 /// Stage 2: the gripper constraints — the sidecar's smallest and largest contact
-/// distance and, when contact `i` is finger `i`, the sampled pairwise reach.
+/// distance.
 #[derive(Debug, Clone)]
 pub struct GripperConstraints {
     /// The sidecar's distances.
     pub constraints: Constraints,
-    /// The pairwise reach, for in-order grasps.
-    pub reach: Option<Arc<FingerReach>>,
 }
 
 impl GraspFilter for GripperConstraints {
@@ -537,10 +535,7 @@ impl GraspFilter for GripperConstraints {
                 }
             }
         }
-        match &self.reach {
-            Some(r) => r.check_all(contacts),
-            None => Ok(()),
-        }
+        Ok(())
     }
 }
 
