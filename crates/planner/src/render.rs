@@ -120,7 +120,7 @@ fn sphere_profile(radius: f64, z0: f64, from: f64, to: f64, n: usize) -> Vec<(f6
     (0..=n)
         .map(|i| {
             let t = from + (to - from) * i as f64 / n as f64;
-            (radius * t.cos().abs().max(0.0), z0 + radius * t.sin())
+            (radius * t.cos().abs(), z0 + radius * t.sin())
         })
         .collect()
 }
