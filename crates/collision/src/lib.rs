@@ -11,8 +11,11 @@
 //!   report (a shape inside a [`TriMesh`] touches no triangle): the signed distance of
 //!   the shape's centre, taken from an oriented mesh's pseudo-normals, catches it;
 //! - the link carrying a fingertip pad may sink up to [`CollisionConfig::pad_allowance`]
-//!   into the surface when the deepest point lies within [`CollisionConfig::pad_reach`]
-//!   of the contact assigned to that finger: that is the grasp touching the object;
+//!   into the surface near the contact assigned to that finger: that is the grasp
+//!   touching the object. For a capsule, "near" is the part of its axis within
+//!   [`CollisionConfig::pad_reach`] + its radius of the contact (the rest of the capsule
+//!   keeps the penetration tolerance); for other shapes, the shape's deepest point must
+//!   lie within `pad_reach` of the contact;
 //! - optionally, links that are not neighbours in the tree must not overlap.
 //!
 //! The object's acceleration structure (parry's BVH over the triangles, and the
@@ -79,8 +82,10 @@ pub struct CollisionConfig {
     /// 3 mm: a pad of radius 9 mm tilted by the IK's 15° normal tolerance dips
     /// 9 mm · sin 15° ≈ 2.3 mm into a flat surface).
     pub pad_allowance: f64,
-    /// How far from its assigned contact a pad link's deepest point may lie and still
-    /// count as the contact (default 15 mm).
+    /// How far from its assigned contact a pad link may sink by `pad_allowance`
+    /// (default 15 mm): for a capsule, the part of its axis within `pad_reach` + its
+    /// radius of the contact; for other shapes, the deepest point's nearest surface point
+    /// within `pad_reach`.
     pub pad_reach: f64,
     /// Also test non-adjacent links against each other (default off).
     pub self_collision: bool,
@@ -501,6 +506,49 @@ impl Checker {
         best
     }
 
+    /// How deep a capsule piece (the axis from `a` to `b`, radius `radius`) is in the
+    /// object, or `None` when its axis is more than `radius` + the tolerance outside.
+    /// `sd` is the signed distance of some point of the axis (its side of the surface
+    /// when the axis does not cross it).
+    ///
+    /// While the axis is outside, the depth is `radius − d(axis, surface)` from parry's
+    /// exact segment–mesh closest points; an axis wholly deeper than `radius` + the
+    /// tolerance is inside; where the axis crosses the surface, the deepest of probes
+    /// `radius / 2` apart gives the depth.
+    fn segment_hit(&self, a: Point3<f64>, b: Point3<f64>, radius: f64, sd: f64) -> Option<Hit> {
+        let tol = self.config.penetration_tolerance;
+        let mesh = &self.object.mesh;
+        let axis = parry3d_f64::shape::Segment::new(point(&a), point(&b));
+        // parry's exact segment–mesh closest points, within r + tol.
+        match query::closest_points(&Pose::IDENTITY, mesh, &Pose::IDENTITY, &axis, radius + tol).ok()? {
+            // The axis is more than r + tol from the surface: clear, or wholly inside.
+            query::ClosestPoints::Disjoint if sd >= 0.0 => None,
+            query::ClosestPoints::Disjoint => {
+                Some(Hit { depth: -sd + radius, surface: self.object.nearest(&a).1, inside: true })
+            }
+            query::ClosestPoints::WithinMargin(on_mesh, on_axis) => {
+                let gap = on_mesh.distance(on_axis);
+                // The axis does not cross the surface, so it lies on `sd`'s side.
+                Some(if sd >= 0.0 {
+                    Hit { depth: radius - gap, surface: back(on_mesh), inside: false }
+                } else {
+                    Hit { depth: radius + gap, surface: back(on_mesh), inside: gap >= radius }
+                })
+            }
+            query::ClosestPoints::Intersecting => {
+                let probes = axis_probes(a, b, radius);
+                let mut best = (f64::NEG_INFINITY, a);
+                for p in &probes {
+                    let (d, surface) = self.object.nearest(&p.local);
+                    if radius - d > best.0 {
+                        best = (radius - d, surface);
+                    }
+                }
+                Some(Hit { depth: best.0, surface: best.1, inside: false })
+            }
+        }
+    }
+
     /// How deep a posed shape is in the object, or `None` when it is clear by more than
     /// its bounding radius.
     ///
@@ -532,24 +580,8 @@ impl Checker {
         match s.core {
             Core::Ball { radius } => Some(Hit { depth: radius - sd, surface, inside: false }),
             Core::Capsule { half, radius } => {
-                let axis = parry3d_f64::shape::Segment::new(Vector::new(0.0, 0.0, -half), Vector::new(0.0, 0.0, half));
-                // parry's exact segment–mesh closest points, within r + tol.
-                let d = query::closest_points(&Pose::IDENTITY, mesh, &pose(world), &axis, radius + tol).ok()?;
-                match d {
-                    // The axis is more than r + tol from the surface: clear, or wholly inside.
-                    query::ClosestPoints::Disjoint if sd >= 0.0 => None,
-                    query::ClosestPoints::Disjoint => Some(Hit { depth: -sd + radius, surface, inside: true }),
-                    query::ClosestPoints::WithinMargin(on_mesh, on_axis) => {
-                        let gap = on_mesh.distance(on_axis);
-                        // The axis does not cross the surface, so it lies on the centre's side.
-                        Some(if sd >= 0.0 {
-                            Hit { depth: radius - gap, surface: back(on_mesh), inside: false }
-                        } else {
-                            Hit { depth: radius + gap, surface: back(on_mesh), inside: gap >= radius }
-                        })
-                    }
-                    query::ClosestPoints::Intersecting => crossing(self.deepest_probe(s, world)),
-                }
+                let (a, b) = (world * Point3::new(0.0, 0.0, -half), world * Point3::new(0.0, 0.0, half));
+                self.segment_hit(a, b, radius, sd)
             }
             Core::Convex => {
                 if !exact
@@ -617,6 +649,130 @@ impl Checker {
         (allowed, collision)
     }
 
+    /// A capsule's verdict, piece by piece. The parts of its axis within
+    /// `pad_reach` + its radius of an assigned contact may sink `pad_allowance`, the rest
+    /// `penetration_tolerance`; the piece that sinks deeper than it may is the collision,
+    /// with its own depth. Returns the allowance that applied and the collision.
+    ///
+    /// Most pieces are settled by cheap bounded distance queries (see
+    /// [`Self::piece_is_clear`]); the others go to the exact segment–mesh test of
+    /// [`Self::segment_hit`].
+    fn capsule_verdict(
+        &self,
+        s: &LinkShape,
+        world: &Isometry3<f64>,
+        (half, radius): (f64, f64),
+        contacts: &[Point3<f64>],
+    ) -> (f64, Option<Collision>) {
+        let tol = self.config.penetration_tolerance;
+        let pad = self.config.pad_allowance.max(tol);
+        let link = || self.hand.model.links()[s.link].name.clone();
+        let center = world * s.center;
+        if self.object.box_distance(&center) > s.bound + tol {
+            return (tol, None);
+        }
+        let sd = self.object.signed_distance(&center);
+        if sd > s.bound + tol {
+            return (tol, None);
+        }
+        if sd < -s.bound {
+            return (tol, Some(Collision { link: link(), depth: -sd + radius, kind: CollisionKind::Inside }));
+        }
+        let (a, b) = (world * Point3::new(0.0, 0.0, -half), world * Point3::new(0.0, 0.0, half));
+        let axis = b - a;
+        // Where the axis enters and leaves each contact's ball; the centre is a cut too,
+        // the pieces being settled outward from it.
+        let reach = self.config.pad_reach + radius;
+        let mut cuts = vec![0.0, 0.5, 1.0];
+        for c in contacts {
+            let (aa, bb, cc) = (axis.norm_squared(), 2.0 * axis.dot(&(a - c)), (a - c).norm_squared() - reach * reach);
+            let disc = bb * bb - 4.0 * aa * cc;
+            if aa > 0.0 && disc > 0.0 {
+                let root = disc.sqrt();
+                let roots = [(-bb - root) / (2.0 * aa), (-bb + root) / (2.0 * aa)];
+                cuts.extend(roots.into_iter().filter(|t| *t > 0.0 && *t < 1.0));
+            }
+        }
+        cuts.sort_by(f64::total_cmp);
+        let centre = cuts.iter().position(|&t| t == 0.5).unwrap_or(0);
+        // (near end, far end) of each piece, in order away from the centre.
+        let pieces = (centre..cuts.len() - 1)
+            .map(|i| (cuts[i], cuts[i + 1]))
+            .chain((1..=centre).rev().map(|i| (cuts[i], cuts[i - 1])));
+        let mut widest = tol;
+        let mut outside = sd >= 0.0;
+        for (t0, t1) in pieces {
+            let mid = a + axis * (0.5 * (t0 + t1));
+            let allowed = if contacts.iter().any(|c| (mid - c).norm() <= reach) { pad } else { tol };
+            widest = widest.max(allowed);
+            let (near, far) = (a + axis * t0, a + axis * t1);
+            // Every piece settled so far lies outside the surface, so `near` does.
+            if outside && self.piece_is_clear(near, far, radius, allowed) {
+                continue;
+            }
+            outside = false;
+            if let Some(hit) = self.segment_hit(near, far, radius, self.object.signed_distance(&near)) {
+                let allowed = if hit.inside { tol } else { allowed };
+                if hit.depth > allowed {
+                    let kind = if hit.inside { CollisionKind::Inside } else { CollisionKind::Penetration };
+                    return (allowed, Some(Collision { link: link(), depth: hit.depth, kind }));
+                }
+            }
+        }
+        (widest, None)
+    }
+
+    /// Whether a capsule piece of radius `radius`, whose axis runs from `near` (outside
+    /// the surface) to `far`, certainly sinks no deeper than `allowed`; `false` when
+    /// that is not certain.
+    ///
+    /// The axis must stay `m = radius − allowed` from the surface. Probes spaced
+    /// `δ ≤ min(radius / 2, m)` apart each ask whether the surface is within `m + δ/2`
+    /// (a query that parry's BVH prunes hard): when it is not, every axis point within
+    /// `δ/2` of the probe is at least `m` away. The probe is outside because its
+    /// neighbour toward `near` is and the surface is farther than `δ` from it.
+    fn piece_is_clear(&self, near: Point3<f64>, far: Point3<f64>, radius: f64, allowed: f64) -> bool {
+        let m = radius - allowed;
+        if m <= 0.0 {
+            return false;
+        }
+        let length = (far - near).norm();
+        let n = (length / (0.5 * radius).min(m)).ceil().max(1.0);
+        let step = length / n;
+        let within = m + 0.5 * step;
+        (0..=n as usize).all(|j| {
+            let probe = near + (far - near) * (j as f64 / n);
+            self.object.closest_within(&probe, within).is_none()
+        })
+    }
+
+    /// One posed shape's depth (with `exact`, for a report; `-inf` when clear by more
+    /// than its bounding radius, or not computed), the allowance that applied, and its
+    /// collision.
+    fn verdict(
+        &self,
+        s: &LinkShape,
+        world: &Isometry3<f64>,
+        grasp: &Grasp,
+        configuration: &HandConfiguration,
+        exact: bool,
+    ) -> (f64, f64, Option<Collision>) {
+        let far = f64::NEG_INFINITY;
+        if let Core::Capsule { half, radius } = s.core {
+            let contacts = self.allowance(s.link, grasp, configuration);
+            let (allowed, collision) = self.capsule_verdict(s, world, (half, radius), &contacts);
+            let depth = if exact { self.shape_hit(s, world, true).map_or(far, |h| h.depth) } else { far };
+            return (depth, allowed, collision);
+        }
+        match self.shape_hit(s, world, exact) {
+            Some(hit) => {
+                let (allowed, collision) = self.judge(s, hit, grasp, configuration);
+                (hit.depth, allowed, collision)
+            }
+            None => (far, self.config.penetration_tolerance, None),
+        }
+    }
+
     fn poses(&self, configuration: &HandConfiguration) -> Result<Vec<Isometry3<f64>>, Error> {
         Ok(self.hand.model.forward(&configuration.joints)?)
     }
@@ -628,13 +784,7 @@ impl Checker {
         let mut reports: Vec<LinkReport> = Vec::new();
         for s in &self.shapes {
             let world = self.shape_pose(&poses, palm, s);
-            let (depth, allowed, collision) = match self.shape_hit(s, &world, true) {
-                Some(hit) => {
-                    let (allowed, collision) = self.judge(s, hit, grasp, configuration);
-                    (hit.depth, allowed, collision)
-                }
-                None => (f64::NEG_INFINITY, self.config.penetration_tolerance, None),
-            };
+            let (depth, allowed, collision) = self.verdict(s, &world, grasp, configuration, true);
             let name = &self.hand.model.links()[s.link].name;
             match reports.iter_mut().find(|r| &r.link == name) {
                 Some(r) if depth > r.depth || (collision.is_some() && r.collision.is_none()) => {
@@ -668,9 +818,7 @@ impl Checker {
         let palm = &configuration.object_from_palm;
         for s in &self.shapes {
             let world = self.shape_pose(&poses, palm, s);
-            if let Some(hit) = self.shape_hit(s, &world, false)
-                && let (_, Some(c)) = self.judge(s, hit, grasp, configuration)
-            {
+            if let (_, _, Some(c)) = self.verdict(s, &world, grasp, configuration, false) {
                 return Ok(Some(c));
             }
         }
@@ -691,9 +839,7 @@ impl Checker {
         let palm = &configuration.object_from_palm;
         for s in self.shapes.iter().filter(|s| links.get(s.link).copied().unwrap_or(false)) {
             let world = self.shape_pose(&poses, palm, s);
-            if let Some(hit) = self.shape_hit(s, &world, false)
-                && let (_, Some(c)) = self.judge(s, hit, grasp, configuration)
-            {
+            if let (_, _, Some(c)) = self.verdict(s, &world, grasp, configuration, false) {
                 return Ok(Some(c));
             }
         }

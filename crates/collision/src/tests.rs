@@ -279,3 +279,77 @@ fn crossed_fingers_are_a_self_collision_when_enabled() {
     assert!(c.link.starts_with("index") || c.link.starts_with("middle"), "{c}");
     assert!(plain.check(&far_grasp(), &pose).is_ok(), "self-collision is off by default");
 }
+
+#[test]
+fn a_pad_capsule_may_sink_near_its_contact_only() {
+    // A 4 cm capsule of radius 9 mm lying 2 mm deep on the cube's top face, along x.
+    let checker = cube_checker(r#"<capsule radius="0.009" length="0.04"/>"#);
+    let lying = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2);
+    let config = HandConfiguration { assignment: vec![0], ..at([0.0, 0.0, 0.069 - 0.002], lying) };
+    let contact = |x: f64| Grasp::new(vec![Contact::new([x, 0.0, 0.06], [0.0, 0.0, 1.0]).unwrap()]).unwrap();
+    // From its middle the whole axis is within pad_reach + r = 24 mm of the contact.
+    assert!(checker.check(&contact(0.0), &config).is_ok());
+    // From under one end, the axis beyond about 3 mm past the middle is not.
+    let c = checker.check(&contact(-0.02), &config).unwrap_err();
+    assert!((c.depth - 0.002).abs() < 1e-9, "{c}");
+    let report = checker.report(&contact(-0.02), &config).unwrap();
+    assert_eq!(report[0].collision.as_ref(), Some(&c));
+    assert_eq!(report[0].allowed, checker.config().penetration_tolerance);
+    // Tilted so that only the end over the contact sinks: the grasp.
+    let tilted = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2 - 0.2);
+    let end = tilted * Vector3::new(0.0, 0.0, -0.02);
+    let config = HandConfiguration { assignment: vec![0], ..at([-end.x, 0.0, 0.069 - 0.002 - end.z], tilted) };
+    assert!(checker.check(&contact(0.0), &config).is_ok());
+    assert!(checker.check(&far_grasp(), &config).is_err(), "without the contact it is an intrusion");
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+    /// The capsule verdict (bounded queries, exact test on the unsettled pieces) against
+    /// dense sampling of the axis with exact signed distances.
+    #[test]
+    fn capsule_verdict_matches_dense_sampling(
+        sphere in proptest::bool::ANY,
+        lift in -0.006..0.004f64,
+        axis in (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64),
+        along in -0.025..0.025f64,
+        length in 0.01..0.06f64,
+        contact_shift in (-0.02..0.02f64, -0.02..0.02f64),
+    ) {
+        let radius = 0.009;
+        let mesh = if sphere { object::primitives::sphere().mesh } else { object::primitives::cube().mesh };
+        let geometry = format!(r#"<capsule radius="{radius}" length="{length}"/>"#);
+        let checker = Checker::from_mesh(probe_hand(&geometry), &mesh).unwrap();
+        // A surface point on top, and the capsule's axis passing `radius + lift` above it.
+        let top = if sphere { Point3::new(0.0, 0.0, 0.08) } else { Point3::new(0.0, 0.0, 0.06) };
+        let dir = Vector3::new(axis.0, axis.1, axis.2 + 1e-3).normalize();
+        let up = Vector3::z();
+        let centre = top + up * (radius + lift) + dir * along;
+        let rotation = UnitQuaternion::rotation_between(&Vector3::z(), &dir).unwrap_or_else(UnitQuaternion::identity);
+        let config = HandConfiguration { assignment: vec![0], ..at(centre.coords.into(), rotation) };
+        let c = top + Vector3::new(contact_shift.0, contact_shift.1, 0.0);
+        let grasp = Grasp::new(vec![Contact::new(c.coords.into(), [0.0, 0.0, 1.0]).unwrap()]).unwrap();
+        // Dense reference.
+        let cfg = checker.config();
+        let (a, b) = (centre - dir * (0.5 * length), centre + dir * (0.5 * length));
+        let samples: Vec<(Point3<f64>, f64)> = (0..=4000)
+            .map(|i| a + (b - a) * (i as f64 / 4000.0))
+            .map(|x| (x, checker.object().signed_distance(&x)))
+            .collect();
+        let inside = samples.iter().all(|(_, sd)| *sd < -radius);
+        let margin = samples
+            .iter()
+            .map(|(x, sd)| {
+                let near = !inside && (x - c).norm() <= cfg.pad_reach + radius;
+                let allowed = if near { cfg.pad_allowance } else { cfg.penetration_tolerance };
+                radius - sd - allowed
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
+        proptest::prop_assume!(margin.abs() > 5e-5);
+        let verdict = checker.check(&grasp, &config);
+        proptest::prop_assert_eq!(verdict.is_err(), margin > 0.0, "margin {} m: {:?}", margin, verdict);
+        let report = checker.report(&grasp, &config).unwrap();
+        proptest::prop_assert_eq!(report[0].collision.clone(), verdict.err());
+    }
+}
