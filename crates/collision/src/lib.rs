@@ -254,6 +254,28 @@ struct LinkShape {
     inner: f64,
 }
 
+/// How much of a collision to compute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Depth {
+    /// Every shape's depth, for a report.
+    Report,
+    /// The exact depth of the collision found.
+    Collision,
+    /// Only whether there is one.
+    None,
+}
+
+/// What the probes of [`Checker::probe_piece`] show.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Piece {
+    /// The piece sinks no deeper than allowed.
+    Clear,
+    /// It sinks deeper, at least this deep (m).
+    Collides(f64),
+    /// The exact test must say.
+    Unsure,
+}
+
 /// Probes along a segment from `a` to `b` spaced at most `radius / 2` apart.
 fn axis_probes(a: Point3<f64>, b: Point3<f64>, radius: f64) -> Vec<Probe> {
     let n = (((b - a).norm() / (0.5 * radius)).ceil() as usize).max(1);
@@ -663,6 +685,7 @@ impl Checker {
         world: &Isometry3<f64>,
         (half, radius): (f64, f64),
         contacts: &[Point3<f64>],
+        depth: bool,
     ) -> (f64, Option<Collision>) {
         let tol = self.config.penetration_tolerance;
         let pad = self.config.pad_allowance.max(tol);
@@ -707,8 +730,15 @@ impl Checker {
             widest = widest.max(allowed);
             let (near, far) = (a + axis * t0, a + axis * t1);
             // Every piece settled so far lies outside the surface, so `near` does.
-            if outside && self.piece_is_clear(near, far, radius, allowed) {
-                continue;
+            if outside {
+                match self.probe_piece(near, far, radius, allowed) {
+                    Piece::Clear => continue,
+                    Piece::Collides(depth_at_least) if !depth => {
+                        let kind = CollisionKind::Penetration;
+                        return (allowed, Some(Collision { link: link(), depth: depth_at_least, kind }));
+                    }
+                    _ => {}
+                }
             }
             outside = false;
             if let Some(hit) = self.segment_hit(near, far, radius, self.object.signed_distance(&near)) {
@@ -722,45 +752,51 @@ impl Checker {
         (widest, None)
     }
 
-    /// Whether a capsule piece of radius `radius`, whose axis runs from `near` (outside
-    /// the surface) to `far`, certainly sinks no deeper than `allowed`; `false` when
-    /// that is not certain.
+    /// Settles a capsule piece of radius `radius` whose axis runs from `near` (outside
+    /// the surface) to `far`, against a depth of `allowed`.
     ///
     /// The axis must stay `m = radius − allowed` from the surface. Probes spaced
     /// `δ ≤ min(radius / 2, m)` apart each ask whether the surface is within `m + δ/2`
     /// (a query that parry's BVH prunes hard): when it is not, every axis point within
-    /// `δ/2` of the probe is at least `m` away. The probe is outside because its
-    /// neighbour toward `near` is and the surface is farther than `δ` from it.
-    fn piece_is_clear(&self, near: Point3<f64>, far: Point3<f64>, radius: f64, allowed: f64) -> bool {
+    /// `δ/2` of the probe is at least `m` away, and the probe is outside because its
+    /// neighbour toward `near` is and the surface is farther than `δ` from it. A probe
+    /// closer than `m` proves a collision.
+    fn probe_piece(&self, near: Point3<f64>, far: Point3<f64>, radius: f64, allowed: f64) -> Piece {
         let m = radius - allowed;
         if m <= 0.0 {
-            return false;
+            return Piece::Unsure;
         }
         let length = (far - near).norm();
         let n = (length / (0.5 * radius).min(m)).ceil().max(1.0);
         let step = length / n;
         let within = m + 0.5 * step;
-        (0..=n as usize).all(|j| {
+        let mut verdict = Piece::Clear;
+        for j in 0..=n as usize {
             let probe = near + (far - near) * (j as f64 / n);
-            self.object.closest_within(&probe, within).is_none()
-        })
+            match self.object.closest_within(&probe, within) {
+                None => {}
+                Some((_, _, sd)) if sd < m => return Piece::Collides(radius - sd),
+                Some(_) => verdict = Piece::Unsure,
+            }
+        }
+        verdict
     }
 
-    /// One posed shape's depth (with `exact`, for a report; `-inf` when clear by more
-    /// than its bounding radius, or not computed), the allowance that applied, and its
-    /// collision.
+    /// One posed shape's depth (for [`Depth::Report`]; `-inf` when clear by more than its
+    /// bounding radius, or not computed), the allowance that applied, and its collision.
     fn verdict(
         &self,
         s: &LinkShape,
         world: &Isometry3<f64>,
         grasp: &Grasp,
         configuration: &HandConfiguration,
-        exact: bool,
+        want: Depth,
     ) -> (f64, f64, Option<Collision>) {
         let far = f64::NEG_INFINITY;
+        let exact = want == Depth::Report;
         if let Core::Capsule { half, radius } = s.core {
             let contacts = self.allowance(s.link, grasp, configuration);
-            let (allowed, collision) = self.capsule_verdict(s, world, (half, radius), &contacts);
+            let (allowed, collision) = self.capsule_verdict(s, world, (half, radius), &contacts, want != Depth::None);
             let depth = if exact { self.shape_hit(s, world, true).map_or(far, |h| h.depth) } else { far };
             return (depth, allowed, collision);
         }
@@ -784,7 +820,7 @@ impl Checker {
         let mut reports: Vec<LinkReport> = Vec::new();
         for s in &self.shapes {
             let world = self.shape_pose(&poses, palm, s);
-            let (depth, allowed, collision) = self.verdict(s, &world, grasp, configuration, true);
+            let (depth, allowed, collision) = self.verdict(s, &world, grasp, configuration, Depth::Report);
             let name = &self.hand.model.links()[s.link].name;
             match reports.iter_mut().find(|r| &r.link == name) {
                 Some(r) if depth > r.depth || (collision.is_some() && r.collision.is_none()) => {
@@ -818,32 +854,29 @@ impl Checker {
         let palm = &configuration.object_from_palm;
         for s in &self.shapes {
             let world = self.shape_pose(&poses, palm, s);
-            if let (_, _, Some(c)) = self.verdict(s, &world, grasp, configuration, false) {
+            if let (_, _, Some(c)) = self.verdict(s, &world, grasp, configuration, Depth::Collision) {
                 return Ok(Some(c));
             }
         }
         Ok(self.self_collisions(&poses, palm).next())
     }
 
-    /// The first collision of the shapes on the links `l` with `links[l]` true, against
-    /// the object only (no self-collision test): for checking a hand part by part, e.g.
-    /// one finger while a generator places it. `configuration.assignment` names the
-    /// finger of each contact of `grasp`, as in [`CollisionChecker::check`].
-    pub fn first_collision_on(
-        &self,
-        grasp: &Grasp,
-        configuration: &HandConfiguration,
-        links: &[bool],
-    ) -> Result<Option<Collision>, Error> {
+    /// Whether the shapes on the links `l` with `links[l]` true are clear of the object
+    /// (no self-collision test): for checking a hand part by part, e.g. one finger while
+    /// a generator places it. `configuration.assignment` names the finger of each contact
+    /// of `grasp`, as in [`CollisionChecker::check`]. The same verdict as
+    /// [`Self::first_collision`] on those shapes, faster where a link collides: no depth
+    /// is computed for it.
+    pub fn is_clear_on(&self, grasp: &Grasp, configuration: &HandConfiguration, links: &[bool]) -> Result<bool, Error> {
         let poses = self.poses(configuration)?;
         let palm = &configuration.object_from_palm;
         for s in self.shapes.iter().filter(|s| links.get(s.link).copied().unwrap_or(false)) {
             let world = self.shape_pose(&poses, palm, s);
-            if let (_, _, Some(c)) = self.verdict(s, &world, grasp, configuration, false) {
-                return Ok(Some(c));
+            if let (_, _, Some(_)) = self.verdict(s, &world, grasp, configuration, Depth::None) {
+                return Ok(false);
             }
         }
-        Ok(None)
+        Ok(true)
     }
 
     /// The overlaps of non-adjacent links beyond the tolerance (none unless enabled).

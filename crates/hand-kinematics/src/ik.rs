@@ -6,7 +6,7 @@
 //! palm pose to the contacts by a least-squares rigid fit of the fingertips (Kabsch).
 //! See `docs/ik.md`.
 
-use crate::{Finger, Hand, Tip};
+use crate::{Finger, Hand};
 use grasp::{Contact, Grasp, HandConfiguration, HandConfigurator, Rejection};
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use rand::SeedableRng;
@@ -15,6 +15,11 @@ use rand_chacha::ChaCha8Rng;
 /// A restart whose worst fingertip is still this far off (m) after a third of its
 /// iterations is abandoned.
 pub const ABANDON_RESIDUAL: f64 = 0.01;
+
+/// How far inside its tolerance (rad) the IK pulls a tip's direction: the normal
+/// residual starts at the tolerance less this (5°), or less half the tolerance if that
+/// is smaller.
+pub const NORMAL_MARGIN: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
 /// Half-width of the joint perturbation of [`IkSolver::configure_near`]'s restarts, in
 /// rad (or m for prismatic joints).
@@ -63,27 +68,24 @@ pub struct IkSolver {
     mid_tips: Vec<Vector3<f64>>,
 }
 
-/// Where a finger must go: the tip point's target, and for a pad the inward normal.
+/// Where a finger must go: the tip point's target, the inward normal for a tip with a
+/// direction (a pad or a rounded tip), and the largest angle allowed from it (rad).
 struct Target {
     point: Vector3<f64>,
     inward: Option<Vector3<f64>>,
+    tolerance: f64,
 }
 
-fn target(finger: &Finger, c: &Contact) -> Target {
-    let p = c.point().coords;
+fn target(finger: &Finger, c: &Contact, pad_tolerance: f64) -> Target {
     let n = c.normal().into_inner();
-    match finger.spec.tip {
-        Tip::Pad { .. } => Target { point: p, inward: Some(-n) },
-        // A spherical tip touches the surface from outside: its centre is r along n.
-        Tip::Sphere { radius, .. } => Target { point: p + n * radius, inward: None },
-    }
+    // A spherical or rounded tip touches the surface from outside: its centre is r along n.
+    let point = c.point().coords + n * finger.tip_offset();
+    let inward = finger.direction().map(|_| -n);
+    Target { point, inward, tolerance: finger.cone(pad_tolerance) }
 }
 
 fn pad_normal(finger: &Finger) -> Option<Vector3<f64>> {
-    match finger.spec.tip {
-        Tip::Pad { normal, .. } => Some(Vector3::from(normal).normalize()),
-        Tip::Sphere { .. } => None,
-    }
+    finger.direction()
 }
 
 fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
@@ -160,7 +162,8 @@ impl IkSolver {
         q0: Vec<f64>,
     ) -> Option<(HandConfiguration, bool)> {
         let fingers: Vec<&Finger> = assignment.iter().map(|&f| &self.hand.fingers[f]).collect();
-        let targets: Vec<Target> = fingers.iter().zip(contacts).map(|(f, c)| target(f, c)).collect();
+        let targets: Vec<Target> =
+            fingers.iter().zip(contacts).map(|(f, c)| target(f, c, self.config.normal_tolerance)).collect();
         let model = &self.hand.model;
         let limits = model.limits();
         let mut q = q0;
@@ -179,14 +182,15 @@ impl IkSolver {
         }
         let mut palm = kabsch(&from, &to);
         let w = self.config.normal_weight;
-        let cone = 0.5 * self.config.normal_tolerance;
         let n = q.len();
         let rows: usize = targets.iter().map(|t| if t.inward.is_some() { 6 } else { 3 }).sum();
-        let residual = |palm: &Isometry3<f64>, q: &[f64]| -> Option<(DVector<f64>, DMatrix<f64>, f64, f64)> {
+        let residual = |palm: &Isometry3<f64>, q: &[f64]| -> Option<(DVector<f64>, DMatrix<f64>, f64, (f64, f64))> {
             let poses = model.forward(q).ok()?;
             let mut r = DVector::zeros(rows);
             let mut jac = DMatrix::zeros(rows, 6 + n);
-            let (mut worst_p, mut worst_n) = (0.0f64, 0.0f64);
+            // The worst position miss, the worst angle, and the worst angle beyond its
+            // tip's tolerance.
+            let (mut worst_p, mut worst_n, mut excess) = (0.0f64, 0.0f64, f64::NEG_INFINITY);
             let mut row = 0;
             for (f, t) in fingers.iter().zip(&targets) {
                 let pl = f.tip_point();
@@ -209,10 +213,12 @@ impl IkSolver {
                     let nw = palm.rotation * (poses[f.link].rotation * nl);
                     let angle = nw.dot(&inward).clamp(-1.0, 1.0).acos();
                     worst_n = worst_n.max(angle);
+                    excess = excess.max(angle - t.tolerance);
+                    let cone = t.tolerance - NORMAL_MARGIN.min(0.5 * t.tolerance);
                     // The pad normal only has to lie in a cone about the inward normal:
-                    // the residual is its distance to the nearest direction within half
-                    // the tolerance, so that a pad already inside leaves the positions
-                    // free to converge exactly.
+                    // the residual is its distance to the nearest direction within the
+                    // tolerance less a margin, so that a pad already inside leaves the
+                    // positions free to converge exactly.
                     if angle > cone {
                         let axis = inward.cross(&nw);
                         let goal = match axis.try_normalize(1e-12) {
@@ -231,12 +237,12 @@ impl IkSolver {
                     row += 3;
                 }
             }
-            Some((r, jac, worst_p, worst_n))
+            Some((r, jac, worst_p, (worst_n, excess)))
         };
         let (mut r, mut jac, mut wp, mut wn) = residual(&palm, &q)?;
         let mut cost = r.norm_squared();
         let mut lambda = 1e-3;
-        let ok = |wp: f64, wn: f64| wp <= self.config.position_tolerance && wn <= self.config.normal_tolerance;
+        let ok = |wp: f64, (_, excess): (f64, f64)| wp <= self.config.position_tolerance && excess <= 0.0;
         for iteration in 0..self.config.max_iterations {
             if ok(wp, wn) && wp <= 0.1 * self.config.position_tolerance {
                 break;
@@ -277,7 +283,7 @@ impl IkSolver {
             joints: q,
             assignment: assignment.to_vec(),
             position_residual: wp,
-            normal_residual: wn,
+            normal_residual: wn.0,
         };
         Some((config, ok(wp, wn)))
     }

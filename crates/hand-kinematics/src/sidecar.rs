@@ -12,8 +12,12 @@ pub enum Tip {
     /// A contact point on a pad: the point in m, the pad's outward normal and radius.
     Pad { point: [f64; 3], normal: [f64; 3], radius: f64 },
     /// A spherical tip: its centre in m and radius; the contact is where the object's
-    /// normal meets the sphere.
+    /// normal meets the sphere, anywhere on it.
     Sphere { center: [f64; 3], radius: f64 },
+    /// A rounded fingertip: a sphere (centre and radius in m) that may touch the object
+    /// only within `cone` (rad) of the direction `normal`, e.g. the palmar quarter of a
+    /// finger's end cap. The contact is where the object's normal meets the sphere.
+    Rounded { center: [f64; 3], radius: f64, normal: [f64; 3], cone: f64 },
 }
 
 /// One finger.
@@ -64,12 +68,62 @@ pub struct Finger {
 }
 
 impl Finger {
-    /// The contact point in the tip link frame (for a sphere, its centre).
+    /// The contact point in the tip link frame (for a sphere or a rounded tip, its
+    /// centre).
     pub fn tip_point(&self) -> Vector3<f64> {
         match self.spec.tip {
             Tip::Pad { point, .. } => Vector3::from(point),
-            Tip::Sphere { center, .. } => Vector3::from(center),
+            Tip::Sphere { center, .. } | Tip::Rounded { center, .. } => Vector3::from(center),
         }
+    }
+
+    /// How far the contact lies from the tip point along the object's outward normal,
+    /// in m: the radius of a sphere or rounded tip, 0 for a pad.
+    pub fn tip_offset(&self) -> f64 {
+        match self.spec.tip {
+            Tip::Pad { .. } => 0.0,
+            Tip::Sphere { radius, .. } | Tip::Rounded { radius, .. } => radius,
+        }
+    }
+
+    /// The unit direction that must face into the surface, in the tip link frame: a
+    /// pad's normal, a rounded tip's cone axis; `None` for a sphere.
+    pub fn direction(&self) -> Option<Vector3<f64>> {
+        match self.spec.tip {
+            Tip::Pad { normal, .. } | Tip::Rounded { normal, .. } => Some(Vector3::from(normal).normalize()),
+            Tip::Sphere { .. } => None,
+        }
+    }
+
+    /// The largest angle between [`Self::direction`] and the inward surface normal, in
+    /// rad: a rounded tip's cone, `pad` (the caller's tolerance) for a pad, π for a
+    /// sphere.
+    pub fn cone(&self, pad: f64) -> f64 {
+        match self.spec.tip {
+            Tip::Pad { .. } => pad,
+            Tip::Rounded { cone, .. } => cone,
+            Tip::Sphere { .. } => std::f64::consts::PI,
+        }
+    }
+
+    /// How far this fingertip is from making `contact` (object frame) with the hand's
+    /// links at `poses` and its palm at `object_from_palm`: the distance of the tip point
+    /// from where it must be (m) and the angle of [`Self::direction`] from the inward
+    /// normal (rad; 0 for a sphere).
+    pub fn miss(
+        &self,
+        poses: &[Isometry3<f64>],
+        object_from_palm: &Isometry3<f64>,
+        contact: &grasp::Contact,
+    ) -> (f64, f64) {
+        let n = contact.normal().into_inner();
+        let at = object_from_palm * self.tip_in_root(poses);
+        let distance = (at - (contact.point() + n * self.tip_offset())).norm();
+        let angle = self.direction().map_or(0.0, |d| {
+            let facing = object_from_palm.rotation * (poses[self.link].rotation * d);
+            facing.dot(&-n).clamp(-1.0, 1.0).acos()
+        });
+        (distance, angle)
     }
 
     /// The tip point in the root frame for link poses `poses`.
@@ -103,21 +157,22 @@ fn check_positive(what: String, value: f64) -> Result<(), Error> {
 
 impl Hand {
     /// The contacts the pads make at joint values `q` with the palm at `object_from_palm`:
-    /// each pad's point, and its normal reversed as the surface's outward normal. This is
-    /// what IK must reproduce; a spherical tip has no such contact and is an error.
+    /// each pad's point, and its normal reversed as the surface's outward normal (for a
+    /// rounded tip, the point of its sphere on the cone axis). This is what IK must
+    /// reproduce; a spherical tip has no such contact and is an error.
     pub fn pad_contacts(&self, q: &[f64], object_from_palm: &Isometry3<f64>) -> Result<Vec<grasp::Contact>, Error> {
         let poses = self.model.forward(q)?;
         self.fingers
             .iter()
             .map(|f| {
-                let Tip::Pad { normal, .. } = f.spec.tip else {
+                let Some(direction) = f.direction() else {
                     return Err(Error::Sidecar {
                         message: format!("finger {} has a spherical tip, not a pad", f.spec.name),
                     });
                 };
-                let p = object_from_palm * f.tip_in_root(&poses);
-                let n = -(object_from_palm.rotation * (poses[f.link].rotation * Vector3::from(normal)));
-                grasp::Contact::new(p.coords.into(), n.into()).map_err(|e| Error::Sidecar { message: e.to_string() })
+                let d = object_from_palm.rotation * (poses[f.link].rotation * direction);
+                let p = object_from_palm * f.tip_in_root(&poses) + d * f.tip_offset();
+                grasp::Contact::new(p.coords.into(), (-d).into()).map_err(|e| Error::Sidecar { message: e.to_string() })
             })
             .collect()
     }
@@ -181,6 +236,22 @@ impl Hand {
                     if !center.iter().all(|x| x.is_finite()) {
                         return Err(Error::Sidecar {
                             message: format!("finger {}: tip centre {center:?} must be finite", f.name),
+                        });
+                    }
+                }
+                Tip::Rounded { center, radius, normal, cone } => {
+                    check_positive(format!("finger {} tip radius", f.name), radius)?;
+                    if !center.iter().chain(&normal).all(|x| x.is_finite()) || Vector3::from(normal).norm() < 1e-9 {
+                        return Err(Error::Sidecar {
+                            message: format!(
+                                "finger {}: tip centre {center:?} and normal {normal:?} must be finite, the normal non-zero",
+                                f.name
+                            ),
+                        });
+                    }
+                    if !(cone > 0.0 && cone <= std::f64::consts::FRAC_PI_2) {
+                        return Err(Error::Sidecar {
+                            message: format!("finger {}: tip cone {cone} rad must lie in (0, π/2]", f.name),
                         });
                     }
                 }

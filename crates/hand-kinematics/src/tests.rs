@@ -256,3 +256,80 @@ fn unreachable_contacts_are_rejected() {
             .unwrap();
     assert!(matches!(jaw.configure(&three), Err(Rejection::FingerCount { contacts: 3, fingers: 2 })));
 }
+
+#[test]
+fn rounded_tips_touch_anywhere_within_their_cone() {
+    use grasp::Contact;
+    let h = hand("dlr_hand_ii");
+    let finger = &h.fingers[1];
+    let Tip::Rounded { center, radius, normal, cone } = finger.spec.tip else { panic!("DLR tips are rounded") };
+    let q = q_of(&h, &[("index_flexion", 0.4), ("index_medial", 0.5)]);
+    let palm = nalgebra::Isometry3::new(Vector3::new(0.01, -0.02, 0.03), Vector3::new(0.3, -0.2, 0.1));
+    let poses = h.model.forward(&q).unwrap();
+    let link = palm * poses[finger.link];
+    let c = link * Point3::from(center);
+    let axis = link.rotation * Vector3::from(normal).normalize();
+    // The contact the sidecar names: on the sphere, on the cone axis.
+    let on_axis = &h.pad_contacts(&q, &palm).unwrap()[1];
+    assert!((on_axis.point() - (c + axis * radius)).norm() < 1e-12);
+    assert!((on_axis.normal().into_inner() + axis).norm() < 1e-12);
+    let (miss, angle) = finger.miss(&poses, &palm, on_axis);
+    assert!(miss < 1e-12 && angle < 1e-6, "{miss} {angle}");
+    // A point of the sphere 30° off the axis touches with a miss of 0 and an angle of 30°;
+    // the same point with the axis' normal misses by the chord between the two points.
+    let side = axis.cross(&Vector3::x()).normalize();
+    let d = nalgebra::UnitQuaternion::from_scaled_axis(side * 30f64.to_radians()) * axis;
+    let off = Contact::new((c + d * radius).coords.into(), (-d).into()).unwrap();
+    let (miss, angle) = finger.miss(&poses, &palm, &off);
+    assert!(miss < 1e-12 && (angle - 30f64.to_radians()).abs() < 1e-9, "{miss} {angle}");
+    assert!(30f64.to_radians() < cone);
+    let askew = Contact::new((c + d * radius).coords.into(), (-axis).into()).unwrap();
+    let chord = 2.0 * radius * 15f64.to_radians().sin();
+    assert!((finger.miss(&poses, &palm, &askew).0 - chord).abs() < 1e-12);
+    // A cone beyond a quarter turn is refused, naming the value.
+    let text = std::fs::read_to_string(hands_dir().join("dlr_hand_ii/hand.toml")).unwrap();
+    let mut sidecar: Sidecar = toml::from_str(&text).unwrap();
+    sidecar.fingers[0].tip = Tip::Rounded { center, radius, normal, cone: 2.0 };
+    let e = Hand::new(h.model.clone(), sidecar, ".".into()).unwrap_err();
+    assert!(e.to_string().contains("cone 2"), "{e}");
+}
+
+#[test]
+fn ik_uses_the_whole_cone_of_a_rounded_tip() {
+    // Contacts of random configurations moved to a point of each tip's sphere 35° off its
+    // cone axis (inside the 45° cone, beyond the 15° that a flat pad allows): solved, with
+    // every tip within its cone.
+    let h = hand("dlr_hand_ii");
+    let solver = IkSolver::new(h.clone(), IkConfig { seed: 3, ..IkConfig::default() });
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let (mut solved, n) = (0, 100);
+    for _ in 0..n {
+        let q = h.model.random_configuration(&mut rng);
+        let palm = nalgebra::Isometry3::new(Vector3::zeros(), Vector3::from_fn(|_, _| rng.random_range(-3.0..3.0)));
+        let poses = h.model.forward(&q).unwrap();
+        let contacts: Vec<grasp::Contact> = h
+            .fingers
+            .iter()
+            .map(|f| {
+                let link = palm * poses[f.link];
+                let axis = link.rotation * f.direction().unwrap();
+                let side = nalgebra::UnitQuaternion::from_scaled_axis(axis * rng.random_range(0.0..6.3))
+                    * axis.cross(&Vector3::new(0.3, -0.5, 0.8)).normalize();
+                let d = nalgebra::UnitQuaternion::from_scaled_axis(side * 35f64.to_radians()) * axis;
+                let p = link * Point3::from(f.tip_point()) + d * f.tip_offset();
+                grasp::Contact::new(p.coords.into(), (-d).into()).unwrap()
+            })
+            .collect();
+        let assignment: Vec<usize> = (0..h.fingers.len()).collect();
+        if let Ok(c) = solver.solve_assigned(&contacts, &assignment) {
+            let poses = h.model.forward(&c.joints).unwrap();
+            for (contact, f) in contacts.iter().zip(&h.fingers) {
+                let (miss, angle) = f.miss(&poses, &c.object_from_palm, contact);
+                assert!(miss <= 1e-4 && angle <= f.cone(0.0) + 1e-9, "{miss} m, {}°", angle.to_degrees());
+            }
+            solved += 1;
+        }
+    }
+    println!("{solved} of {n} solved with every contact 35° off its cone axis");
+    assert!(solved >= 95, "{solved} of {n}");
+}

@@ -46,8 +46,8 @@ impl ContactGenerator for SurfaceContacts {
 /// the hand. The thumb's contact is uniform on the surface; a random joint vector and the
 /// best of [`ROLLS`] random rolls about the surface normal pose the palm so that the
 /// thumb's pad lies on it, facing in, with the palm outside. Each other finger then moves
-/// its own joints by [`CLOSE_STEPS`] Gauss–Newton steps towards the surface (from up to
-/// `finger_tries` random starts) until its pad is within `snap` of the surface and faces
+/// its own joints in [`CLOSE_STEPS`] steps along a straight line in joint space
+/// between two random joint vectors (up to `finger_tries` such lines) until its pad is within `snap` of the surface and faces
 /// it within `snap_angle`; its contact is the nearest surface point. The configuration
 /// found is the IK's starting point.
 ///
@@ -97,11 +97,10 @@ pub struct HandContacts {
 /// postures, up to [`POSTURES`] of them from [`POSTURE_DRAWS`] draws.
 pub fn opposition_postures(hand: &Hand, thumb: usize) -> Vec<Vec<f64>> {
     let Some(finger) = hand.fingers.get(thumb) else { return Vec::new() };
-    let Tip::Pad { normal, .. } = finger.spec.tip else { return Vec::new() };
+    let Some(normal) = finger.direction() else { return Vec::new() };
     if hand.fingers.len() < 2 {
         return Vec::new();
     }
-    let normal = Vector3::from(normal).normalize();
     let cos = OPPOSITION_ANGLE.cos();
     let mut rng = ChaCha8Rng::seed_from_u64(0x6f70_706f_7365);
     let mut out = Vec::new();
@@ -233,13 +232,7 @@ impl HandContacts {
     ) -> (nalgebra::Point3<f64>, Option<Vector3<f64>>) {
         let finger = &self.hand.fingers[f];
         let p = palm * finger.tip_in_root(poses);
-        let n = match finger.spec.tip {
-            Tip::Pad { normal, .. } => {
-                Some(palm.rotation * (poses[finger.link].rotation * Vector3::from(normal).normalize()))
-            }
-            Tip::Sphere { .. } => None,
-        };
-        (p, n)
+        (p, finger.direction().map(|d| palm.rotation * (poses[finger.link].rotation * d)))
     }
 
     /// Snaps finger `f` to the surface, or `None` when its pad is too far or askew; with
@@ -251,10 +244,8 @@ impl HandContacts {
         palm: &nalgebra::Isometry3<f64>,
     ) -> (Option<(Contact, f64, f64)>, f64) {
         let (p, n) = self.pad(f, poses, palm);
-        let radius = match self.hand.fingers[f].spec.tip {
-            Tip::Sphere { radius, .. } => radius,
-            Tip::Pad { .. } => 0.0,
-        };
+        let finger = &self.hand.fingers[f];
+        let radius = finger.tip_offset();
         // Farther than this, the pad is neither snapped nor deep inside: a sweep step moves
         // it far less than twice this, so it cannot jump from outside to deep inside.
         let Some((q, normal, sd)) = self.collider.closest_within(&p, FAR + radius) else {
@@ -268,7 +259,7 @@ impl HandContacts {
             Some(n) => n.dot(&-normal).clamp(-1.0, 1.0).acos(),
             None => 0.0,
         };
-        if angle > self.snap_angle {
+        if angle > finger.cone(self.snap_angle) {
             return (None, clearance);
         }
         (Contact::new(q.coords.into(), normal.into()).ok().map(|c| (c, clearance.abs(), angle)), clearance)
@@ -312,7 +303,7 @@ impl HandContacts {
             position_residual: 0.0,
             normal_residual: 0.0,
         };
-        matches!(checker.first_collision_on(&grasp, &c, links), Ok(None))
+        matches!(checker.is_clear_on(&grasp, &c, links), Ok(true))
     }
 
     /// Closes finger `f`: its own joints move on a straight line in joint space from
@@ -330,16 +321,24 @@ impl HandContacts {
         let chain = &self.chains[f];
         let from: Vec<f64> = chain.iter().map(|&d| q[d]).collect();
         let steps = self.close_steps.max(1);
+        // The last pad point asked about and its clearance: the clearance is 1-Lipschitz,
+        // so while the pad stays within `|clearance| − snap` of that point it can neither
+        // snap nor cross the surface, and the step needs no distance query.
+        let mut last: Option<(Point3<f64>, f64)> = None;
         for step in 0..=steps {
             let t = step as f64 / steps as f64;
             for (c, &d) in chain.iter().enumerate() {
                 q[d] = from[c] + t * (to[c] - from[c]);
             }
             let poses = model.forward(q).map_err(|e| e.to_string())?;
-            match self.snap_finger(f, &poses, palm) {
-                (Some(hit), _) => return Ok(Some(hit)),
-                (None, clearance) if clearance < -SNAP_INSIDE => return Ok(None),
-                _ => {}
+            let p = self.pad(f, &poses, palm).0;
+            let settled = last.is_some_and(|(p0, c0)| (p - p0).norm() < c0.abs() - self.snap);
+            if !settled {
+                match self.snap_finger(f, &poses, palm) {
+                    (Some(hit), _) => return Ok(Some(hit)),
+                    (None, clearance) if clearance < -SNAP_INSIDE => return Ok(None),
+                    (None, clearance) => last = Some((p, clearance.min(FAR))),
+                }
             }
             if chain.is_empty() {
                 break;
@@ -392,20 +391,32 @@ impl ContactGenerator for HandContacts {
             };
             let poses = model.forward(&q).map_err(|e| e.to_string())?;
             let tip = thumb.tip_in_root(&poses);
+            // The thumb's direction in the palm frame; a rounded tip touches with a random
+            // point of its cone (uniform by area for a small cone).
+            let aim = thumb.direction().map(|d| {
+                let a = poses[thumb.link].rotation * d;
+                match thumb.spec.tip {
+                    Tip::Rounded { cone, .. } => {
+                        let side = crate::render::perpendicular(&a);
+                        let azimuth =
+                            UnitQuaternion::from_scaled_axis(a * rng.random_range(0.0..std::f64::consts::TAU));
+                        let tilt = cone * rng.random_range(0.0f64..1.0).sqrt();
+                        UnitQuaternion::from_scaled_axis(azimuth * side * tilt) * a
+                    }
+                    _ => a,
+                }
+            });
+            let target = s.point + n0 * thumb.tip_offset();
             let place = |roll: f64| -> Isometry3<f64> {
                 let roll = UnitQuaternion::from_scaled_axis(n0 * roll);
-                let (rotation, target) = match thumb.spec.tip {
-                    Tip::Pad { normal, .. } => {
-                        let a = poses[thumb.link].rotation * Vector3::from(normal).normalize();
+                let rotation = match aim {
+                    Some(a) => {
                         let align = UnitQuaternion::rotation_between(&a, &-n0).unwrap_or_else(|| {
                             UnitQuaternion::from_scaled_axis(crate::render::perpendicular(&a) * std::f64::consts::PI)
                         });
-                        (roll * align, s.point)
+                        roll * align
                     }
-                    Tip::Sphere { radius, .. } => {
-                        let tilt = UnitQuaternion::rotation_between(&Vector3::z(), &n0).unwrap_or_default();
-                        (roll * tilt, s.point + n0 * radius)
-                    }
+                    None => roll * UnitQuaternion::rotation_between(&Vector3::z(), &n0).unwrap_or_default(),
                 };
                 Isometry3::from_parts(Translation3::from(target.coords - rotation * tip.coords), rotation)
             };
@@ -417,12 +428,15 @@ impl ContactGenerator for HandContacts {
                 if self.collider.signed_distance(&Point3::from(palm.translation.vector)) < 0.0 {
                     continue;
                 }
-                let others: Vec<Point3<f64>> =
-                    (0..k).filter(|&f| f != self.thumb).map(|f| self.pad(f, &poses, &palm).0).collect();
-                let near: f64 = others.iter().map(|p| self.collider.signed_distance(p).abs()).sum();
+                let others: Vec<(Point3<f64>, f64)> = (0..k)
+                    .filter(|&f| f != self.thumb)
+                    .map(|f| (self.pad(f, &poses, &palm).0, self.hand.fingers[f].tip_offset()))
+                    .collect();
+                let near: f64 =
+                    others.iter().map(|(p, offset)| (self.collider.signed_distance(p) - offset).abs()).sum();
                 // Fingers across the object from the thumb oppose it.
                 let across: f64 =
-                    others.iter().map(|p| (p - s.point).dot(&-n0)).sum::<f64>() / others.len().max(1) as f64;
+                    others.iter().map(|(p, _)| (p - s.point).dot(&-n0)).sum::<f64>() / others.len().max(1) as f64;
                 rolls.push((near - OPPOSITION_WEIGHT * across.clamp(0.0, 0.1), palm));
             }
             rolls.sort_by(|a, b| a.0.total_cmp(&b.0));

@@ -67,14 +67,25 @@ fn recheck(s: &Setup, g: &PlannedGrasp) {
     let hand = load_hand(&s.hand_path).unwrap();
     let c = &g.configuration;
     assert!(hand.model.within_limits(&c.joints, 1e-9).unwrap());
-    let pads = hand.pad_contacts(&c.joints, &c.object_from_palm).unwrap();
     let tol = options.ik;
+    let poses = hand.model.forward(&c.joints).unwrap();
     for (i, (contact, &finger)) in contacts.iter().zip(&c.assignment).enumerate() {
-        let pad = &pads[finger];
-        let miss = (pad.point() - contact.point()).norm();
+        let finger = &hand.fingers[finger];
+        // Recomputed from the sidecar's tip geometry, not through `Finger::miss`.
+        let (centre, offset, direction, cone) = match finger.spec.tip {
+            hand_kinematics::Tip::Pad { point, normal, .. } => (point, 0.0, Some(normal), tol.normal_tolerance),
+            hand_kinematics::Tip::Rounded { center, radius, normal, cone } => (center, radius, Some(normal), cone),
+            hand_kinematics::Tip::Sphere { center, radius } => (center, radius, None, std::f64::consts::PI),
+        };
+        let link = c.object_from_palm * poses[finger.link];
+        let at = link * nalgebra::Point3::from(centre);
+        let miss = (at - (contact.point() + contact.normal().into_inner() * offset)).norm();
         assert!(miss <= tol.position_tolerance * (1.0 + 1e-6), "contact {i}: fingertip {miss} m away");
-        let angle = pad.normal().dot(&contact.normal()).clamp(-1.0, 1.0).acos();
-        assert!(angle <= tol.normal_tolerance + 1e-9, "contact {i}: pad {}° off", angle.to_degrees());
+        if let Some(d) = direction {
+            let facing = link.rotation * nalgebra::Vector3::from(d).normalize();
+            let angle = facing.dot(&-contact.normal().into_inner()).clamp(-1.0, 1.0).acos();
+            assert!(angle <= cone + 1e-9, "contact {i}: tip {}° off", angle.to_degrees());
+        }
     }
     // Collision: a fresh checker's full report has no collision on any link.
     let checker = collision::Checker::from_mesh(hand.clone(), &mesh).unwrap();
