@@ -84,6 +84,11 @@ fn target(finger: &Finger, c: &Contact, pad_tolerance: f64) -> Target {
     Target { point, inward, tolerance: finger.cone(pad_tolerance) }
 }
 
+/// The residual vector and its Jacobian at a palm pose and joint vector, with the worst
+/// fingertip miss (m) and (the worst tip angle, the worst angle beyond its tolerance)
+/// (rad).
+type Linearised = (DVector<f64>, DMatrix<f64>, f64, (f64, f64));
+
 fn pad_normal(finger: &Finger) -> Option<Vector3<f64>> {
     finger.direction()
 }
@@ -184,7 +189,7 @@ impl IkSolver {
         let w = self.config.normal_weight;
         let n = q.len();
         let rows: usize = targets.iter().map(|t| if t.inward.is_some() { 6 } else { 3 }).sum();
-        let residual = |palm: &Isometry3<f64>, q: &[f64]| -> Option<(DVector<f64>, DMatrix<f64>, f64, (f64, f64))> {
+        let residual = |palm: &Isometry3<f64>, q: &[f64]| -> Option<Linearised> {
             let poses = model.forward(q).ok()?;
             let mut r = DVector::zeros(rows);
             let mut jac = DMatrix::zeros(rows, 6 + n);
