@@ -625,8 +625,8 @@ fn bench_plan(args: &[String]) -> Result<(), String> {
     for s in STAGE_NAMES {
         print!(" {s} |");
     }
-    println!();
-    println!("|---|---|---|---|---|{}", "---|".repeat(STAGE_NAMES.len()));
+    println!(" IK µs per try |");
+    println!("|---|---|---|---|---|{}", "---|".repeat(STAGE_NAMES.len() + 1));
     for name in &objects {
         let object = root.join(format!("objects/{name}.obj"));
         let setup = Setup::load(&root.join("hands/dlr_hand_ii"), &object, SetupOptions::default())
@@ -635,6 +635,7 @@ fn bench_plan(args: &[String]) -> Result<(), String> {
         let (mut first, mut tenth) = (Vec::new(), Vec::new());
         let mut tried = vec![0u64; STAGE_NAMES.len()];
         let mut passed = vec![0u64; STAGE_NAMES.len()];
+        let mut seconds = vec![0f64; STAGE_NAMES.len()];
         for seed in 1..=seeds {
             let config = PlanConfig {
                 grasps: 10,
@@ -648,6 +649,7 @@ fn bench_plan(args: &[String]) -> Result<(), String> {
             for (k, s) in plan.stages.iter().take(STAGE_NAMES.len()).enumerate() {
                 tried[k] += s.tried;
                 passed[k] += s.passed;
+                seconds[k] += s.seconds;
             }
             eprintln!(
                 "{name} seed {seed}: {} grasps, {} candidates, first {:?}",
@@ -673,7 +675,8 @@ fn bench_plan(args: &[String]) -> Result<(), String> {
                 print!(" {:.1} % |", 100.0 * (tried[k] - passed[k]) as f64 / tried[k] as f64);
             }
         }
-        println!();
+        let ik = STAGE_NAMES.iter().position(|s| *s == "ik").expect("an IK stage");
+        println!(" {:.0} |", 1e6 * seconds[ik] / tried[ik].max(1) as f64);
     }
     Ok(())
 }

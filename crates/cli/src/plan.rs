@@ -96,7 +96,7 @@ pub fn summary(setup: &Setup, stages_built: Duration, plan: &Plan) -> String {
         let c = &g.configuration;
         let fingers: Vec<&str> = c.assignment.iter().map(|&f| setup.hand.fingers[f].spec.name.as_str()).collect();
         out += &format!(
-            "#{rank:<2} Q in [{:.4}, {:.4}]  candidate {:>6}  IK miss {:.3} mm, pad {:.1}°  fingers {}\n",
+            "#{rank:<2} Q in [{:.4}, {:.4}]  candidate {:>6}  IK miss {:.3} mm, tip {:.1}°  fingers {}\n",
             g.quality.lower,
             g.quality.upper,
             g.candidate,

@@ -64,8 +64,98 @@ pub struct IkSolver {
     hand: Hand,
     config: IkConfig,
     span: f64,
-    /// Fingertips of the mid-range configuration, for ranking finger assignments.
-    mid_tips: Vec<Vector3<f64>>,
+    library: Library,
+}
+
+/// Random configurations (seeded) with their fingertips in the root frame, to start IK
+/// from ones whose fingertips already have the contacts' shape.
+#[derive(Debug, Clone, Default)]
+struct Library {
+    q: Vec<Vec<f64>>,
+    fingers: usize,
+    /// Per entry, for each pair of fingers `(f, g)` at `f * fingers + g`: the distance
+    /// of their tip points (m) and the cosine between their tip directions (0 when one
+    /// has none).
+    pairs: Vec<Vec<(f64, f64)>>,
+}
+
+/// Random configurations in an [`IkSolver`]'s library of starting points.
+pub const LIBRARY_SIZE: usize = 2048;
+
+/// Restarts per finger assignment that start from the library entries whose fingertips
+/// best match the contacts' pairwise distances and normal angles; the later restarts
+/// draw random joint vectors.
+pub const LIBRARY_STARTS: usize = 4;
+
+/// The length (m) that weighs a difference of direction cosines against a difference of
+/// fingertip distances when matching library entries to contacts.
+const LIBRARY_DIRECTION_LENGTH: f64 = 0.02;
+
+impl Library {
+    fn new(hand: &Hand, rng: &mut ChaCha8Rng) -> Self {
+        let fingers = hand.fingers.len();
+        let mut library = Self { fingers, ..Self::default() };
+        for _ in 0..LIBRARY_SIZE {
+            let q = random_q(hand, rng);
+            let Ok(poses) = hand.model.forward(&q) else { continue };
+            let tips: Vec<(Vector3<f64>, Option<Vector3<f64>>)> = hand
+                .fingers
+                .iter()
+                .map(|f| (f.tip_in_root(&poses).coords, f.direction().map(|d| poses[f.link].rotation * d)))
+                .collect();
+            let mut pairs = vec![(0.0, 0.0); fingers * fingers];
+            for (f, (pf, df)) in tips.iter().enumerate() {
+                for (g, (pg, dg)) in tips.iter().enumerate() {
+                    let cos = match (df, dg) {
+                        (Some(a), Some(b)) => a.dot(b),
+                        _ => 0.0,
+                    };
+                    pairs[f * fingers + g] = ((pf - pg).norm(), cos);
+                }
+            }
+            library.q.push(q);
+            library.pairs.push(pairs);
+        }
+        library
+    }
+
+    /// The `count` entries that best match the targets for `assignment`, best first,
+    /// with their mismatch (m²).
+    fn best(&self, targets: &[Target], assignment: &[usize], count: usize) -> Vec<(f64, usize)> {
+        let l2 = LIBRARY_DIRECTION_LENGTH * LIBRARY_DIRECTION_LENGTH;
+        // The targets' pairs: (index into an entry's table, distance, cosine weight, cosine).
+        let mut wanted = Vec::new();
+        for i in 0..targets.len() {
+            for j in i + 1..targets.len() {
+                let distance = (targets[i].point - targets[j].point).norm();
+                let (weight, cos) = match (targets[i].inward, targets[j].inward) {
+                    (Some(a), Some(b)) => (l2, a.dot(&b)),
+                    _ => (0.0, 0.0),
+                };
+                wanted.push((assignment[i] * self.fingers + assignment[j], distance, weight, cos));
+            }
+        }
+        let mut scored: Vec<(f64, usize)> = self
+            .pairs
+            .iter()
+            .enumerate()
+            .map(|(e, pairs)| {
+                let score = wanted
+                    .iter()
+                    .map(|&(k, d, w, c)| (pairs[k].0 - d).powi(2) + w * (pairs[k].1 - c).powi(2))
+                    .sum::<f64>();
+                (score, e)
+            })
+            .collect();
+        let count = count.min(scored.len());
+        if count == 0 {
+            return Vec::new();
+        }
+        scored.select_nth_unstable_by(count - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        scored.truncate(count);
+        scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        scored
+    }
 }
 
 /// Where a finger must go: the tip point's target, the inward normal for a tip with a
@@ -134,17 +224,21 @@ impl IkSolver {
                 }
             }
         }
-        let mid: Vec<f64> = hand
-            .model
-            .limits()
-            .iter()
-            .map(|&(lo, hi)| if lo.is_finite() && hi.is_finite() { 0.5 * (lo + hi) } else { 0.0 })
-            .collect();
-        let mid_tips = match hand.model.forward(&mid) {
-            Ok(poses) => hand.fingers.iter().map(|f| f.tip_in_root(&poses).coords).collect(),
-            Err(_) => vec![Vector3::zeros(); hand.fingers.len()],
-        };
-        Self { hand, config, span, mid_tips }
+        let library = Library::new(&hand, &mut rng);
+        Self { hand, config, span, library }
+    }
+
+    fn targets(&self, contacts: &[Contact], assignment: &[usize]) -> Vec<Target> {
+        let fingers = assignment.iter().map(|&f| &self.hand.fingers[f]);
+        fingers.zip(contacts).map(|(f, c)| target(f, c, self.config.normal_tolerance)).collect()
+    }
+
+    /// The starting joint vectors of the first restarts for an assignment, best first,
+    /// with the best mismatch.
+    fn library_starts(&self, contacts: &[Contact], assignment: &[usize]) -> (f64, Vec<Vec<f64>>) {
+        let best = self.library.best(&self.targets(contacts, assignment), assignment, LIBRARY_STARTS);
+        let score = best.first().map_or(f64::INFINITY, |b| b.0);
+        (score, best.into_iter().map(|(_, e)| self.library.q[e].clone()).collect())
     }
 
     /// The hand.
@@ -167,8 +261,7 @@ impl IkSolver {
         q0: Vec<f64>,
     ) -> Option<(HandConfiguration, bool)> {
         let fingers: Vec<&Finger> = assignment.iter().map(|&f| &self.hand.fingers[f]).collect();
-        let targets: Vec<Target> =
-            fingers.iter().zip(contacts).map(|(f, c)| target(f, c, self.config.normal_tolerance)).collect();
+        let targets = self.targets(contacts, assignment);
         let model = &self.hand.model;
         let limits = model.limits();
         let mut q = q0;
@@ -247,6 +340,7 @@ impl IkSolver {
         let (mut r, mut jac, mut wp, mut wn) = residual(&palm, &q)?;
         let mut cost = r.norm_squared();
         let mut lambda = 1e-3;
+        let mut normal: Option<(DMatrix<f64>, DVector<f64>)> = None;
         let ok = |wp: f64, (_, excess): (f64, f64)| wp <= self.config.position_tolerance && excess <= 0.0;
         for iteration in 0..self.config.max_iterations {
             if ok(wp, wn) && wp <= 0.1 * self.config.position_tolerance {
@@ -257,13 +351,23 @@ impl IkSolver {
             if iteration == self.config.max_iterations / 3 && wp > ABANDON_RESIDUAL {
                 break;
             }
-            let jtj = jac.transpose() * &jac;
-            let g = jac.transpose() * &r;
+            // The normal equations change only when a step is accepted.
+            if normal.is_none() {
+                normal = Some((jac.tr_mul(&jac), jac.tr_mul(&r)));
+            }
+            let (jtj, g) = normal.as_ref().expect("just set");
             let mut a = jtj.clone();
             for d in 0..a.nrows() {
                 a[(d, d)] += lambda * (jtj[(d, d)] + 1e-9);
             }
-            let Some(step) = a.lu().solve(&(-g)) else { break };
+            // Damped JᵀJ is symmetric positive definite: Cholesky, LU if rounding says not.
+            let step = match a.clone().cholesky() {
+                Some(ch) => ch.solve(&(-g)),
+                None => match a.lu().solve(&(-g)) {
+                    Some(step) => step,
+                    None => break,
+                },
+            };
             let v = Vector3::new(step[0], step[1], step[2]);
             let om = Vector3::new(step[3], step[4], step[5]);
             let trial_palm = Isometry3::from_parts(
@@ -275,6 +379,7 @@ impl IkSolver {
             let c2 = r2.norm_squared();
             if c2 < cost {
                 (palm, q, r, jac, wp, wn, cost) = (trial_palm, trial_q, r2, j2, wp2, wn2, c2);
+                normal = None;
                 lambda = (lambda / 3.0).max(1e-9);
             } else {
                 lambda *= 4.0;
@@ -297,8 +402,10 @@ impl IkSolver {
     pub fn solve_assigned(&self, contacts: &[Contact], assignment: &[usize]) -> Result<HandConfiguration, Rejection> {
         let mut rng = ChaCha8Rng::seed_from_u64(self.config.seed);
         let mut best: Option<HandConfiguration> = None;
+        let (_, mut starts) = self.library_starts(contacts, assignment);
+        starts.reverse();
         for _ in 0..self.config.restarts.max(1) {
-            let q0 = random_q(&self.hand, &mut rng);
+            let q0 = starts.pop().unwrap_or_else(|| random_q(&self.hand, &mut rng));
             if let Some((c, ok)) = self.solve_from(contacts, assignment, q0) {
                 if ok {
                     return Ok(c);
@@ -421,16 +528,14 @@ impl HandConfigurator for IkSolver {
                 }
             }
         }
-        // Rank assignments by the rigid-fit error of the mid-range configuration.
-        let mut ranked: Vec<(f64, Vec<usize>)> = assignments(n_fingers, contacts.len())
+        // Rank assignments by how well the best library entry's fingertips match the
+        // contacts' shape.
+        let mut ranked: Vec<(f64, Vec<usize>, Vec<Vec<f64>>)> = assignments(n_fingers, contacts.len())
             .into_iter()
             .map(|a| {
-                let from: Vec<Vector3<f64>> = a.iter().map(|&f| self.mid_tips[f]).collect();
-                let to: Vec<Vector3<f64>> = contacts.iter().map(|c| c.point().coords).collect();
-                let t = kabsch(&from, &to);
-                let err: f64 =
-                    from.iter().zip(&to).map(|(p, q)| (t * Point3::from(*p) - Point3::from(*q)).norm_squared()).sum();
-                (err, a)
+                let (score, mut starts) = self.library_starts(contacts, &a);
+                starts.reverse();
+                (score, a, starts)
             })
             .collect();
         ranked.sort_by(|x, y| x.0.total_cmp(&y.0));
@@ -442,8 +547,8 @@ impl HandConfigurator for IkSolver {
             .collect();
         let mut best = f64::INFINITY;
         for _ in 0..self.config.restarts.max(1) {
-            for ((_, a), rng) in ranked.iter().zip(rngs.iter_mut()) {
-                let q0 = random_q(&self.hand, rng);
+            for ((_, a, starts), rng) in ranked.iter_mut().zip(rngs.iter_mut()) {
+                let q0 = starts.pop().unwrap_or_else(|| random_q(&self.hand, rng));
                 if let Some((c, ok)) = self.solve_from(contacts, a, q0) {
                     if ok {
                         return Ok(c);
@@ -453,5 +558,30 @@ impl HandConfigurator for IkSolver {
             }
         }
         Err(self.unreachable(contacts, best))
+    }
+}
+
+#[cfg(test)]
+mod library_tests {
+    use super::*;
+
+    #[test]
+    fn the_library_finds_the_entry_whose_fingertips_made_the_contacts() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../hands/dlr_hand_ii");
+        let hand = Hand::load(root).unwrap();
+        let solver = IkSolver::new(hand.clone(), IkConfig::default());
+        let assignment: Vec<usize> = (0..hand.fingers.len()).collect();
+        for entry in [0, 17, 1000] {
+            // The entry's own contacts, moved and turned: the shape is rigid-invariant.
+            let palm = Isometry3::new(Vector3::new(0.3, -0.1, 0.2), Vector3::new(1.0, 2.0, -0.5));
+            let contacts = hand.pad_contacts(&solver.library.q[entry], &palm).unwrap();
+            let targets = solver.targets(&contacts, &assignment);
+            let best = solver.library.best(&targets, &assignment, LIBRARY_STARTS);
+            assert_eq!(best[0].1, entry, "{best:?}");
+            assert!(best[0].0 < 1e-20 && best[1].0 > best[0].0, "{best:?}");
+            // And the solve from it converges at once.
+            let c = solver.solve_assigned(&contacts, &assignment).unwrap();
+            assert!(c.position_residual <= 1e-4);
+        }
     }
 }

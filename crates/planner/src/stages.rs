@@ -73,7 +73,8 @@ pub struct HandContacts {
     postures: Vec<Vec<f64>>,
     /// Largest distance of a pad from the surface to snap it there, in m.
     pub snap: f64,
-    /// Largest angle between a pad's normal and the inward surface normal, in rad.
+    /// Largest angle between a pad's normal and the inward surface normal, in rad (a
+    /// rounded tip uses its own cone).
     pub snap_angle: f64,
     /// Palm poses tried per candidate.
     pub pose_tries: usize,
@@ -515,11 +516,12 @@ impl ContactGenerator for HandContacts {
             };
             return Ok(Candidate { grasp, hint: Some(hint) });
         }
+        let widest = self.hand.fingers.iter().map(|f| f.cone(self.snap_angle)).fold(0.0, f64::max);
         Err(format!(
             "no palm pose in {} put every fingertip within {:.0} mm of the surface, facing it within {:.0}°",
             self.pose_tries,
             self.snap * 1e3,
-            self.snap_angle.to_degrees()
+            widest.to_degrees()
         ))
     }
 }
