@@ -677,7 +677,7 @@ impl Checker {
     /// with its own depth. Returns the allowance that applied and the collision.
     ///
     /// Most pieces are settled by cheap bounded distance queries (see
-    /// [`Self::piece_is_clear`]); the others go to the exact segment–mesh test of
+    /// [`Self::probe_piece`]); the others go to the exact segment–mesh test of
     /// [`Self::segment_hit`].
     fn capsule_verdict(
         &self,

@@ -349,6 +349,8 @@ proptest::proptest! {
         proptest::prop_assume!(margin.abs() > 5e-5);
         let verdict = checker.check(&grasp, &config);
         proptest::prop_assert_eq!(verdict.is_err(), margin > 0.0, "margin {} m: {:?}", margin, verdict);
+        let clear = checker.is_clear_on(&grasp, &config, &[true]).unwrap();
+        proptest::prop_assert_eq!(clear, verdict.is_ok());
         let report = checker.report(&grasp, &config).unwrap();
         proptest::prop_assert_eq!(report[0].collision.clone(), verdict.err());
     }

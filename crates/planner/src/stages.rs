@@ -45,11 +45,12 @@ impl ContactGenerator for SurfaceContacts {
 /// Stage 1, driven by the hand: one contact per finger, in finger order, found by posing
 /// the hand. The thumb's contact is uniform on the surface; a random joint vector and the
 /// best of [`ROLLS`] random rolls about the surface normal pose the palm so that the
-/// thumb's pad lies on it, facing in, with the palm outside. Each other finger then moves
-/// its own joints in [`CLOSE_STEPS`] steps along a straight line in joint space
-/// between two random joint vectors (up to `finger_tries` such lines) until its pad is within `snap` of the surface and faces
-/// it within `snap_angle`; its contact is the nearest surface point. The configuration
-/// found is the IK's starting point.
+/// thumb's pad lies on it, facing in, with the palm outside (a rounded tip touches with a
+/// random point of its cone). Each other finger then moves its own joints in
+/// [`CLOSE_STEPS`] steps along a straight line in joint space between two random joint
+/// vectors (up to `finger_tries` such lines) until its pad is within `snap` of the
+/// surface and faces it within `snap_angle` (a rounded tip: within its cone); its contact
+/// is the nearest surface point. The configuration found is the IK's starting point.
 ///
 /// The contacts are random on the surface, but not uniform: they are where this hand's
 /// fingertips land. [`SurfaceContacts`] is the chapter's uniform generator.
