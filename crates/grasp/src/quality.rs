@@ -74,11 +74,12 @@ impl Quality {
 pub struct QualityReport {
     /// The verdict and its bounds.
     pub quality: Quality,
-    /// Refinement steps taken after the initial hull.
+    /// Refinement steps taken after the initial hull (for a force-closure decision
+    /// without a hull, the support queries of that decision).
     pub iterations: usize,
-    /// Vertices of the final inner hull.
+    /// Vertices of the final inner hull (or of the decision's simplex).
     pub n_vertices: usize,
-    /// Facets of the final inner hull.
+    /// Facets of the final inner hull (or of the decision's simplex).
     pub n_facets: usize,
 }
 

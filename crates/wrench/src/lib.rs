@@ -21,6 +21,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod closure;
 pub mod cone;
 pub mod gws;
 pub mod quality;

@@ -183,6 +183,16 @@ pub fn ball_quality<S: Support>(
         let (direction, support) = if hp <= hm { (u, hp) } else { (-u, hm) };
         return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
     }
+    // Force closure alone: Wolfe's minimum-norm-point iteration usually decides it with
+    // a few support queries and no hull; where it cannot, the hull does.
+    let closure_only = match config.goal {
+        Goal::ForceClosure => true,
+        Goal::Threshold(t) => t <= config.zero_support,
+        Goal::Value => false,
+    };
+    if closure_only && let Some(decided) = crate::closure::force_closure(space, &initial, center, config.zero_support) {
+        return Ok(decided);
+    }
     let mut hull = initial_hull(space, initial, config)?;
     let mut upper = f64::INFINITY;
     let mut lower = 0.0f64;

@@ -427,7 +427,10 @@ fn goals_settle_early_with_valid_bounds() {
         for goal in [Goal::ForceClosure, Goal::Threshold(0.05), Goal::Threshold(0.2)] {
             let e = full.with_config(QualityConfig { goal, ..QualityConfig::default() }).try_quality(&grasp).unwrap();
             assert_eq!(e.quality.is_force_closure(), v.quality.is_force_closure(), "{goal:?}");
-            assert!(e.iterations <= v.iterations);
+            // (A force-closure decision counts support queries without a hull instead.)
+            if goal != Goal::ForceClosure {
+                assert!(e.iterations <= v.iterations);
+            }
             let b = e.quality.bounds();
             assert!(b.lower <= q.upper * (1.0 + 1e-9) && q.lower <= b.upper * (1.0 + 1e-9), "{goal:?}: {b:?} vs {q:?}");
             if let (Goal::Threshold(t), Quality::ForceClosure(_)) = (goal, e.quality) {
@@ -533,4 +536,55 @@ fn contacts_on_one_face_are_not_force_closure_for_any_goal() {
         let q = e.try_quality(&grasp).unwrap().quality;
         assert!(!q.is_force_closure(), "{goal:?}: {q:?}");
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(64), ..ProptestConfig::default() })]
+
+    /// Wolfe's force-closure decision against the hull algorithm run to convergence: the
+    /// same verdict wherever both decide, and bounds that bracket the converged value.
+    #[test]
+    fn wolfe_force_closure_agrees_with_the_hull(seed in any::<u64>(), k in 2usize..6, mu_v in 0.1f64..1.5, cx in -0.5f64..0.5) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, k);
+        let gws = GraspWrenchSpace::new(&grasp, mu(mu_v), &reference());
+        let initial = gws.edge_wrenches(4, EdgeConvention::UnitNorm);
+        let c = Wrench::new(cx, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let full = ball_quality(&gws, initial.clone(), &c, &QualityConfig { rel_tol: 1e-6, ..QualityConfig::default() }).unwrap();
+        let Some(fast) = closure::force_closure(&gws, &initial, &c, quality::DEFAULT_ZERO_SUPPORT) else {
+            return Ok(());
+        };
+        match (fast.quality, full.quality) {
+            (Quality::ForceClosure(f), Quality::ForceClosure(h)) => {
+                prop_assert!(f.lower <= h.upper * (1.0 + 1e-9) && h.lower <= f.upper * (1.0 + 1e-9), "{:?} vs {:?}", f, h);
+            }
+            (Quality::NotForceClosure(w), Quality::NotForceClosure(_)) => {
+                prop_assert!(w.support <= quality::DEFAULT_ZERO_SUPPORT);
+                prop_assert!((gws.support(&w.direction).0 - w.support).abs() <= 1e-12);
+            }
+            (f, Quality::Undecided(_)) => prop_assert!(true, "{:?}", f),
+            (f, h) => prop_assert!(false, "Wolfe {:?}, hull {:?}", f, h),
+        }
+    }
+}
+
+#[test]
+fn wolfe_decides_most_random_grasps() {
+    // The fast path must be the usual one: on random sphere grasps it decides at least
+    // 95 % by itself.
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let (mut decided, mut fc, n) = (0, 0, 400);
+    for i in 0..n {
+        let grasp = sphere_grasp(&mut rng, 3 + i % 3);
+        let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
+        if let Some(r) =
+            closure::force_closure(&gws, &gws.edge_wrenches(4, EdgeConvention::UnitNorm), &Wrench::zeros(), 1e-12)
+        {
+            decided += 1;
+            fc += r.quality.is_force_closure() as usize;
+        }
+    }
+    println!("Wolfe decided {decided} of {n} ({fc} force closure)");
+    assert!(decided * 100 >= 95 * n, "{decided} of {n}");
+    assert!(fc > n / 4 && fc < decided, "both verdicts occur: {fc}");
 }
