@@ -165,7 +165,7 @@ fn enclosing(simplex: &[Wrench], center: &Wrench, upper: f64, zero_support: f64,
         let offset = at_origin / length;
         lower = lower.min(offset / (1.0 + normal.dot(center)));
     }
-    (lower > zero_support && lower <= upper).then(|| QualityReport {
+    (lower > zero_support && lower <= upper).then_some(QualityReport {
         quality: Quality::ForceClosure(Bounds { lower, upper }),
         iterations: step,
         n_vertices: 7,
