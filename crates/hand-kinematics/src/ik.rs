@@ -21,6 +21,14 @@ pub const ABANDON_RESIDUAL: f64 = 0.01;
 /// is smaller.
 pub const NORMAL_MARGIN: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
+/// The first restarts of a solve (this many) give up sooner, by [`HASTE`]: most
+/// converge fast from a good start, and the patient restarts after them catch the rest.
+pub const HASTY_RESTARTS: usize = 16;
+
+/// For the hasty restarts: (iteration, residual in m) — a restart whose worst fingertip
+/// is still farther off than the residual at that iteration is abandoned.
+pub const HASTE: [(usize, f64); 2] = [(12, 0.004), (40, 0.0005)];
+
 /// Half-width of the joint perturbation of [`IkSolver::configure_near`]'s restarts, in
 /// rad (or m for prismatic joints).
 pub const NEAR_SPREAD: f64 = 0.15;
@@ -259,6 +267,7 @@ impl IkSolver {
         contacts: &[Contact],
         assignment: &[usize],
         q0: Vec<f64>,
+        patient: bool,
     ) -> Option<(HandConfiguration, bool)> {
         let fingers: Vec<&Finger> = assignment.iter().map(|&f| &self.hand.fingers[f]).collect();
         let targets = self.targets(contacts, assignment);
@@ -348,7 +357,8 @@ impl IkSolver {
             }
             // A restart still a centimetre off after a third of its budget is in the wrong
             // basin: give it up for the next one.
-            if iteration == self.config.max_iterations / 3 && wp > ABANDON_RESIDUAL {
+            let hasty = !patient && HASTE.iter().any(|&(after, residual)| iteration == after && wp > residual);
+            if hasty || (iteration == self.config.max_iterations / 3 && wp > ABANDON_RESIDUAL) {
                 break;
             }
             // The normal equations change only when a step is accepted.
@@ -404,9 +414,9 @@ impl IkSolver {
         let mut best: Option<HandConfiguration> = None;
         let (_, mut starts) = self.library_starts(contacts, assignment);
         starts.reverse();
-        for _ in 0..self.config.restarts.max(1) {
+        for restart in 0..self.config.restarts.max(1) {
             let q0 = starts.pop().unwrap_or_else(|| random_q(&self.hand, &mut rng));
-            if let Some((c, ok)) = self.solve_from(contacts, assignment, q0) {
+            if let Some((c, ok)) = self.solve_from(contacts, assignment, q0, restart >= HASTY_RESTARTS) {
                 if ok {
                     return Ok(c);
                 }
@@ -476,7 +486,7 @@ impl HandConfigurator for IkSolver {
             return self.configure(grasp);
         }
         let mut best = f64::INFINITY;
-        if let Some((c, ok)) = self.solve_from(contacts, &hint.assignment, hint.joints.clone()) {
+        if let Some((c, ok)) = self.solve_from(contacts, &hint.assignment, hint.joints.clone(), true) {
             if ok {
                 return Ok(c);
             }
@@ -494,7 +504,7 @@ impl HandConfigurator for IkSolver {
                 .zip(&limits)
                 .map(|(&x, &(lo, hi))| (x + rng.random_range(-NEAR_SPREAD..NEAR_SPREAD)).clamp(lo, hi))
                 .collect();
-            if let Some((c, ok)) = self.solve_from(contacts, &hint.assignment, q0) {
+            if let Some((c, ok)) = self.solve_from(contacts, &hint.assignment, q0, true) {
                 if ok {
                     return Ok(c);
                 }
@@ -546,10 +556,10 @@ impl HandConfigurator for IkSolver {
             .map(|i| ChaCha8Rng::seed_from_u64(self.config.seed ^ (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15)))
             .collect();
         let mut best = f64::INFINITY;
-        for _ in 0..self.config.restarts.max(1) {
+        for restart in 0..self.config.restarts.max(1) {
             for ((_, a, starts), rng) in ranked.iter_mut().zip(rngs.iter_mut()) {
                 let q0 = starts.pop().unwrap_or_else(|| random_q(&self.hand, rng));
-                if let Some((c, ok)) = self.solve_from(contacts, a, q0) {
+                if let Some((c, ok)) = self.solve_from(contacts, a, q0, restart >= HASTY_RESTARTS) {
                     if ok {
                         return Ok(c);
                     }
