@@ -130,10 +130,10 @@ fn pose(iso: &Isometry3<f64>) -> Pose {
 }
 
 /// The object as a collision mesh, built once: parry's BVH over its triangles and the
-/// pseudo-normals of an oriented mesh for inside tests.
+/// pseudo-normals of an oriented mesh for inside tests. Clones share them.
 #[derive(Clone)]
 pub struct ObjectCollider {
-    mesh: TriMesh,
+    mesh: std::sync::Arc<TriMesh>,
     aabb: Aabb,
     closed: bool,
 }
@@ -162,7 +162,7 @@ impl ObjectCollider {
         let tri = TriMesh::with_flags(vertices, mesh.triangles().to_vec(), flags)
             .map_err(|e| Error::ObjectMesh { message: format!("{e:?}") })?;
         let aabb = tri.local_aabb();
-        Ok(Self { mesh: tri, aabb, closed })
+        Ok(Self { mesh: std::sync::Arc::new(tri), aabb, closed })
     }
 
     /// Whether the mesh is closed (watertight), so that "inside" is the solid.
@@ -539,7 +539,7 @@ impl Checker {
     /// `radius / 2` apart gives the depth.
     fn segment_hit(&self, a: Point3<f64>, b: Point3<f64>, radius: f64, sd: f64) -> Option<Hit> {
         let tol = self.config.penetration_tolerance;
-        let mesh = &self.object.mesh;
+        let mesh = &*self.object.mesh;
         let axis = parry3d_f64::shape::Segment::new(point(&a), point(&b));
         // parry's exact segment–mesh closest points, within r + tol.
         match query::closest_points(&Pose::IDENTITY, mesh, &Pose::IDENTITY, &axis, radius + tol).ok()? {
@@ -597,7 +597,7 @@ impl Checker {
             // Wholly inside: no triangle is touched, so parry would say "no intersection".
             return Some(Hit { depth: -sd + s.inner, surface, inside: true });
         }
-        let mesh = &self.object.mesh;
+        let mesh = &*self.object.mesh;
         let crossing = |(depth, surface): (f64, Point3<f64>)| Some(Hit { depth, surface, inside: false });
         match s.core {
             Core::Ball { radius } => Some(Hit { depth: radius - sd, surface, inside: false }),
