@@ -410,6 +410,26 @@ pub fn evaluate_with_object(
     (0..input.grasps.len()).map(|i| evaluate_ows(input, i, options, object, exact.as_ref())).collect()
 }
 
+/// A fingertip's contact geometry in words, lengths in mm, in its tip link's frame.
+fn tip_text(tip: &hand_kinematics::Tip) -> String {
+    use hand_kinematics::Tip;
+    let v = |a: &[f64; 3]| format!("[{:.1}, {:.1}, {:.1}]", a[0] * 1e3, a[1] * 1e3, a[2] * 1e3);
+    let d = |a: &[f64; 3]| format!("[{:.2}, {:.2}, {:.2}]", a[0], a[1], a[2]);
+    match tip {
+        Tip::Pad { point, normal, radius } => {
+            format!("pad at {} mm facing {}, radius {:.1} mm", v(point), d(normal), radius * 1e3)
+        }
+        Tip::Sphere { center, radius } => format!("sphere at {} mm, radius {:.1} mm", v(center), radius * 1e3),
+        Tip::Rounded { center, radius, normal, cone } => format!(
+            "rounded at {} mm, radius {:.1} mm, within {:.0}° of {}",
+            v(center),
+            radius * 1e3,
+            cone.to_degrees(),
+            d(normal)
+        ),
+    }
+}
+
 fn verdict_of(q: &Quality) -> &'static str {
     match q {
         Quality::ForceClosure(_) => "force_closure",
@@ -633,8 +653,8 @@ pub struct HandInfo {
     pub dofs: usize,
     /// Movable joints, mimics included.
     pub movable: usize,
-    /// Fingertips from the sidecar: `(finger, link, thumb, max force N)`.
-    pub fingertips: Vec<(String, String, bool, f64)>,
+    /// Fingertips from the sidecar: `(finger, link, thumb, max force N, contact geometry)`.
+    pub fingertips: Vec<(String, String, bool, f64, String)>,
     /// Leaf links: fingertip candidates when there is no sidecar.
     pub leaf_links: Vec<String>,
     /// Problems worth knowing: missing meshes, zero-range joints, no sidecar.
@@ -687,7 +707,10 @@ impl HandInfo {
             fingertips: h.hand.as_ref().map_or_else(Vec::new, |x| {
                 x.fingers
                     .iter()
-                    .map(|f| (f.spec.name.clone(), f.spec.tip_link.clone(), f.spec.thumb, f.spec.max_force))
+                    .map(|f| {
+                        let (name, link) = (f.spec.name.clone(), f.spec.tip_link.clone());
+                        (name, link, f.spec.thumb, f.spec.max_force, tip_text(&f.spec.tip))
+                    })
                     .collect()
             }),
             leaf_links: m.leaf_links().into_iter().map(name_of).collect(),
@@ -707,8 +730,8 @@ impl HandInfo {
             let mimic = j.mimic.as_ref().map_or(String::new(), |(t, k, o)| format!(" mimics {t} ×{k} {o:+}"));
             s += &format!("  joint {:28} {:10}{range}{mimic}  {} -> {}\n", j.name, j.kind, j.parent, j.child);
         }
-        for (f, l, thumb, force) in &self.fingertips {
-            s += &format!("  finger {f:10} tip {l}{} max {force} N\n", if *thumb { " (thumb)" } else { "" });
+        for (f, l, thumb, force, tip) in &self.fingertips {
+            s += &format!("  finger {f:10} tip {l}{} max {force} N, {tip}\n", if *thumb { " (thumb)" } else { "" });
         }
         s += &format!("  leaf links: {}\n", self.leaf_links.join(", "));
         for w in &self.warnings {
