@@ -81,10 +81,11 @@ pub struct IkSolver {
 struct Library {
     q: Vec<Vec<f64>>,
     fingers: usize,
-    /// Per entry, for each pair of fingers `(f, g)` at `f * fingers + g`: the distance
-    /// of their tip points (m) and the cosine between their tip directions (0 when one
-    /// has none).
-    pairs: Vec<Vec<(f64, f64)>>,
+    /// For each pair of fingers `(f, g)` at `f * fingers + g`, over the entries: the
+    /// distance of their tip points (m) and the cosine between their tip directions (0
+    /// when one has none).
+    distances: Vec<Vec<f64>>,
+    cosines: Vec<Vec<f64>>,
 }
 
 /// Random configurations in an [`IkSolver`]'s library of starting points.
@@ -102,7 +103,12 @@ const LIBRARY_DIRECTION_LENGTH: f64 = 0.02;
 impl Library {
     fn new(hand: &Hand, rng: &mut ChaCha8Rng) -> Self {
         let fingers = hand.fingers.len();
-        let mut library = Self { fingers, ..Self::default() };
+        let mut library = Self {
+            fingers,
+            distances: vec![Vec::new(); fingers * fingers],
+            cosines: vec![Vec::new(); fingers * fingers],
+            ..Self::default()
+        };
         for _ in 0..LIBRARY_SIZE {
             let q = random_q(hand, rng);
             let Ok(poses) = hand.model.forward(&q) else { continue };
@@ -111,18 +117,17 @@ impl Library {
                 .iter()
                 .map(|f| (f.tip_in_root(&poses).coords, f.direction().map(|d| poses[f.link].rotation * d)))
                 .collect();
-            let mut pairs = vec![(0.0, 0.0); fingers * fingers];
             for (f, (pf, df)) in tips.iter().enumerate() {
                 for (g, (pg, dg)) in tips.iter().enumerate() {
                     let cos = match (df, dg) {
                         (Some(a), Some(b)) => a.dot(b),
                         _ => 0.0,
                     };
-                    pairs[f * fingers + g] = ((pf - pg).norm(), cos);
+                    library.distances[f * fingers + g].push((pf - pg).norm());
+                    library.cosines[f * fingers + g].push(cos);
                 }
             }
             library.q.push(q);
-            library.pairs.push(pairs);
         }
         library
     }
@@ -143,26 +148,22 @@ impl Library {
                 wanted.push((assignment[i] * self.fingers + assignment[j], distance, weight, cos));
             }
         }
-        let mut scored: Vec<(f64, usize)> = self
-            .pairs
-            .iter()
-            .enumerate()
-            .map(|(e, pairs)| {
-                let score = wanted
-                    .iter()
-                    .map(|&(k, d, w, c)| (pairs[k].0 - d).powi(2) + w * (pairs[k].1 - c).powi(2))
-                    .sum::<f64>();
-                (score, e)
-            })
-            .collect();
-        let count = count.min(scored.len());
-        if count == 0 {
-            return Vec::new();
+        let mut scores = vec![0.0; self.q.len()];
+        for &(k, d, w, c) in &wanted {
+            for ((score, x), y) in scores.iter_mut().zip(&self.distances[k]).zip(&self.cosines[k]) {
+                *score += (x - d) * (x - d) + w * (y - c) * (y - c);
+            }
         }
-        scored.select_nth_unstable_by(count - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        scored.truncate(count);
-        scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        scored
+        // The best `count`, sorted; a later entry with an equal score ranks after.
+        let mut best: Vec<(f64, usize)> = Vec::with_capacity(count + 1);
+        for (e, &score) in scores.iter().enumerate() {
+            if best.len() < count || best.last().is_some_and(|&(worst, _)| score < worst) {
+                let at = best.partition_point(|&(s, _)| s <= score);
+                best.insert(at, (score, e));
+                best.truncate(count);
+            }
+        }
+        best
     }
 }
 
@@ -180,6 +181,65 @@ fn target(finger: &Finger, c: &Contact, pad_tolerance: f64) -> Target {
     let point = c.point().coords + n * finger.tip_offset();
     let inward = finger.direction().map(|_| -n);
     Target { point, inward, tolerance: finger.cone(pad_tolerance) }
+}
+
+/// `(JᵀJ, Jᵀr)` from column dot products, the symmetric half computed once.
+fn normal_equations(jac: &DMatrix<f64>, r: &DVector<f64>) -> (DMatrix<f64>, DVector<f64>) {
+    let n = jac.ncols();
+    let mut jtj = DMatrix::zeros(n, n);
+    let mut g = DVector::zeros(n);
+    for a in 0..n {
+        let ca = jac.column(a);
+        g[a] = ca.dot(r);
+        for b in a..n {
+            let x = ca.dot(&jac.column(b));
+            jtj[(a, b)] = x;
+            jtj[(b, a)] = x;
+        }
+    }
+    (jtj, g)
+}
+
+/// Solves `a x = b` for a symmetric positive definite `a` by an in-place Cholesky
+/// factorisation (`a = L Lᵀ`, the lower triangle overwritten); `None` when a pivot is
+/// not positive (then `a` is not positive definite to rounding).
+fn cholesky_solve(mut a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
+    let n = a.nrows();
+    for j in 0..n {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= a[(j, k)] * a[(j, k)];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return None;
+        }
+        let d = d.sqrt();
+        a[(j, j)] = d;
+        for i in j + 1..n {
+            let mut x = a[(i, j)];
+            for k in 0..j {
+                x -= a[(i, k)] * a[(j, k)];
+            }
+            a[(i, j)] = x / d;
+        }
+    }
+    // L y = b, then Lᵀ x = y.
+    let mut x = b.clone();
+    for i in 0..n {
+        let mut v = x[i];
+        for k in 0..i {
+            v -= a[(i, k)] * x[k];
+        }
+        x[i] = v / a[(i, i)];
+    }
+    for i in (0..n).rev() {
+        let mut v = x[i];
+        for k in i + 1..n {
+            v -= a[(k, i)] * x[k];
+        }
+        x[i] = v / a[(i, i)];
+    }
+    Some(x)
 }
 
 /// The residual vector and its Jacobian at a palm pose and joint vector, with the worst
@@ -363,17 +423,20 @@ impl IkSolver {
             }
             // The normal equations change only when a step is accepted.
             if normal.is_none() {
-                normal = Some((jac.tr_mul(&jac), jac.tr_mul(&r)));
+                normal = Some(normal_equations(&jac, &r));
             }
             let (jtj, g) = normal.as_ref().expect("just set");
-            let mut a = jtj.clone();
-            for d in 0..a.nrows() {
-                a[(d, d)] += lambda * (jtj[(d, d)] + 1e-9);
-            }
+            let damped = || {
+                let mut a = jtj.clone();
+                for d in 0..a.nrows() {
+                    a[(d, d)] += lambda * (jtj[(d, d)] + 1e-9);
+                }
+                a
+            };
             // Damped JᵀJ is symmetric positive definite: Cholesky, LU if rounding says not.
-            let step = match a.clone().cholesky() {
-                Some(ch) => ch.solve(&(-g)),
-                None => match a.lu().solve(&(-g)) {
+            let step = match cholesky_solve(damped(), &-g) {
+                Some(step) => step,
+                None => match damped().lu().solve(&(-g)) {
                     Some(step) => step,
                     None => break,
                 },
@@ -574,6 +637,34 @@ impl HandConfigurator for IkSolver {
 #[cfg(test)]
 mod library_tests {
     use super::*;
+
+    proptest::proptest! {
+        /// The hand-written Cholesky solve and normal equations against nalgebra's LU and
+        /// matrix products, on random least-squares problems.
+        #[test]
+        fn normal_equations_and_cholesky_match_nalgebra(seed in 0u64..1000, rows in 6usize..30, cols in 1usize..20) {
+            use rand::RngExt;
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let jac = DMatrix::from_fn(rows, cols, |_, _| rng.random_range(-1.0..1.0));
+            let r = DVector::from_fn(rows, |_, _| rng.random_range(-1.0..1.0));
+            let (jtj, g) = normal_equations(&jac, &r);
+            proptest::prop_assert!((&jtj - jac.tr_mul(&jac)).norm() <= 1e-12 * (1.0 + jtj.norm()));
+            proptest::prop_assert!((&g - jac.tr_mul(&r)).norm() <= 1e-12 * (1.0 + g.norm()));
+            let mut a = jtj.clone();
+            for d in 0..cols {
+                a[(d, d)] += 1e-3 * (jtj[(d, d)] + 1e-9);
+            }
+            let x = cholesky_solve(a.clone(), &g).expect("damped JᵀJ is positive definite");
+            let y = a.clone().lu().solve(&g).expect("non-singular");
+            proptest::prop_assert!((&x - &y).norm() <= 1e-8 * (1.0 + y.norm()), "{} vs {}", x, y);
+        }
+    }
+
+    #[test]
+    fn cholesky_refuses_an_indefinite_matrix() {
+        let a = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
+        assert!(cholesky_solve(a, &DVector::from_row_slice(&[1.0, 1.0])).is_none());
+    }
 
     #[test]
     fn the_library_finds_the_entry_whose_fingertips_made_the_contacts() {
