@@ -162,29 +162,33 @@ pub fn cone2() -> Primitive {
 
 /// A champagne flute: foot, stem and a hollow bowl with a 2 mm wall.
 pub fn glass() -> Primitive {
-    let profile = [
-        (0.0, 0.0),
-        (0.035, 0.0),
-        (0.035, 0.003),
-        (0.006, 0.008),
-        (0.004, 0.012),
-        (0.004, 0.085),
-        (0.012, 0.095),
-        (0.024, 0.115),
-        (0.030, 0.150),
-        (0.032, 0.210),
-        (0.030, 0.210),
-        (0.028, 0.150),
-        (0.022, 0.117),
-        (0.010, 0.100),
-        (0.0, 0.097),
-    ];
     revolved(
         "glass",
         "champagne glass: foot radius 35 mm, stem radius 4 mm, bowl to 210 mm high with a 2 mm wall",
-        &profile,
+        &GLASS_PROFILE,
     )
 }
+
+/// The glass's profile `(radius, height)` in m, revolved by [`glass`]: up the outside
+/// from the foot's centre to the rim (the first ten points), then down the inside of the
+/// bowl to the axis.
+pub const GLASS_PROFILE: [(f64, f64); 15] = [
+    (0.0, 0.0),
+    (0.035, 0.0),
+    (0.035, 0.003),
+    (0.006, 0.008),
+    (0.004, 0.012),
+    (0.004, 0.085),
+    (0.012, 0.095),
+    (0.024, 0.115),
+    (0.030, 0.150),
+    (0.032, 0.210),
+    (0.030, 0.210),
+    (0.028, 0.150),
+    (0.022, 0.117),
+    (0.010, 0.100),
+    (0.0, 0.097),
+];
 
 /// A solid bottle: body radius 3.5 cm, shoulder, neck radius 1.3 cm, 25 cm high.
 pub fn bottle() -> Primitive {

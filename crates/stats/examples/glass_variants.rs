@@ -12,20 +12,9 @@ use wrench::{Goal, QualityConfig};
 const SAMPLES: usize = 200_000;
 
 fn main() {
-    // The glass's outer profile (crates/object/src/primitives.rs), closed across the rim.
-    let outer = [
-        (0.0, 0.0),
-        (0.035, 0.0),
-        (0.035, 0.003),
-        (0.006, 0.008),
-        (0.004, 0.012),
-        (0.004, 0.085),
-        (0.012, 0.095),
-        (0.024, 0.115),
-        (0.030, 0.150),
-        (0.032, 0.210),
-        (0.0, 0.210),
-    ];
+    // The glass's outer profile, closed across the rim.
+    let mut outer = object::primitives::GLASS_PROFILE[..10].to_vec();
+    outer.push((0.0, outer[9].1));
     let variants = [
         ("glass (bundled: a 2 mm wall, inside surface included)", object::primitives::glass().mesh),
         ("glass with the bowl closed at the rim", object::primitives::revolve(&outer, 128)),
