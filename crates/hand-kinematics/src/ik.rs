@@ -247,10 +247,6 @@ fn cholesky_solve(mut a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>>
 /// (rad).
 type Linearised = (DVector<f64>, DMatrix<f64>, f64, (f64, f64));
 
-fn pad_normal(finger: &Finger) -> Option<Vector3<f64>> {
-    finger.direction()
-}
-
 fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
@@ -341,7 +337,7 @@ impl IkSolver {
             let p = f.tip_in_root(&poses).coords;
             from.push(p);
             to.push(t.point);
-            if let (Some(n), Some(inward)) = (pad_normal(f), t.inward) {
+            if let (Some(n), Some(inward)) = (f.direction(), t.inward) {
                 let nh = poses[f.link].rotation * n;
                 from.push(p - nh * 0.02);
                 to.push(t.point - inward * 0.02);
@@ -376,7 +372,7 @@ impl IkSolver {
                 let jl = rot.matrix() * jq.rows(0, 3);
                 jac.view_mut((row, 6), (3, n)).copy_from(&jl);
                 row += 3;
-                if let (Some(nl), Some(inward)) = (pad_normal(f), t.inward) {
+                if let (Some(nl), Some(inward)) = (f.direction(), t.inward) {
                     let nw = palm.rotation * (poses[f.link].rotation * nl);
                     let angle = nw.dot(&inward).clamp(-1.0, 1.0).acos();
                     worst_n = worst_n.max(angle);

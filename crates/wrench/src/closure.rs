@@ -64,9 +64,10 @@ pub fn force_closure<S: Support>(
             return Some(report);
         }
         upper = upper.min(h / (1.0 + u.dot(center)));
-        // No progress: `w` is no closer to the origin than the simplex's own point along
-        // `u` (rounding); give up rather than cycle.
-        if u.dot(&w) - u.dot(&x) <= 1e-12 * scale || simplex.len() >= 7 {
+        // A full simplex whose nearest point is not the origin means rounding went wrong
+        // in the minor cycle (seven affinely independent points span R⁶): leave it to the
+        // hull. Cycling is bounded by `MAX_STEPS`.
+        if simplex.len() >= 7 {
             return None;
         }
         simplex.push(w);

@@ -562,7 +562,8 @@ proptest! {
                 prop_assert!(w.support <= quality::DEFAULT_ZERO_SUPPORT);
                 prop_assert!((gws.support(&w.direction).0 - w.support).abs() <= 1e-12);
             }
-            (f, Quality::Undecided(_)) => prop_assert!(true, "{:?}", f),
+            // The hull could not decide: any certified verdict of Wolfe's is allowed.
+            (_, Quality::Undecided(_)) => {}
             (f, h) => prop_assert!(false, "Wolfe {:?}, hull {:?}", f, h),
         }
     }
