@@ -26,9 +26,6 @@ mod affine;
 
 pub use affine::{AffineHull, affine_hull};
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
 /// Default for [`HullConfig::relative_tolerance`].
 pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-10;
 
@@ -109,35 +106,13 @@ struct Facet<const D: usize> {
     dist: f64,
     vertices: [Ix; D],
     neighbors: [Ix; D],
+    /// A bound on how far the facet's vertices may lie off its hyperplane through
+    /// rounding, in the points' unit.
+    error: f64,
     generation: u32,
     visit: u32,
     alive: bool,
     visible: bool,
-}
-
-#[derive(Debug, Clone, Copy)]
-struct HeapEntry {
-    offset: f64,
-    id: FacetId,
-    generation: u32,
-}
-
-impl PartialEq for HeapEntry {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-impl Eq for HeapEntry {}
-impl PartialOrd for HeapEntry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for HeapEntry {
-    // BinaryHeap is a max-heap: reverse so that the smallest offset is on top.
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.offset.total_cmp(&self.offset).then_with(|| other.id.cmp(&self.id))
-    }
 }
 
 /// A new facet computed before the hull is changed.
@@ -145,6 +120,7 @@ impl Ord for HeapEntry {
 struct Pending<const D: usize> {
     normal: [f64; D],
     offset: f64,
+    error: f64,
     vertices: [Ix; D],
     neighbors: [Ix; D],
     across: Ix,
@@ -159,13 +135,29 @@ struct Scratch<const D: usize> {
     pending: Vec<Pending<D>>,
     new_ids: Vec<FacetId>,
     orphans: Vec<usize>,
+    /// Open-addressing table of the sub-ridges through the new point, for linking.
+    ridges: Vec<RidgeSlot>,
 }
 
 impl<const D: usize> Default for Scratch<D> {
     fn default() -> Self {
-        Self { visible: Vec::new(), pending: Vec::new(), new_ids: Vec::new(), orphans: Vec::new() }
+        Self { visible: Vec::new(), pending: Vec::new(), new_ids: Vec::new(), orphans: Vec::new(), ridges: Vec::new() }
     }
 }
+
+/// A sub-ridge of a new facet waiting for the other new facet that shares it: a slot
+/// of an open-addressing table, current when `stamp` is the insertion's.
+#[derive(Debug, Clone, Copy)]
+struct RidgeSlot {
+    stamp: u32,
+    /// `D ·` the new facet (its index among the pending ones) `+` the slot of the vertex
+    /// the sub-ridge leaves out; `EMPTY_SLOT` once matched.
+    pending: Ix,
+    /// The sub-ridge's vertices as bits of their local numbers.
+    key: u64,
+}
+
+const EMPTY_SLOT: Ix = Ix::MAX;
 
 /// A triangulated convex hull of points in `D` dimensions.
 #[derive(Debug, Clone)]
@@ -178,8 +170,19 @@ pub struct ConvexHull<const D: usize> {
     n_alive: usize,
     interior: [f64; D],
     tolerance: f64,
-    heap: BinaryHeap<HeapEntry>,
+    /// Per facet slot: the offset, `+∞` for a dead slot (scanned by `nearest_facet`).
+    offsets: Vec<f64>,
+    /// Per facet slot when a ball centre is set: `offset / (1 + n·c)`, `+∞` when dead.
+    scores: Vec<f64>,
+    center: Option<[f64; D]>,
+    /// A bound on the rounding of one dot product with a point, in the points' unit.
+    rounding: f64,
     epoch: u32,
+    link_epoch: u32,
+    /// Per point: the insertion (`link_epoch`) that last numbered it locally, and its
+    /// local number then.
+    local_stamp: Vec<u32>,
+    local_bit: Vec<u8>,
     scratch: Scratch<D>,
 }
 
@@ -236,8 +239,14 @@ impl<const D: usize> ConvexHull<D> {
             n_alive: 0,
             interior,
             tolerance,
-            heap: BinaryHeap::new(),
+            offsets: Vec::with_capacity(8 * D),
+            scores: Vec::new(),
+            center: None,
+            rounding: 8.0 * D as f64 * f64::EPSILON * scale,
             epoch: 0,
+            link_epoch: 0,
+            local_stamp: Vec::new(),
+            local_bit: Vec::new(),
             scratch: Scratch::default(),
         };
         hull.init_simplex(&simplex)?;
@@ -275,7 +284,6 @@ impl<const D: usize> ConvexHull<D> {
             hull.scratch.new_ids = new;
             hull.scratch.orphans = orphans;
         }
-        hull.clean_heap();
         Ok(hull)
     }
 
@@ -293,20 +301,28 @@ impl<const D: usize> ConvexHull<D> {
                     slot += 1;
                 }
             }
-            let (normal, offset) =
+            let (normal, offset, error) =
                 self.hyperplane(&vertices).ok_or(HullError::LowerDimensional { affine_dim: D - 1, dim: D })?;
-            self.push_facet(vertices, neighbors, normal, offset);
+            self.push_facet(vertices, neighbors, normal, offset, error);
         }
         Ok(())
     }
 
-    fn push_facet(&mut self, vertices: [Ix; D], neighbors: [Ix; D], normal: [f64; D], offset: f64) -> FacetId {
+    fn push_facet(
+        &mut self,
+        vertices: [Ix; D],
+        neighbors: [Ix; D],
+        normal: [f64; D],
+        offset: f64,
+        error: f64,
+    ) -> FacetId {
         let id = if let Some(id) = self.free.pop() {
             let f = &mut self.facets[id];
             f.vertices = vertices;
             f.neighbors = neighbors;
             f.normal = normal;
             f.offset = offset;
+            f.error = error;
             f.alive = true;
             f.generation = f.generation.wrapping_add(1);
             f.visible = false;
@@ -319,6 +335,7 @@ impl<const D: usize> ConvexHull<D> {
                 dist: 0.0,
                 vertices,
                 neighbors,
+                error,
                 generation: 0,
                 visit: 0,
                 alive: true,
@@ -326,12 +343,27 @@ impl<const D: usize> ConvexHull<D> {
             });
             self.outside.push(Vec::new());
             self.horizon.push([Ix::MAX; D]);
+            self.offsets.push(f64::INFINITY);
+            if self.center.is_some() {
+                self.scores.push(f64::INFINITY);
+            }
             self.facets.len() - 1
         };
         self.n_alive += 1;
-        let generation = self.facets[id].generation;
-        self.heap.push(HeapEntry { offset, id, generation });
+        self.offsets[id] = offset;
+        if let Some(c) = &self.center {
+            self.scores[id] = offset / (1.0 + dot(&normal, c));
+        }
         id
+    }
+
+    fn kill_facet(&mut self, f: FacetId) {
+        self.facets[f].alive = false;
+        self.offsets[f] = f64::INFINITY;
+        if self.center.is_some() {
+            self.scores[f] = f64::INFINITY;
+        }
+        self.n_alive -= 1;
     }
 
     fn assign(&mut self, q: usize, candidates: &[FacetId]) {
@@ -359,7 +391,7 @@ impl<const D: usize> ConvexHull<D> {
 
     /// The outward unit normal and offset of the hyperplane through `vertices`, or
     /// `None` when they are affinely dependent to within the tolerance.
-    fn hyperplane(&self, vertices: &[Ix; D]) -> Option<([f64; D], f64)> {
+    fn hyperplane(&self, vertices: &[Ix; D]) -> Option<([f64; D], f64, f64)> {
         let base = self.points[vertices[0] as usize];
         let mut m = [[0.0; D]; D];
         for r in 0..D - 1 {
@@ -376,7 +408,9 @@ impl<const D: usize> ConvexHull<D> {
             }
             offset = -offset;
         }
-        Some((normal, offset))
+        let error =
+            vertices.iter().map(|&v| (dot(&normal, &self.points[v as usize]) - offset).abs()).fold(0.0, f64::max);
+        Some((normal, offset, error))
     }
 
     /// Adds point `q` (already in `self.points`) seen from facet `start`. Leaves the new
@@ -424,9 +458,11 @@ impl<const D: usize> ConvexHull<D> {
             }
         }
         // New facets: one per horizon ridge, computed before anything changes. The new
-        // hyperplane is in the pencil of the two facets at the ridge; it is checked
-        // against its vertices and recomputed from them where rounding shows.
+        // hyperplane is in the pencil of the two facets at the ridge. Its rounding error
+        // on the vertices is bounded from theirs; where the bound is not small enough it
+        // is measured, and where rounding shows the hyperplane is recomputed from them.
         let check = 1e-2 * tol;
+        let rounding = self.rounding;
         for vi in 0..s.visible.len() {
             let f = s.visible[vi] as usize;
             for slot in 0..D {
@@ -445,18 +481,28 @@ impl<const D: usize> ConvexHull<D> {
                 }
                 let mut offset = df * ga.offset - dg * fa.offset;
                 let norm = dot(&normal, &normal).sqrt();
-                let mut ok = norm.is_finite() && norm > 0.0;
-                if ok {
+                let mut error = f64::INFINITY;
+                if norm.is_finite() && norm > 0.0 {
                     let inv = 1.0 / norm;
                     for x in normal.iter_mut() {
                         *x *= inv;
                     }
                     offset *= inv;
-                    ok = vertices.iter().all(|&v| (dot(&normal, &self.points[v as usize]) - offset).abs() <= check)
-                        && dot(&normal, &self.interior) < offset;
+                    let (af, ag) = (df.abs(), dg.abs());
+                    error = (af * ga.error + ag * fa.error + (af + ag) * rounding) * inv;
+                    if error > check {
+                        error = vertices
+                            .iter()
+                            .map(|&v| (dot(&normal, &self.points[v as usize]) - offset).abs())
+                            .fold(0.0, f64::max)
+                            + rounding;
+                    }
+                    if dot(&normal, &self.interior) >= offset {
+                        error = f64::INFINITY;
+                    }
                 }
-                if !ok {
-                    (normal, offset) = self.hyperplane(&vertices).ok_or(HullError::Degenerate { index: q })?;
+                if error.is_nan() || error > check {
+                    (normal, offset, error) = self.hyperplane(&vertices).ok_or(HullError::Degenerate { index: q })?;
                 }
                 self.horizon[f][slot] = s.pending.len() as Ix;
                 s.pending.push(Pending {
@@ -466,13 +512,124 @@ impl<const D: usize> ConvexHull<D> {
                     apex_slot: slot as u8,
                     normal,
                     offset,
+                    error,
                     neighbors: [Ix::MAX; D],
                 });
             }
         }
-        // Link the new facets along their shared sub-ridges (through q): walk around the
-        // (D−2)-face that two of them share, through visible facets, to the next horizon
-        // ridge.
+        self.link_pending(q, s)?;
+        // Commit: kill the visible facets, then create the new ones.
+        for &f in &s.visible {
+            let f = f as usize;
+            self.kill_facet(f);
+            s.orphans.append(&mut self.outside[f]);
+        }
+        for p in &s.pending {
+            let id = self.push_facet(p.vertices, [Ix::MAX; D], p.normal, p.offset, p.error);
+            s.new_ids.push(id);
+        }
+        self.free.extend(s.visible.iter().map(|&f| f as usize));
+        for (p, &id) in s.pending.iter().zip(&s.new_ids) {
+            let mut neighbors = [0; D];
+            for slot in 0..D {
+                neighbors[slot] =
+                    if slot == p.apex_slot as usize { p.across } else { s.new_ids[p.neighbors[slot] as usize] as Ix };
+            }
+            self.facets[id].neighbors = neighbors;
+            let across = &mut self.facets[p.across as usize];
+            if let Some(k) = across.neighbors.iter().position(|&n| n == p.replaced) {
+                across.neighbors[k] = id as Ix;
+            }
+        }
+        Ok(())
+    }
+
+    /// Links the new facets along their shared sub-ridges: the faces through the new
+    /// point `q` that two of them share. A sub-ridge not shared by exactly two new facets
+    /// means the insertion is not robust.
+    fn link_pending(&mut self, q: usize, s: &mut Scratch<D>) -> Result<(), HullError> {
+        if !self.link_by_masks(q, s)? {
+            self.link_by_walk(q, s)?;
+        }
+        Ok(())
+    }
+
+    /// Links through a hash table of sub-ridges written as bit masks over the horizon's
+    /// vertices (numbered locally), so that keys compare exactly. Returns `false`, having
+    /// changed nothing, when the horizon has more than 64 vertices.
+    fn link_by_masks(&mut self, q: usize, s: &mut Scratch<D>) -> Result<bool, HullError> {
+        let n_pending = s.pending.len();
+        if self.local_stamp.len() < self.points.len() {
+            self.local_stamp.resize(self.points.len(), 0);
+            self.local_bit.resize(self.points.len(), 0);
+        }
+        self.link_epoch = self.link_epoch.wrapping_add(1);
+        if self.link_epoch == 0 {
+            // The stamps wrapped: clear them so that nothing stale looks current.
+            self.local_stamp.iter_mut().for_each(|x| *x = 0);
+            s.ridges.iter_mut().for_each(|r| r.stamp = 0);
+            self.link_epoch = 1;
+        }
+        let stamp = self.link_epoch;
+        let mut n_local = 0u32;
+        for p in &s.pending {
+            for (j, &v) in p.vertices.iter().enumerate() {
+                let v = v as usize;
+                if j != p.apex_slot as usize && self.local_stamp[v] != stamp {
+                    if n_local == 64 {
+                        return Ok(false);
+                    }
+                    self.local_stamp[v] = stamp;
+                    self.local_bit[v] = n_local as u8;
+                    n_local += 1;
+                }
+            }
+        }
+        // At most n_pending · (D − 1) keys: a load of at most 3/4.
+        let want = (4 * n_pending * (D - 1)).div_ceil(3).next_power_of_two().max(16);
+        if s.ridges.len() < want {
+            s.ridges = vec![RidgeSlot { stamp: 0, key: 0, pending: EMPTY_SLOT }; want];
+        }
+        let mask = s.ridges.len() - 1;
+        for idx in 0..n_pending {
+            let p = &s.pending[idx];
+            let apex = p.apex_slot as usize;
+            let bits: [u64; D] = std::array::from_fn(|j| 1u64 << self.local_bit[p.vertices[j] as usize]);
+            let full = (0..D).filter(|&j| j != apex).fold(0u64, |m, j| m | bits[j]);
+            for j in 0..D {
+                if j == apex {
+                    continue;
+                }
+                let key = full & !bits[j];
+                let mut at = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 40) as usize & mask;
+                loop {
+                    let r = &mut s.ridges[at];
+                    if r.stamp != stamp {
+                        *r = RidgeSlot { stamp, key, pending: (idx * D + j) as Ix };
+                        break;
+                    }
+                    if r.key == key {
+                        if r.pending == EMPTY_SLOT {
+                            // A third new facet on one sub-ridge.
+                            return Err(HullError::Degenerate { index: q });
+                        }
+                        let (other, other_slot) = (r.pending as usize / D, r.pending as usize % D);
+                        r.pending = EMPTY_SLOT;
+                        s.pending[other].neighbors[other_slot] = idx as Ix;
+                        s.pending[idx].neighbors[j] = other as Ix;
+                        break;
+                    }
+                    at = (at + 1) & mask;
+                }
+            }
+        }
+        let linked = s.pending.iter().all(|p| (0..D).all(|j| j == p.apex_slot as usize || p.neighbors[j] != Ix::MAX));
+        if linked { Ok(true) } else { Err(HullError::Degenerate { index: q }) }
+    }
+
+    /// Links by walking around the (D−2)-face that two new facets share, through visible
+    /// facets, to the next horizon ridge.
+    fn link_by_walk(&mut self, q: usize, s: &mut Scratch<D>) -> Result<(), HullError> {
         let bound = s.visible.len() + 2;
         let n_pending = s.pending.len();
         for idx in 0..n_pending {
@@ -493,7 +650,7 @@ impl<const D: usize> ConvexHull<D> {
                     };
                     let next = c.neighbors[sx] as usize;
                     let nf = &self.facets[next];
-                    if !(nf.visit == epoch && nf.visible) {
+                    if !(nf.visit == self.epoch && nf.visible) {
                         let Some(sy) = c.vertices.iter().position(|&v| v == y) else {
                             return Err(HullError::Degenerate { index: q });
                         };
@@ -512,47 +669,7 @@ impl<const D: usize> ConvexHull<D> {
                 s.pending[other].neighbors[other_slot] = idx as Ix;
             }
         }
-        // Commit: kill the visible facets, then create the new ones.
-        for &f in &s.visible {
-            let f = f as usize;
-            self.facets[f].alive = false;
-            s.orphans.append(&mut self.outside[f]);
-            self.n_alive -= 1;
-        }
-        for p in &s.pending {
-            let id = self.push_facet(p.vertices, [Ix::MAX; D], p.normal, p.offset);
-            s.new_ids.push(id);
-        }
-        self.free.extend(s.visible.iter().map(|&f| f as usize));
-        for (p, &id) in s.pending.iter().zip(&s.new_ids) {
-            let mut neighbors = [0; D];
-            for slot in 0..D {
-                neighbors[slot] =
-                    if slot == p.apex_slot as usize { p.across } else { s.new_ids[p.neighbors[slot] as usize] as Ix };
-            }
-            self.facets[id].neighbors = neighbors;
-            let across = &mut self.facets[p.across as usize];
-            if let Some(k) = across.neighbors.iter().position(|&n| n == p.replaced) {
-                across.neighbors[k] = id as Ix;
-            }
-        }
         Ok(())
-    }
-
-    fn clean_heap(&mut self) {
-        while let Some(top) = self.heap.peek() {
-            let f = &self.facets[top.id];
-            if f.alive && f.generation == top.generation {
-                break;
-            }
-            self.heap.pop();
-        }
-        // Stale entries below the top are skipped when they surface; rebuild when they
-        // outnumber the live ones so the heap does not grow without bound.
-        if self.heap.len() > 4 * self.n_alive + 64 {
-            let facets = &self.facets;
-            self.heap.retain(|e| facets[e.id].alive && facets[e.id].generation == e.generation);
-        }
     }
 
     /// Adds one point. A point inside the hull (to within the tolerance) leaves it
@@ -592,10 +709,7 @@ impl<const D: usize> ConvexHull<D> {
         };
         self.points.push(point);
         match self.insert(index, start) {
-            Ok(()) => {
-                self.clean_heap();
-                Ok(Insertion::Added { new_facets: self.scratch.new_ids.len() })
-            }
+            Ok(()) => Ok(Insertion::Added { new_facets: self.scratch.new_ids.len() }),
             Err(e) => {
                 self.points.pop();
                 Err(e)
@@ -636,11 +750,44 @@ impl<const D: usize> ConvexHull<D> {
     }
 
     /// The facet with the smallest offset: for a hull that contains the origin, the facet
-    /// nearest to it. O(1); the hull keeps a heap.
+    /// nearest to it. A scan over a dense array of offsets.
     pub fn nearest_facet(&self) -> FacetRef<'_, D> {
-        let top = self.heap.peek().expect("a hull has facets");
-        let f = &self.facets[top.id];
-        FacetRef { id: top.id, normal: &f.normal, offset: f.offset, vertices: &f.vertices }
+        self.facet_ref(argmin(&self.offsets))
+    }
+
+    /// Sets the centre `c` (`‖c‖ < 1`) of the unit ball that
+    /// [`limiting_facet`](Self::limiting_facet) scales; facets created from now on keep
+    /// their score `b / (1 + n·c)` up to date, existing ones are rescored now.
+    pub fn set_ball_center(&mut self, center: [f64; D]) {
+        self.center = Some(center);
+        self.scores = self
+            .facets
+            .iter()
+            .map(|f| if f.alive { f.offset / (1.0 + dot(&f.normal, &center)) } else { f64::INFINITY })
+            .collect();
+    }
+
+    /// For the ball centre `c` set by [`set_ball_center`](Self::set_ball_center) (the
+    /// origin when none is set), the facet `n·x ≤ b` with the smallest `b / (1 + n·c)`
+    /// and that value: the largest `k` with `k · (c + B)` inside the hull, `B` the unit
+    /// ball, for a hull that contains the origin.
+    pub fn limiting_facet(&self) -> (FacetRef<'_, D>, f64) {
+        match self.center {
+            None => {
+                let f = self.nearest_facet();
+                let b = f.offset;
+                (f, b)
+            }
+            Some(_) => {
+                let id = argmin(&self.scores);
+                (self.facet_ref(id), self.scores[id])
+            }
+        }
+    }
+
+    fn facet_ref(&self, id: FacetId) -> FacetRef<'_, D> {
+        let f = &self.facets[id];
+        FacetRef { id, normal: &f.normal, offset: f.offset, vertices: &f.vertices }
     }
 
     /// The number of (simplicial) facets.
@@ -735,6 +882,27 @@ impl<const D: usize> ConvexHull<D> {
         }
         Ok(())
     }
+}
+
+/// The index of the smallest value (the first of equal ones); `values` is not empty and
+/// holds no NaN.
+fn argmin(values: &[f64]) -> usize {
+    // Four running minima per chunk let the comparisons pipeline; the index is found
+    // in a second pass.
+    let mut m = [f64::INFINITY; 4];
+    let mut chunks = values.chunks_exact(4);
+    for c in &mut chunks {
+        for k in 0..4 {
+            if c[k] < m[k] {
+                m[k] = c[k];
+            }
+        }
+    }
+    let mut min = m[0].min(m[1]).min(m[2].min(m[3]));
+    for &x in chunks.remainder() {
+        min = min.min(x);
+    }
+    values.iter().position(|&x| x == min).unwrap_or(0)
 }
 
 /// A unit null vector of the first `D − 1` rows of `m`, by Gaussian elimination with

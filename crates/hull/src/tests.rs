@@ -158,9 +158,55 @@ fn nearest_facet_is_the_minimum_offset() {
     for _ in 0..40 {
         let min = hull.facets().map(|f| f.offset).fold(f64::INFINITY, f64::min);
         assert_eq!(hull.nearest_facet().offset, min);
+        assert_eq!(hull.limiting_facet().1, min);
         let p: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.5..1.5));
         hull.add_point(p).unwrap();
     }
+}
+
+#[test]
+fn limiting_facet_scales_the_ball_about_its_centre() {
+    // Brute force over the facets: the smallest b / (1 + n·c), before and after the
+    // centre is set and while the hull grows.
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    let points = random_points::<6>(&mut rng, 40);
+    let mut hull = ConvexHull::<6>::new(&points, HullConfig::default()).unwrap();
+    let c = [0.3, -0.2, 0.1, 0.0, 0.25, -0.1];
+    hull.set_ball_center(c);
+    for _ in 0..30 {
+        let brute = hull
+            .facets()
+            .map(|f| (f.offset / (1.0 + f.normal.iter().zip(&c).map(|(a, b)| a * b).sum::<f64>()), f.id))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap();
+        let (f, k) = hull.limiting_facet();
+        assert_eq!((k, f.id), brute);
+        let p: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.5..1.5));
+        hull.add_point(p).unwrap();
+    }
+}
+
+#[test]
+fn a_horizon_of_many_vertices_is_linked_by_walking() {
+    // A point far above a dense sphere sees more than 64 horizon vertices: the hash
+    // linking hands over to the walk, and the hull stays valid.
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let mut points: Vec<[f64; 3]> = (0..4000)
+        .map(|_| {
+            let (a, z): (f64, f64) = (rng.random_range(0.0..std::f64::consts::TAU), rng.random_range(-1.0..1.0));
+            let r = (1.0 - z * z).sqrt();
+            [r * a.cos(), r * a.sin(), z]
+        })
+        .collect();
+    points.push([0.0, 0.0, -3.0]);
+    let mut hull = ConvexHull::<3>::new(&points, HullConfig::default()).unwrap();
+    let Insertion::Added { new_facets } = hull.add_point([0.0, 0.0, 3.0]).unwrap() else { panic!("outside") };
+    hull.validate(true).unwrap();
+    assert!(new_facets > 64, "horizon of {new_facets} ridges");
+    // And the batch build from the same points agrees.
+    points.push([0.0, 0.0, 3.0]);
+    let batch = ConvexHull::<3>::new(&points, HullConfig::default()).unwrap();
+    assert_eq!(batch.n_facets(), hull.n_facets());
 }
 
 fn check_error<const D: usize>(points: &[[f64; D]], expected: HullError) {

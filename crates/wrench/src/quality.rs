@@ -194,21 +194,24 @@ pub fn ball_quality<S: Support>(
         return Ok(decided);
     }
     let mut hull = initial_hull(space, initial, config)?;
+    if !centred {
+        hull.set_ball_center(to_array(center));
+    }
     let mut upper = f64::INFINITY;
     let mut lower = 0.0f64;
+    let mut inside = false;
     for iteration in 0..=config.max_iterations {
-        let nearest = hull.nearest_facet();
         // A facet through the origin to rounding (offset ≤ zero_support) does not prove
         // the origin inside: it may lie on the boundary, as for contacts on one face.
-        let inside = nearest.offset > config.zero_support;
+        // Once it is inside it stays so: the hull only grows.
+        inside = inside || hull.nearest_facet().offset > config.zero_support;
         // Once the origin is inside, refine the facet that limits k most.
-        let (b, id, normal) = if inside && !centred {
-            hull.facets()
-                .map(|f| (f.offset / (1.0 + dot6(f.normal, center)), f.id, *f.normal))
-                .min_by(|x, y| x.0.total_cmp(&y.0))
-                .expect("a hull has facets")
+        let (b, id, normal) = if inside {
+            let (f, b) = hull.limiting_facet();
+            (b, f.id, *f.normal)
         } else {
-            (nearest.offset, nearest.id, *nearest.normal)
+            let f = hull.nearest_facet();
+            (f.offset, f.id, *f.normal)
         };
         let u = from_array(&normal);
         let (h, w) = space.support(&u);
@@ -240,10 +243,6 @@ pub fn ball_quality<S: Support>(
     let bounds = Bounds { lower, upper };
     let q = if lower > config.zero_support { Quality::ForceClosure(bounds) } else { Quality::Undecided(bounds) };
     Ok(report(q, config.max_iterations, Some(&hull)))
-}
-
-fn dot6(a: &[f64; 6], b: &Wrench) -> f64 {
-    (0..6).map(|k| a[k] * b[k]).sum()
 }
 
 /// The quality for a TWS given as task wrenches `t_j` (§6.3.3, "The Algorithm for a
