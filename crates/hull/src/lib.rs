@@ -98,21 +98,23 @@ pub enum Insertion {
 /// Vertex and facet indices inside facets: 32 bits keep a 6-D facet in two cache lines.
 type Ix = u32;
 
-/// The hot part of a facet; its outside set and horizon slots live in parallel vectors.
+/// The hot part of a facet; its outside set, horizon slots and distance to the point
+/// being inserted live in parallel vectors. For `D = 6` the first cache line holds what
+/// the visibility search reads (the hyperplane and the visit marks), the second the
+/// combinatorics.
 #[derive(Debug, Clone)]
+#[repr(C, align(64))]
 struct Facet<const D: usize> {
     normal: [f64; D],
     offset: f64,
-    dist: f64,
-    vertices: [Ix; D],
-    neighbors: [Ix; D],
-    /// A bound on how far the facet's vertices may lie off its hyperplane through
-    /// rounding, in the points' unit.
-    error: f64,
-    generation: u32,
     visit: u32,
     alive: bool,
     visible: bool,
+    /// A bound on how far the facet's vertices may lie off its hyperplane through
+    /// rounding, in the points' unit.
+    error: f64,
+    vertices: [Ix; D],
+    neighbors: [Ix; D],
 }
 
 /// A new facet computed before the hull is changed.
@@ -166,6 +168,9 @@ pub struct ConvexHull<const D: usize> {
     facets: Vec<Facet<D>>,
     outside: Vec<Vec<usize>>,
     horizon: Vec<[Ix; D]>,
+    /// Per facet slot: the signed distance of the point being inserted, for the facets
+    /// the visibility search reached.
+    dists: Vec<f64>,
     free: Vec<FacetId>,
     n_alive: usize,
     interior: [f64; D],
@@ -235,6 +240,7 @@ impl<const D: usize> ConvexHull<D> {
             facets: Vec::with_capacity(8 * D),
             outside: Vec::new(),
             horizon: Vec::new(),
+            dists: Vec::new(),
             free: Vec::new(),
             n_alive: 0,
             interior,
@@ -324,7 +330,6 @@ impl<const D: usize> ConvexHull<D> {
             f.offset = offset;
             f.error = error;
             f.alive = true;
-            f.generation = f.generation.wrapping_add(1);
             f.visible = false;
             self.outside[id].clear();
             id
@@ -332,17 +337,16 @@ impl<const D: usize> ConvexHull<D> {
             self.facets.push(Facet {
                 normal,
                 offset,
-                dist: 0.0,
                 vertices,
                 neighbors,
                 error,
-                generation: 0,
                 visit: 0,
                 alive: true,
                 visible: false,
             });
             self.outside.push(Vec::new());
             self.horizon.push([Ix::MAX; D]);
+            self.dists.push(0.0);
             self.offsets.push(f64::INFINITY);
             if self.center.is_some() {
                 self.scores.push(f64::INFINITY);
@@ -435,7 +439,7 @@ impl<const D: usize> ConvexHull<D> {
         let tol = self.tolerance;
         {
             let f0 = &mut self.facets[start];
-            f0.dist = dot(&f0.normal, &point) - f0.offset;
+            self.dists[start] = dot(&f0.normal, &point) - f0.offset;
             f0.visit = epoch;
             f0.visible = true;
         }
@@ -449,8 +453,9 @@ impl<const D: usize> ConvexHull<D> {
                 let facet = &mut self.facets[g as usize];
                 if facet.visit != epoch {
                     facet.visit = epoch;
-                    facet.dist = dot(&facet.normal, &point) - facet.offset;
-                    facet.visible = facet.dist > tol;
+                    let d = dot(&facet.normal, &point) - facet.offset;
+                    self.dists[g as usize] = d;
+                    facet.visible = d > tol;
                     if facet.visible {
                         s.visible.push(g);
                     }
@@ -474,7 +479,7 @@ impl<const D: usize> ConvexHull<D> {
                 }
                 let mut vertices = fa.vertices;
                 vertices[slot] = qi;
-                let (df, dg) = (fa.dist, ga.dist);
+                let (df, dg) = (self.dists[f], self.dists[g as usize]);
                 let mut normal = [0.0; D];
                 for k in 0..D {
                     normal[k] = df * ga.normal[k] - dg * fa.normal[k];
@@ -596,8 +601,18 @@ impl<const D: usize> ConvexHull<D> {
             let apex = p.apex_slot as usize;
             let bits: [u64; D] = std::array::from_fn(|j| 1u64 << self.local_bit[p.vertices[j] as usize]);
             let full = (0..D).filter(|&j| j != apex).fold(0u64, |m, j| m | bits[j]);
+            let f = p.replaced as usize;
             for j in 0..D {
-                if j == apex {
+                if j == apex || s.pending[idx].neighbors[j] != Ix::MAX {
+                    continue;
+                }
+                // When the replaced facet's ridge opposite vertex j is on the horizon too,
+                // its new facet is the partner.
+                let g = self.facets[f].neighbors[j] as usize;
+                if !self.facets[g].visible {
+                    let other = self.horizon[f][j] as usize;
+                    s.pending[other].neighbors[apex] = idx as Ix;
+                    s.pending[idx].neighbors[j] = other as Ix;
                     continue;
                 }
                 let key = full & !bits[j];

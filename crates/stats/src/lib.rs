@@ -321,9 +321,15 @@ impl PreparedObject {
             }
             CellKind::Quality => {
                 counts.histogram = vec![0; BINS];
-                let value = QualityConfig { rel_tol: config.quality_rel_tol, ..Default::default() };
                 let [h_lo, h_hi] = self.human_q;
                 let threshold = 0.5 * (h_lo + h_hi);
+                // Each value is refined until its histogram bin and its side of the
+                // human grasp's quality are certain, or to the relative tolerance.
+                let value = QualityConfig {
+                    rel_tol: config.quality_rel_tol,
+                    goal: Goal::Histogram { bin_width: Q_MAX / BINS as f64, threshold },
+                    ..Default::default()
+                };
                 let mut got = 0;
                 while got < n {
                     let g = self.draw(4, &mut rng);

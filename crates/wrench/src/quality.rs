@@ -53,6 +53,17 @@ pub enum Goal {
     /// Only whether Q exceeds this threshold (N for the sphere TWS): stop once
     /// `lower > threshold` or `upper ≤ threshold`, or the value has converged.
     Threshold(f64),
+    /// Q's bin in a histogram of bins `[i·bin_width, (i+1)·bin_width)` and its side of
+    /// `threshold`: stop once both bounds fall in one bin and on one side of the
+    /// threshold (as for [`Goal::Threshold`]), or the value has converged. Bins wider
+    /// than `rel_tol · Q` save iterations over [`Goal::Value`].
+    Histogram {
+        /// The bins' width, in Q's unit; one that is not positive and finite leaves only
+        /// the convergence rule.
+        bin_width: f64,
+        /// The threshold, in Q's unit.
+        threshold: f64,
+    },
 }
 
 impl Default for QualityConfig {
@@ -80,6 +91,13 @@ impl QualityConfig {
             Goal::Value => self.converged(lower, upper),
             Goal::ForceClosure => lower > self.zero_support,
             Goal::Threshold(t) => lower > t.max(self.zero_support) || upper <= t || self.converged(lower, upper),
+            Goal::Histogram { bin_width, threshold: t } => {
+                // A width that is not positive and finite never settles a bin.
+                let valid = bin_width > 0.0 && bin_width.is_finite();
+                let same_bin = valid && (lower / bin_width).floor() == (upper / bin_width).floor();
+                let side = lower > t.max(self.zero_support) || upper <= t;
+                (same_bin && side) || self.converged(lower, upper)
+            }
         }
     }
 }
@@ -188,7 +206,7 @@ pub fn ball_quality<S: Support>(
     let closure_only = match config.goal {
         Goal::ForceClosure => true,
         Goal::Threshold(t) => t <= config.zero_support,
-        Goal::Value => false,
+        Goal::Value | Goal::Histogram { .. } => false,
     };
     if closure_only && let Some(decided) = crate::closure::force_closure(space, &initial, center, config.zero_support) {
         return Ok(decided);

@@ -416,15 +416,21 @@ proptest! {
 
 #[test]
 fn goals_settle_early_with_valid_bounds() {
-    // Force-closure-only and threshold goals stop early, agree with the full value on
-    // the verdict, and keep bounds that bracket the converged value.
+    // Force-closure-only, threshold and histogram goals stop early, agree with the full
+    // value on the verdict, and keep bounds that bracket the converged value.
     let mut rng = ChaCha8Rng::seed_from_u64(31);
     let full = SphereEvaluator::new(mu(0.5), reference(), Method::Exact).unwrap();
     for _ in 0..30 {
         let grasp = sphere_grasp(&mut rng, 4);
         let v = full.try_quality(&grasp).unwrap();
         let q = v.quality.bounds();
-        for goal in [Goal::ForceClosure, Goal::Threshold(0.05), Goal::Threshold(0.2)] {
+        for goal in [
+            Goal::ForceClosure,
+            Goal::Threshold(0.05),
+            Goal::Threshold(0.2),
+            Goal::Histogram { bin_width: 0.02, threshold: 0.1 },
+            Goal::Histogram { bin_width: f64::NAN, threshold: 0.1 },
+        ] {
             let e = full.with_config(QualityConfig { goal, ..QualityConfig::default() }).try_quality(&grasp).unwrap();
             assert_eq!(e.quality.is_force_closure(), v.quality.is_force_closure(), "{goal:?}");
             // (A force-closure decision counts support queries without a hull instead.)
@@ -436,6 +442,11 @@ fn goals_settle_early_with_valid_bounds() {
             if let (Goal::Threshold(t), Quality::ForceClosure(_)) = (goal, e.quality) {
                 // The threshold question is answered.
                 assert!(b.lower > t || b.upper <= t || b.gap() <= 1e-3 * b.upper + 1e-9, "{goal:?}: {b:?}");
+            }
+            if let (Goal::Histogram { bin_width: w, threshold: t }, Quality::ForceClosure(_)) = (goal, e.quality) {
+                // One bin and one side of the threshold, unless converged anyway.
+                let settled = (b.lower / w).floor() == (b.upper / w).floor() && (b.lower > t || b.upper <= t);
+                assert!(settled || b.gap() <= 1e-3 * b.upper + 1e-9, "{goal:?}: {b:?}");
             }
         }
     }
