@@ -80,6 +80,9 @@ pub enum Error {
     /// A joint vector of the wrong length.
     #[error("the hand has {expected} independent joints, got {got} values")]
     JointCount { expected: usize, got: usize },
+    /// Link poses of the wrong length, or a link index out of range.
+    #[error("the hand has {links} links, got {poses} poses and link index {link}")]
+    PoseCount { links: usize, poses: usize, link: usize },
     /// A bad sidecar.
     #[error("hand sidecar: {message}")]
     Sidecar { message: String },

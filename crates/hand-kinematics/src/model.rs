@@ -454,6 +454,60 @@ impl HandModel {
         Ok(poses)
     }
 
+    /// Brings the pose of `link` and of its ancestors in `poses` (from
+    /// [`forward`](Self::forward)) up to date for the independent joint values `q`,
+    /// leaving every other link as it was: for a motion of one finger's joints, the
+    /// fingertip's pose at a fraction of a full pass.
+    pub fn update_chain(&self, q: &[f64], poses: &mut [Isometry3<f64>], link: usize) -> Result<(), Error> {
+        if q.len() != self.dofs.len() {
+            return Err(Error::JointCount { expected: self.dofs.len(), got: q.len() });
+        }
+        if poses.len() != self.links.len() || link >= self.links.len() {
+            return Err(Error::PoseCount { links: self.links.len(), poses: poses.len(), link });
+        }
+        let mut path = [0usize; 32];
+        let (mut n, mut l) = (0, link);
+        while let Some(j) = self.links[l].parent_joint {
+            if n == path.len() {
+                // A chain this deep: the full pass.
+                let all = self.forward(q)?;
+                poses.copy_from_slice(&all);
+                return Ok(());
+            }
+            path[n] = j;
+            n += 1;
+            l = self.joints[j].parent;
+        }
+        for &j in path[..n].iter().rev() {
+            let joint = &self.joints[j];
+            let x = self.value_of(j, q);
+            if !x.is_finite() {
+                return Err(Error::NonFinite { what: "joint vector".into(), value: x });
+            }
+            let motion = match joint.kind {
+                JointKind::Revolute | JointKind::Continuous => {
+                    Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&joint.axis, x))
+                }
+                JointKind::Prismatic => {
+                    Isometry3::from_parts(Translation3::from(joint.axis.into_inner() * x), UnitQuaternion::identity())
+                }
+                JointKind::Fixed => Isometry3::identity(),
+            };
+            poses[joint.child] = poses[joint.parent] * joint.origin * motion;
+        }
+        Ok(())
+    }
+
+    /// Joint `j`'s value from the independent joint vector (mimics applied).
+    fn value_of(&self, j: usize, q: &[f64]) -> f64 {
+        match (self.joints[j].kind, self.joints[j].mimic, self.joints[j].dof) {
+            (JointKind::Fixed, _, _) => 0.0,
+            (_, Some(m), _) => m.multiplier * self.value_of(m.joint, q) + m.offset,
+            (_, None, Some(d)) => q[d],
+            (_, None, None) => 0.0,
+        }
+    }
+
     /// The 6 × n Jacobian of a point fixed on `link` (given in the link frame) in the root
     /// frame: rows 0–2 the point's linear velocity, rows 3–5 the link's angular velocity,
     /// per unit rate of each independent joint (mimic couplings included).

@@ -94,6 +94,40 @@ fn parallel_jaw_forward_kinematics_by_hand() {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, rng_seed: proptest::test_runner::RngSeed::Fixed(33), ..ProptestConfig::default() })]
+
+    /// Updating one fingertip's chain after a move of every joint gives that fingertip
+    /// exactly the pose of a full forward pass (mimic joints included), and leaves the
+    /// other links alone.
+    #[test]
+    fn updating_a_chain_agrees_with_a_full_pass(seed in any::<u64>(), which in 0usize..3) {
+        let h = hand(["dlr_hand_ii", "barrett_bh8_like", "parallel_jaw"][which]);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let (q0, q1) = (h.model.random_configuration(&mut rng), h.model.random_configuration(&mut rng));
+        let before = h.model.forward(&q0).unwrap();
+        let after = h.model.forward(&q1).unwrap();
+        for f in &h.fingers {
+            let mut poses = before.clone();
+            h.model.update_chain(&q1, &mut poses, f.link).unwrap();
+            let d = (poses[f.link].translation.vector - after[f.link].translation.vector).norm();
+            let a = poses[f.link].rotation.angle_to(&after[f.link].rotation);
+            prop_assert!(d < 1e-12 && a < 1e-12, "{}: {d:e} m, {a:e} rad", f.spec.name);
+            let mut ancestors = vec![f.link];
+            while let Some(j) = h.model.links()[*ancestors.last().unwrap()].parent_joint {
+                ancestors.push(h.model.joints()[j].parent);
+            }
+            for l in (0..poses.len()).filter(|l| !ancestors.contains(l)) {
+                prop_assert_eq!(poses[l], before[l]);
+            }
+        }
+        let short = h.model.update_chain(&q1[1..], &mut before.clone(), 0);
+        prop_assert!(matches!(short, Err(Error::JointCount { .. })), "{:?}", short);
+        let outside = h.model.update_chain(&q1, &mut before.clone(), before.len());
+        prop_assert!(matches!(outside, Err(Error::PoseCount { .. })), "{:?}", outside);
+    }
+}
+
+proptest! {
     #![proptest_config(ProptestConfig { cases: 32, rng_seed: proptest::test_runner::RngSeed::Fixed(32), ..ProptestConfig::default() })]
 
     /// The Jacobian against central finite differences of the forward kinematics, for

@@ -327,12 +327,15 @@ impl HandContacts {
         // so while the pad stays within `|clearance| − snap` of that point it can neither
         // snap nor cross the surface, and the step needs no distance query.
         let mut last: Option<(Point3<f64>, f64)> = None;
+        // Only this finger's joints move: its fingertip's chain is all that needs updating.
+        let mut poses = model.forward(q).map_err(|e| e.to_string())?;
+        let link = self.hand.fingers[f].link;
         for step in 0..=steps {
             let t = step as f64 / steps as f64;
             for (c, &d) in chain.iter().enumerate() {
                 q[d] = from[c] + t * (to[c] - from[c]);
             }
-            let poses = model.forward(q).map_err(|e| e.to_string())?;
+            model.update_chain(q, &mut poses, link).map_err(|e| e.to_string())?;
             let p = self.pad(f, &poses, palm).0;
             let settled = last.is_some_and(|(p0, c0)| (p - p0).norm() < c0.abs() - self.snap);
             if !settled {
