@@ -26,6 +26,12 @@ mod affine;
 
 pub use affine::{AffineHull, affine_hull};
 
+/// The rounding of a dot product of a unit normal with a point in `D` dimensions, per
+/// unit of the point's largest coordinate: a generous `8·D·ε` (dimensionless).
+fn rounding_per_unit<const D: usize>() -> f64 {
+    8.0 * D as f64 * f64::EPSILON
+}
+
 /// Default for [`HullConfig::relative_tolerance`].
 pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-10;
 
@@ -180,7 +186,8 @@ pub struct ConvexHull<const D: usize> {
     /// Per facet slot when a ball centre is set: `offset / (1 + n·c)`, `+∞` when dead.
     scores: Vec<f64>,
     center: Option<[f64; D]>,
-    /// A bound on the rounding of one dot product with a point, in the points' unit.
+    /// A bound on the rounding of one dot product with a point, in the points' unit:
+    /// proportional to the largest coordinate of any point given so far.
     rounding: f64,
     epoch: u32,
     link_epoch: u32,
@@ -248,7 +255,7 @@ impl<const D: usize> ConvexHull<D> {
             offsets: Vec::with_capacity(8 * D),
             scores: Vec::new(),
             center: None,
-            rounding: 8.0 * D as f64 * f64::EPSILON * scale,
+            rounding: rounding_per_unit::<D>() * scale,
             epoch: 0,
             link_epoch: 0,
             local_stamp: Vec::new(),
@@ -722,6 +729,8 @@ impl<const D: usize> ConvexHull<D> {
         let Some(start) = start else {
             return Ok(Insertion::Inside);
         };
+        let largest = point.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        self.rounding = self.rounding.max(rounding_per_unit::<D>() * largest);
         self.points.push(point);
         match self.insert(index, start) {
             Ok(()) => Ok(Insertion::Added { new_facets: self.scratch.new_ids.len() }),
