@@ -48,7 +48,8 @@ impl ContactGenerator for SurfaceContacts {
 /// thumb's pad lies on it, facing in, with the palm outside (a rounded tip touches with a
 /// random point of its cone). Each other finger then moves its own joints in
 /// [`CLOSE_STEPS`] steps along a straight line in joint space between two random joint
-/// vectors (up to `finger_tries` such lines) until its pad is within `snap` of the
+/// vectors, ordered so that every flexing joint closes ([`closing_directions`]), up to
+/// `finger_tries` such lines, until its pad is within `snap` of the
 /// surface and faces it within `snap_angle` (a rounded tip: within its cone); its contact
 /// is the nearest surface point. The configuration found is the IK's starting point.
 ///
@@ -61,6 +62,9 @@ pub struct HandContacts {
     hand: Arc<Hand>,
     /// For each finger, the independent joints that move it alone.
     chains: Vec<Vec<usize>>,
+    /// For each finger and chain joint, the sign of the motion that closes it
+    /// ([`closing_directions`]).
+    closing: Vec<Vec<i8>>,
     thumb: usize,
     /// Rejects poses that already collide (the collision stage's checker), part by
     /// part as the hand is placed.
@@ -194,6 +198,74 @@ pub fn finger_chains(hand: &Hand) -> Vec<Vec<usize>> {
         .collect()
 }
 
+/// For each finger and each joint of its chain (as [`finger_chains`] lists them), the
+/// sign of the joint motion that closes the finger: `1` when increasing the joint value
+/// moves the fingertip toward the thumb's (the thumb's toward the other fingertips'
+/// centroid), `−1` when decreasing it does, `0` when neither dominates (an abduction
+/// joint). Estimated from the fingertip
+/// Jacobian over `postures` (or over [`CLOSING_SAMPLES`] seeded random joint vectors when
+/// there are none), a joint counting as closing when its mean motion toward the centroid
+/// is at least [`CLOSING_BIAS`] of its mean absolute motion. With one finger nothing
+/// closes.
+pub fn closing_directions(hand: &Hand, thumb: usize, chains: &[Vec<usize>], postures: &[Vec<f64>]) -> Vec<Vec<i8>> {
+    let model = &hand.model;
+    let samples: Vec<Vec<f64>> = if postures.is_empty() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0x0063_6c6f_7365);
+        (0..CLOSING_SAMPLES).map(|_| model.random_configuration(&mut rng)).collect()
+    } else {
+        postures.iter().take(CLOSING_SAMPLES).cloned().collect()
+    };
+    let n = hand.fingers.len();
+    if n < 2 {
+        return chains.iter().map(|c| vec![0; c.len()]).collect();
+    }
+    let mut toward = vec![vec![0.0f64; model.n_dofs()]; n];
+    let mut magnitude = vec![vec![0.0f64; model.n_dofs()]; n];
+    for q in &samples {
+        let Ok(poses) = model.forward(q) else { continue };
+        let tips: Vec<Point3<f64>> = hand.fingers.iter().map(|f| f.tip_in_root(&poses)).collect();
+        let others =
+            |f: usize| (0..n).filter(|&g| g != f).map(|g| tips[g].coords).sum::<Vector3<f64>>() / (n - 1).max(1) as f64;
+        for (f, finger) in hand.fingers.iter().enumerate() {
+            // A finger closes toward the thumb, the thumb toward the other fingertips.
+            let target = if f != thumb { tips[thumb].coords } else { others(f) };
+            let Some(inward) = (target - tips[f].coords).try_normalize(1e-9) else { continue };
+            let jac = model.jacobian_at(&poses, finger.link, &finger.tip_point());
+            for &d in &chains[f] {
+                let v = Vector3::new(jac[(0, d)], jac[(1, d)], jac[(2, d)]);
+                toward[f][d] += v.dot(&inward);
+                magnitude[f][d] += v.norm();
+            }
+        }
+    }
+    chains
+        .iter()
+        .enumerate()
+        .map(|(f, chain)| {
+            chain
+                .iter()
+                .map(|&d| {
+                    let (t, m) = (toward[f][d], magnitude[f][d]);
+                    if m > 0.0 && t >= CLOSING_BIAS * m {
+                        1
+                    } else if m > 0.0 && t <= -CLOSING_BIAS * m {
+                        -1
+                    } else {
+                        0
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Joint vectors [`closing_directions`] averages over.
+pub const CLOSING_SAMPLES: usize = 128;
+
+/// The share of a joint's mean fingertip motion that must point toward the fingertips'
+/// centroid for the joint to count as closing (dimensionless).
+pub const CLOSING_BIAS: f64 = 0.25;
+
 impl HandContacts {
     /// A generator for `hand` on `mesh` (set `checker` to skip poses that already
     /// collide); `None` when the mesh has no area.
@@ -203,7 +275,9 @@ impl HandContacts {
         let thumb = hand.fingers.iter().position(|f| f.spec.thumb).unwrap_or(0);
         let (finger_links, palm_links) = link_owners(&hand);
         let postures = opposition_postures(&hand, thumb);
+        let closing = closing_directions(&hand, thumb, &chains, &postures);
         Some(Self {
+            closing,
             postures,
             finger_links,
             palm_links,
@@ -476,7 +550,13 @@ impl ContactGenerator for HandContacts {
                             })
                             .collect()
                     };
-                    let (open, closed) = (draw(), draw());
+                    // Each closing joint moves in its closing direction.
+                    let (mut open, mut closed) = (draw(), draw());
+                    for (c, &sign) in self.closing[f].iter().enumerate() {
+                        if (sign > 0 && open[c] > closed[c]) || (sign < 0 && open[c] < closed[c]) {
+                            std::mem::swap(&mut open[c], &mut closed[c]);
+                        }
+                    }
                     for (c, &d) in self.chains[f].iter().enumerate() {
                         q[d] = open[c];
                     }

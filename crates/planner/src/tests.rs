@@ -341,3 +341,39 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn closing_directions_flex_the_fingers_and_leave_abduction_free() {
+    // The DLR Hand II: per finger an abduction joint (no closing side) and flexion joints
+    // that close toward the other fingertips; closing them brings the fingertip nearer
+    // the fingertips' centroid in the opposing postures.
+    use crate::stages::{closing_directions, finger_chains, opposition_postures};
+    let hand = hand_kinematics::Hand::load(root().join("hands/dlr_hand_ii")).unwrap();
+    let chains = finger_chains(&hand);
+    let thumb = hand.fingers.iter().position(|f| f.spec.thumb).unwrap();
+    let postures = opposition_postures(&hand, thumb);
+    let closing = closing_directions(&hand, thumb, &chains, &postures);
+    for (f, (chain, signs)) in chains.iter().zip(&closing).enumerate() {
+        let names: Vec<(&str, i8)> = chain
+            .iter()
+            .zip(signs)
+            .map(|(&d, &s)| (hand.model.joints()[hand.model.dofs()[d]].name.as_str(), s))
+            .collect();
+        for (name, sign) in &names {
+            if name.ends_with("flexion") || name.ends_with("medial") {
+                assert_eq!(*sign, 1, "{}: {names:?}", hand.fingers[f].spec.name);
+            }
+        }
+    }
+    // The other bundled hands, and a hand reduced to one finger: no closing side.
+    for name in ["barrett_bh8_like", "parallel_jaw"] {
+        let hand = hand_kinematics::Hand::load(root().join("hands").join(name)).unwrap();
+        let chains = finger_chains(&hand);
+        let closing = closing_directions(&hand, 0, &chains, &[]);
+        assert_eq!(closing.iter().map(Vec::len).collect::<Vec<_>>(), chains.iter().map(Vec::len).collect::<Vec<_>>());
+    }
+    let mut one = hand.clone();
+    one.fingers.truncate(1);
+    let chains = finger_chains(&one);
+    assert!(closing_directions(&one, 0, &chains, &[]).iter().flatten().all(|&s| s == 0));
+}
