@@ -291,7 +291,7 @@ impl HandContacts {
             snap: 0.01,
             snap_angle: 30f64.to_radians(),
             pose_tries: 24,
-            finger_tries: 24,
+            finger_tries: 48,
             close_steps: CLOSE_STEPS,
             oppose_cos: 0.0,
             edges: None,
