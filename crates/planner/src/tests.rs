@@ -148,8 +148,8 @@ fn every_accepted_grasp_passes_an_independent_recheck() {
 fn the_same_seed_gives_the_same_plan_on_any_thread_count() {
     let s = setup("bottle");
     let planner = s.planner().unwrap();
-    let a = planner.plan(&config(50, 120, 1)).unwrap();
-    let b = planner.plan(&config(50, 120, 2)).unwrap();
+    let a = planner.plan(&config(200, 120, 1)).unwrap();
+    let b = planner.plan(&config(200, 120, 2)).unwrap();
     assert_eq!(a.candidates, 120);
     let key = |p: &Plan| {
         (
@@ -160,7 +160,7 @@ fn the_same_seed_gives_the_same_plan_on_any_thread_count() {
     };
     assert_eq!(key(&a), key(&b));
     // Another seed draws other candidates.
-    let c = planner.plan(&PlanConfig { seed: 2, ..config(50, 120, 2) }).unwrap();
+    let c = planner.plan(&PlanConfig { seed: 2, ..config(200, 120, 2) }).unwrap();
     assert_ne!(key(&a).1, key(&c).1);
 }
 
