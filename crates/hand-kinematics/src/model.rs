@@ -385,22 +385,7 @@ impl HandModel {
             return Err(Error::JointCount { expected: self.dofs.len(), got: q.len() });
         }
         finite("joint vector".into(), q)?;
-        let mut v = vec![0.0; self.joints.len()];
-        for (i, &j) in self.dofs.iter().enumerate() {
-            v[j] = q[i];
-        }
-        for j in 0..self.joints.len() {
-            v[j] = self.value(j, &v);
-        }
-        Ok(v)
-    }
-
-    fn value(&self, j: usize, v: &[f64]) -> f64 {
-        match (self.joints[j].kind, self.joints[j].mimic) {
-            (JointKind::Fixed, _) => 0.0,
-            (_, Some(m)) => m.multiplier * self.value(m.joint, v) + m.offset,
-            _ => v[j],
-        }
+        Ok((0..self.joints.len()).map(|j| self.value_of(j, q)).collect())
     }
 
     /// The lower and upper limits of the independent joints.

@@ -202,23 +202,22 @@ pub fn finger_chains(hand: &Hand) -> Vec<Vec<usize>> {
 /// sign of the joint motion that closes the finger: `1` when increasing the joint value
 /// moves the fingertip toward the thumb's (the thumb's toward the other fingertips'
 /// centroid), `−1` when decreasing it does, `0` when neither dominates (an abduction
-/// joint). Estimated from the fingertip
-/// Jacobian over `postures` (or over [`CLOSING_SAMPLES`] seeded random joint vectors when
-/// there are none), a joint counting as closing when its mean motion toward the centroid
-/// is at least [`CLOSING_BIAS`] of its mean absolute motion. With one finger nothing
-/// closes.
+/// joint). Estimated from the fingertip Jacobian over `postures` (or over
+/// [`CLOSING_SAMPLES`] seeded random joint vectors when there are none), a joint counting
+/// as closing when its mean motion toward that target is at least [`CLOSING_BIAS`] of its
+/// mean absolute motion. With one finger nothing closes.
 pub fn closing_directions(hand: &Hand, thumb: usize, chains: &[Vec<usize>], postures: &[Vec<f64>]) -> Vec<Vec<i8>> {
     let model = &hand.model;
+    let n = hand.fingers.len();
+    if n < 2 {
+        return chains.iter().map(|c| vec![0; c.len()]).collect();
+    }
     let samples: Vec<Vec<f64>> = if postures.is_empty() {
         let mut rng = ChaCha8Rng::seed_from_u64(0x0063_6c6f_7365);
         (0..CLOSING_SAMPLES).map(|_| model.random_configuration(&mut rng)).collect()
     } else {
         postures.iter().take(CLOSING_SAMPLES).cloned().collect()
     };
-    let n = hand.fingers.len();
-    if n < 2 {
-        return chains.iter().map(|c| vec![0; c.len()]).collect();
-    }
     let mut toward = vec![vec![0.0f64; model.n_dofs()]; n];
     let mut magnitude = vec![vec![0.0f64; model.n_dofs()]; n];
     for q in &samples {
@@ -262,8 +261,9 @@ pub fn closing_directions(hand: &Hand, thumb: usize, chains: &[Vec<usize>], post
 /// Joint vectors [`closing_directions`] averages over.
 pub const CLOSING_SAMPLES: usize = 128;
 
-/// The share of a joint's mean fingertip motion that must point toward the fingertips'
-/// centroid for the joint to count as closing (dimensionless).
+/// The share of a joint's mean fingertip motion that must point toward the finger's
+/// target (the thumb, or for the thumb the other fingertips) for the joint to count as
+/// closing (dimensionless).
 pub const CLOSING_BIAS: f64 = 0.25;
 
 impl HandContacts {
