@@ -560,15 +560,25 @@ impl<const D: usize> ConvexHull<D> {
     /// point `q` that two of them share. A sub-ridge not shared by exactly two new facets
     /// means the insertion is not robust.
     fn link_pending(&mut self, q: usize, s: &mut Scratch<D>) -> Result<(), HullError> {
-        if !self.link_by_masks(q, s)? {
-            self.link_by_walk(q, s)?;
+        match self.link_by_masks(q, s) {
+            Ok(true) => Ok(()),
+            // Too many horizon vertices for the masks, or a sub-ridge that does not pair
+            // up (a visible region that rounding left not quite a disc): the walk links
+            // each shared face through the old facets' adjacency instead.
+            Ok(false) | Err(HullError::Degenerate { .. }) => {
+                for p in &mut s.pending {
+                    p.neighbors = [Ix::MAX; D];
+                }
+                self.link_by_walk(q, s)
+            }
+            Err(e) => Err(e),
         }
-        Ok(())
     }
 
     /// Links through a hash table of sub-ridges written as bit masks over the horizon's
     /// vertices (numbered locally), so that keys compare exactly. Returns `false`, having
-    /// changed nothing, when the horizon has more than 64 vertices.
+    /// linked nothing, when the horizon has more than 64 vertices, and
+    /// [`HullError::Degenerate`] when a sub-ridge does not pair up.
     fn link_by_masks(&mut self, q: usize, s: &mut Scratch<D>) -> Result<bool, HullError> {
         let n_pending = s.pending.len();
         if self.local_stamp.len() < self.points.len() {

@@ -178,3 +178,58 @@ fn human_grasps_are_current_and_force_closure() {
         );
     }
 }
+
+#[test]
+fn near_degenerate_mug_grasps_are_decided() {
+    // Two random 4-contact mug grasps from the full study whose hull insertions once met
+    // a visible region that did not link up by sub-ridge hashing (and were left
+    // undecided); the hull now falls back to walking the shared faces.
+    let config = StudyConfig::full();
+    let p = PreparedObject::load(&objects_dir(), "mug", &config).unwrap();
+    let friction = grasp::Friction::new(0.5).unwrap();
+    let value = wrench::QualityConfig {
+        rel_tol: 1e-2,
+        goal: wrench::Goal::Histogram { bin_width: 0.005, threshold: 0.0568 },
+        ..Default::default()
+    };
+    let grasps: [[([f64; 3], [f64; 3]); 4]; 2] = [
+        [
+            (
+                [-0.03954857678098842, 0.005975740479154337, 0.07905560636475234],
+                [-0.9852776594961453, 0.17096179016902557, 0.0],
+            ),
+            (
+                [-0.035502781127373303, -0.005902255456799473, 0.07872421920978756],
+                [0.9852776756456374, 0.17096169709712833, 0.0],
+            ),
+            ([-0.02770157483847816, -0.024241366752732522, 0.0], [0.0, 0.0, -1.0]),
+            (
+                [0.035468901616547824, -0.0060975081142363935, 0.028777954798675714],
+                [-0.9852776756456374, 0.17096169709712833, 0.0],
+            ),
+        ],
+        [
+            (
+                [-0.038700375383392764, 0.010083720836974633, 0.022329627804032953],
+                [-0.963776030158613, 0.26671288624981027, 0.0],
+            ),
+            (
+                [0.034667143745954594, -0.009665056431048825, 0.0793654666133104],
+                [-0.9637760738013963, 0.26671272854508776, 0.0],
+            ),
+            (
+                [0.00840264968531516, 0.0349985157162206, 0.027396781662611544],
+                [-0.219101358138461, -0.9757021035448689, -0.0],
+            ),
+            (
+                [0.03794983568103417, -0.012603584405954923, 0.07951973054494807],
+                [0.9495283030118229, -0.31368136983169376, 0.0],
+            ),
+        ],
+    ];
+    for (i, contacts) in grasps.iter().enumerate() {
+        let g = Grasp::new(contacts.iter().map(|(p, n)| Contact::new(*p, *n).unwrap()).collect()).unwrap();
+        let q = ows_ellipsoid::ows_quality(&g, friction, &p.ellipsoid, &value).unwrap().quality;
+        assert!(!matches!(q, Quality::Undecided(_)), "grasp {i}: {q:?}");
+    }
+}
