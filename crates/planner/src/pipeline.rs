@@ -6,7 +6,6 @@ use grasp::{
     Bounds, CollisionChecker, ContactGenerator, Grasp, GraspFilter, HandConfiguration, HandConfigurator, Quality,
     QualityEvaluator,
 };
-use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
 /// The stage names, in pipeline order, as they appear in counters and files.
@@ -348,12 +347,12 @@ impl Planner {
         Outcome { candidate: index, times, verdict, finished: clock - start }
     }
 
-    /// Plans: draws candidates in order, judges them in parallel batches and keeps the
-    /// results in candidate order, so that the grasps found are a prefix of the same
-    /// seeded sequence whatever the thread count.
+    /// Plans: `threads` workers each take the next candidate as soon as they are free, and
+    /// the results are read in candidate order, so that the grasps found are a prefix of
+    /// the same seeded sequence whatever the thread count.
     ///
-    /// When the time limit falls mid-batch, the candidates after the first one skipped
-    /// are dropped, so that the result stays such a prefix.
+    /// When the time limit falls, the candidates after the first one skipped are dropped,
+    /// so that the result stays such a prefix.
     pub fn plan(&self, config: &PlanConfig) -> Result<Plan, Error> {
         config.validate()?;
         let threads = if config.threads == 0 {
@@ -361,10 +360,6 @@ impl Planner {
         } else {
             config.threads
         };
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| Error::Threads { message: e.to_string() })?;
         let start = Instant::now();
         let deadline = start + config.time_limit;
         let mut stages: Vec<StageStats> = STAGE_NAMES
@@ -377,57 +372,90 @@ impl Planner {
         let mut time_to_each: Vec<Duration> = Vec::new();
         let mut known = Duration::ZERO;
         let mut next = 0u64;
-        let batch = (threads * 4) as u64;
-        let stop = 'outer: loop {
-            if next >= config.max_candidates {
-                break StopReason::Candidates;
-            }
-            let end = (next + batch).min(config.max_candidates);
-            let outcomes: Vec<Outcome> = pool.install(|| {
-                (next..end).into_par_iter().map(|i| self.candidate(i, config.seed, deadline, start)).collect()
-            });
-            for o in outcomes {
-                if matches!(o.verdict, Verdict::Skipped) {
-                    break 'outer StopReason::TimeLimit;
-                }
-                next = o.candidate + 1;
-                known = known.max(o.finished);
-                for (k, t) in o.times.iter().enumerate() {
-                    stages[k].seconds += t;
-                }
-                match o.verdict {
-                    Verdict::Skipped => unreachable!("handled above"),
-                    Verdict::Rejected { stage, reason, grasp } => {
-                        for s in &mut stages[..stage as usize] {
-                            s.tried += 1;
-                            s.passed += 1;
+        // Workers take the next candidate index as soon as they are free and send the
+        // outcome back; this thread reads the outcomes in candidate order, so that what it
+        // keeps is a prefix of the seeded sequence whatever the thread count or timing.
+        let taken = std::sync::atomic::AtomicU64::new(0);
+        let done = std::sync::atomic::AtomicBool::new(false);
+        let (tx, rx) = std::sync::mpsc::channel::<Outcome>();
+        let stop = std::thread::scope(|scope| -> Result<StopReason, Error> {
+            for _ in 0..threads {
+                let tx = tx.clone();
+                let (taken, done) = (&taken, &done);
+                let spawned = std::thread::Builder::new().spawn_scoped(scope, move || {
+                    while !done.load(std::sync::atomic::Ordering::Relaxed) {
+                        let i = taken.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        if i >= config.max_candidates {
+                            break;
                         }
-                        let s = &mut stages[stage as usize];
-                        s.tried += 1;
-                        if s.examples.len() < EXAMPLES && !s.examples.contains(&reason) {
-                            s.examples.push(reason.clone());
-                        }
-                        if config.record_rejections {
-                            rejected.push(Rejected { candidate: o.candidate, stage, reason, grasp });
+                        let o = self.candidate(i, config.seed, deadline, start);
+                        let skipped = matches!(o.verdict, Verdict::Skipped);
+                        if tx.send(o).is_err() || skipped {
+                            break;
                         }
                     }
-                    Verdict::Accepted(g) => {
-                        for s in &mut stages {
+                });
+                if let Err(e) = spawned {
+                    done.store(true, std::sync::atomic::Ordering::Relaxed);
+                    return Err(Error::Threads { message: e.to_string() });
+                }
+            }
+            drop(tx);
+            let mut waiting: std::collections::BTreeMap<u64, Outcome> = std::collections::BTreeMap::new();
+            let stop = 'outer: loop {
+                while let Some(o) = waiting.remove(&next) {
+                    if matches!(o.verdict, Verdict::Skipped) {
+                        break 'outer StopReason::TimeLimit;
+                    }
+                    next = o.candidate + 1;
+                    known = known.max(o.finished);
+                    for (k, t) in o.times.iter().enumerate() {
+                        stages[k].seconds += t;
+                    }
+                    match o.verdict {
+                        Verdict::Skipped => unreachable!("handled above"),
+                        Verdict::Rejected { stage, reason, grasp } => {
+                            for s in &mut stages[..stage as usize] {
+                                s.tried += 1;
+                                s.passed += 1;
+                            }
+                            let s = &mut stages[stage as usize];
                             s.tried += 1;
-                            s.passed += 1;
+                            if s.examples.len() < EXAMPLES && !s.examples.contains(&reason) {
+                                s.examples.push(reason.clone());
+                            }
+                            if config.record_rejections {
+                                rejected.push(Rejected { candidate: o.candidate, stage, reason, grasp });
+                            }
                         }
-                        grasps.push(*g);
-                        time_to_each.push(known);
-                        if grasps.len() >= config.grasps {
-                            break 'outer StopReason::Grasps;
+                        Verdict::Accepted(g) => {
+                            for s in &mut stages {
+                                s.tried += 1;
+                                s.passed += 1;
+                            }
+                            grasps.push(*g);
+                            time_to_each.push(known);
+                            if grasps.len() >= config.grasps {
+                                break 'outer StopReason::Grasps;
+                            }
                         }
                     }
                 }
-            }
-            if Instant::now() >= deadline {
-                break StopReason::TimeLimit;
-            }
-        };
+                if next >= config.max_candidates {
+                    break StopReason::Candidates;
+                }
+                match rx.recv() {
+                    Ok(o) => {
+                        waiting.insert(o.candidate, o);
+                    }
+                    // Every worker has stopped without the next candidate: only past the
+                    // deadline (a worker's skipped candidate ends the prefix above).
+                    Err(_) => break StopReason::TimeLimit,
+                }
+            };
+            done.store(true, std::sync::atomic::Ordering::Relaxed);
+            Ok(stop)
+        })?;
         grasps.sort_by(|a, b| b.quality.lower.total_cmp(&a.quality.lower).then(a.candidate.cmp(&b.candidate)));
         Ok(Plan {
             grasps,
