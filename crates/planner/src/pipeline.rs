@@ -388,7 +388,17 @@ impl Planner {
                         if i >= config.max_candidates {
                             break;
                         }
-                        let o = self.candidate(i, config.seed, deadline, start);
+                        // A stage that panics stops the others at once, so that the panic
+                        // reaches the caller when the scope joins instead of at the deadline.
+                        let o = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                            self.candidate(i, config.seed, deadline, start)
+                        })) {
+                            Ok(o) => o,
+                            Err(panic) => {
+                                done.store(true, std::sync::atomic::Ordering::Relaxed);
+                                std::panic::resume_unwind(panic)
+                            }
+                        };
                         let skipped = matches!(o.verdict, Verdict::Skipped);
                         if tx.send(o).is_err() || skipped {
                             break;

@@ -377,3 +377,39 @@ fn closing_directions_flex_the_fingers_and_leave_abduction_free() {
     let chains = finger_chains(&one);
     assert!(closing_directions(&one, 0, &chains, &[]).iter().flatten().all(|&s| s == 0));
 }
+
+/// A generator that panics on one candidate and rejects every other after 0.1 ms,
+/// counting the candidates it was asked for.
+struct PanicsOnThree(std::sync::atomic::AtomicU64);
+
+impl grasp::ContactGenerator for PanicsOnThree {
+    fn generate(&self, seed: u64) -> Result<grasp::Candidate, String> {
+        self.0.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        if seed == crate::pipeline::candidate_seed(1, 3) {
+            panic!("stage failure on candidate 3");
+        }
+        std::thread::sleep(std::time::Duration::from_micros(100));
+        Err("nothing here".into())
+    }
+}
+
+#[test]
+fn a_panicking_stage_stops_the_run_at_once() {
+    // The panic reaches the caller once the panic hook has run (printing a backtrace can
+    // take a second), not after the budget of 10⁶ candidates (50 s of sleeping).
+    let s = setup("bottle");
+    let mut stages = s.stages().unwrap();
+    let counter = std::sync::Arc::new(PanicsOnThree(std::sync::atomic::AtomicU64::new(0)));
+    struct Shared(std::sync::Arc<PanicsOnThree>);
+    impl grasp::ContactGenerator for Shared {
+        fn generate(&self, seed: u64) -> Result<grasp::Candidate, String> {
+            self.0.generate(seed)
+        }
+    }
+    stages.generator = Box::new(Shared(counter.clone()));
+    let planner = Planner::new(stages);
+    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| planner.plan(&config(1, 1_000_000, 2))));
+    assert!(run.is_err(), "the panic must reach the caller");
+    let asked = counter.0.load(std::sync::atomic::Ordering::Relaxed);
+    assert!(asked < 200_000, "{asked} candidates drawn before the panic surfaced");
+}
