@@ -6,6 +6,7 @@ use grasp::{
     Bounds, CollisionChecker, ContactGenerator, Grasp, GraspFilter, HandConfiguration, HandConfigurator, Quality,
     QualityEvaluator,
 };
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 /// The stage names, in pipeline order, as they appear in counters and files.
@@ -375,16 +376,16 @@ impl Planner {
         // Workers take the next candidate index as soon as they are free and send the
         // outcome back; this thread reads the outcomes in candidate order, so that what it
         // keeps is a prefix of the seeded sequence whatever the thread count or timing.
-        let taken = std::sync::atomic::AtomicU64::new(0);
-        let done = std::sync::atomic::AtomicBool::new(false);
+        let taken = AtomicU64::new(0);
+        let done = AtomicBool::new(false);
         let (tx, rx) = std::sync::mpsc::channel::<Outcome>();
         let stop = std::thread::scope(|scope| -> Result<StopReason, Error> {
             for _ in 0..threads {
                 let tx = tx.clone();
                 let (taken, done) = (&taken, &done);
                 let spawned = std::thread::Builder::new().spawn_scoped(scope, move || {
-                    while !done.load(std::sync::atomic::Ordering::Relaxed) {
-                        let i = taken.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    while !done.load(Ordering::Relaxed) {
+                        let i = taken.fetch_add(1, Ordering::Relaxed);
                         if i >= config.max_candidates {
                             break;
                         }
@@ -395,7 +396,7 @@ impl Planner {
                         })) {
                             Ok(o) => o,
                             Err(panic) => {
-                                done.store(true, std::sync::atomic::Ordering::Relaxed);
+                                done.store(true, Ordering::Relaxed);
                                 std::panic::resume_unwind(panic)
                             }
                         };
@@ -406,7 +407,7 @@ impl Planner {
                     }
                 });
                 if let Err(e) = spawned {
-                    done.store(true, std::sync::atomic::Ordering::Relaxed);
+                    done.store(true, Ordering::Relaxed);
                     return Err(Error::Threads { message: e.to_string() });
                 }
             }
@@ -458,12 +459,13 @@ impl Planner {
                     Ok(o) => {
                         waiting.insert(o.candidate, o);
                     }
-                    // Every worker has stopped without the next candidate: only past the
-                    // deadline (a worker's skipped candidate ends the prefix above).
+                    // Every worker has stopped without the next candidate: past the deadline
+                    // (a worker's skipped candidate ends the prefix above), or after a worker
+                    // panicked, which the scope's join then passes on.
                     Err(_) => break StopReason::TimeLimit,
                 }
             };
-            done.store(true, std::sync::atomic::Ordering::Relaxed);
+            done.store(true, Ordering::Relaxed);
             Ok(stop)
         })?;
         grasps.sort_by(|a, b| b.quality.lower.total_cmp(&a.quality.lower).then(a.candidate.cmp(&b.candidate)));

@@ -87,16 +87,17 @@ impl QualityConfig {
 
     /// Is the goal settled by these bounds (with the origin inside the inner hull)?
     fn settled(&self, lower: f64, upper: f64) -> bool {
+        // Both bounds on one side of threshold `t`.
+        let side = |t: f64| lower > t.max(self.zero_support) || upper <= t;
         match self.goal {
             Goal::Value => self.converged(lower, upper),
             Goal::ForceClosure => lower > self.zero_support,
-            Goal::Threshold(t) => lower > t.max(self.zero_support) || upper <= t || self.converged(lower, upper),
-            Goal::Histogram { bin_width, threshold: t } => {
+            Goal::Threshold(t) => side(t) || self.converged(lower, upper),
+            Goal::Histogram { bin_width, threshold } => {
                 // A width that is not positive and finite never settles a bin.
                 let valid = bin_width > 0.0 && bin_width.is_finite();
                 let same_bin = valid && (lower / bin_width).floor() == (upper / bin_width).floor();
-                let side = lower > t.max(self.zero_support) || upper <= t;
-                (same_bin && side) || self.converged(lower, upper)
+                (same_bin && side(threshold)) || self.converged(lower, upper)
             }
         }
     }
