@@ -121,6 +121,9 @@ struct Facet<const D: usize> {
     error: f64,
     vertices: [Ix; D],
     neighbors: [Ix; D],
+    /// The signed distance of the point being inserted, for the facets the visibility
+    /// search reached (current when `visit` is the insertion's epoch).
+    dist: f64,
 }
 
 /// A new facet computed before the hull is changed.
@@ -172,11 +175,11 @@ const EMPTY_SLOT: Ix = Ix::MAX;
 pub struct ConvexHull<const D: usize> {
     points: Vec<[f64; D]>,
     facets: Vec<Facet<D>>,
+    /// Per facet slot while [`ConvexHull::new`] builds the hull: the points outside it.
+    /// Empty afterwards, when points come one at a time.
     outside: Vec<Vec<usize>>,
+    building: bool,
     horizon: Vec<[Ix; D]>,
-    /// Per facet slot: the signed distance of the point being inserted, for the facets
-    /// the visibility search reached.
-    dists: Vec<f64>,
     free: Vec<FacetId>,
     n_alive: usize,
     interior: [f64; D],
@@ -198,12 +201,14 @@ pub struct ConvexHull<const D: usize> {
     scratch: Scratch<D>,
 }
 
+/// Summed in two interleaved halves, which lets the products pair up in SIMD lanes; the
+/// rounding bound `8·D·ε` covers any summation order.
 fn dot<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
-    let mut s = 0.0;
+    let mut s = [0.0; 2];
     for i in 0..D {
-        s += a[i] * b[i];
+        s[i % 2] += a[i] * b[i];
     }
-    s
+    s[0] + s[1]
 }
 
 pub(crate) fn check_finite<const D: usize>(points: &[[f64; D]]) -> Result<(), HullError> {
@@ -246,8 +251,8 @@ impl<const D: usize> ConvexHull<D> {
             points: points.to_vec(),
             facets: Vec::with_capacity(8 * D),
             outside: Vec::new(),
+            building: true,
             horizon: Vec::new(),
-            dists: Vec::new(),
             free: Vec::new(),
             n_alive: 0,
             interior,
@@ -297,6 +302,8 @@ impl<const D: usize> ConvexHull<D> {
             hull.scratch.new_ids = new;
             hull.scratch.orphans = orphans;
         }
+        hull.outside = Vec::new();
+        hull.building = false;
         Ok(hull)
     }
 
@@ -338,7 +345,9 @@ impl<const D: usize> ConvexHull<D> {
             f.error = error;
             f.alive = true;
             f.visible = false;
-            self.outside[id].clear();
+            if let Some(o) = self.outside.get_mut(id) {
+                o.clear();
+            }
             id
         } else {
             self.facets.push(Facet {
@@ -350,10 +359,12 @@ impl<const D: usize> ConvexHull<D> {
                 visit: 0,
                 alive: true,
                 visible: false,
+                dist: 0.0,
             });
-            self.outside.push(Vec::new());
+            if self.building {
+                self.outside.push(Vec::new());
+            }
             self.horizon.push([Ix::MAX; D]);
-            self.dists.push(0.0);
             self.offsets.push(f64::INFINITY);
             if self.center.is_some() {
                 self.scores.push(f64::INFINITY);
@@ -446,29 +457,35 @@ impl<const D: usize> ConvexHull<D> {
         let tol = self.tolerance;
         {
             let f0 = &mut self.facets[start];
-            self.dists[start] = dot(&f0.normal, &point) - f0.offset;
+            f0.dist = dot(&f0.normal, &point) - f0.offset;
             f0.visit = epoch;
             f0.visible = true;
         }
+        // Breadth first over the visible facets. A neighbour seen before is measured again
+        // (to the same value) rather than branched around, and is queued only when new
+        // and visible: `s.visible` is written ahead of its logical length `n`.
         s.visible.push(start as Ix);
-        let mut i = 0;
-        while i < s.visible.len() {
+        let (mut i, mut n) = (0, 1);
+        while i < n {
             let f = s.visible[i] as usize;
             i += 1;
+            if s.visible.len() < n + D {
+                s.visible.resize(2 * (n + D), 0);
+            }
             let neighbors = self.facets[f].neighbors;
             for g in neighbors {
                 let facet = &mut self.facets[g as usize];
-                if facet.visit != epoch {
-                    facet.visit = epoch;
-                    let d = dot(&facet.normal, &point) - facet.offset;
-                    self.dists[g as usize] = d;
-                    facet.visible = d > tol;
-                    if facet.visible {
-                        s.visible.push(g);
-                    }
-                }
+                let fresh = facet.visit != epoch;
+                let d = dot(&facet.normal, &point) - facet.offset;
+                let visible = d > tol;
+                facet.visit = epoch;
+                facet.dist = d;
+                facet.visible = visible;
+                s.visible[n] = g;
+                n += (fresh & visible) as usize;
             }
         }
+        s.visible.truncate(n);
         // New facets: one per horizon ridge, computed before anything changes. The new
         // hyperplane is in the pencil of the two facets at the ridge. Its rounding error
         // on the vertices is bounded from theirs; where the bound is not small enough it
@@ -486,7 +503,7 @@ impl<const D: usize> ConvexHull<D> {
                 }
                 let mut vertices = fa.vertices;
                 vertices[slot] = qi;
-                let (df, dg) = (self.dists[f], self.dists[g as usize]);
+                let (df, dg) = (fa.dist, ga.dist);
                 let mut normal = [0.0; D];
                 for k in 0..D {
                     normal[k] = df * ga.normal[k] - dg * fa.normal[k];
@@ -534,7 +551,9 @@ impl<const D: usize> ConvexHull<D> {
         for &f in &s.visible {
             let f = f as usize;
             self.kill_facet(f);
-            s.orphans.append(&mut self.outside[f]);
+            if let Some(o) = self.outside.get_mut(f) {
+                s.orphans.append(o);
+            }
         }
         for p in &s.pending {
             let id = self.push_facet(p.vertices, [Ix::MAX; D], p.normal, p.offset, p.error);
@@ -542,11 +561,12 @@ impl<const D: usize> ConvexHull<D> {
         }
         self.free.extend(s.visible.iter().map(|&f| f as usize));
         for (p, &id) in s.pending.iter().zip(&s.new_ids) {
-            let mut neighbors = [0; D];
-            for slot in 0..D {
-                neighbors[slot] =
-                    if slot == p.apex_slot as usize { p.across } else { s.new_ids[p.neighbors[slot] as usize] as Ix };
-            }
+            // Map every slot through the new ids (the apex slot through id 0, without a
+            // branch), then put the old facet across the horizon ridge in the apex slot.
+            let mut pending = p.neighbors;
+            pending[p.apex_slot as usize] = 0;
+            let mut neighbors: [Ix; D] = pending.map(|k| s.new_ids[k as usize] as Ix);
+            neighbors[p.apex_slot as usize] = p.across;
             self.facets[id].neighbors = neighbors;
             let across = &mut self.facets[p.across as usize];
             if let Some(k) = across.neighbors.iter().position(|&n| n == p.replaced) {
@@ -593,19 +613,21 @@ impl<const D: usize> ConvexHull<D> {
             self.link_epoch = 1;
         }
         let stamp = self.link_epoch;
+        // Number the vertices without branching on whether each is new: the apex gets a
+        // number too (its bit is left out of every key), and the count is checked after.
         let mut n_local = 0u32;
         for p in &s.pending {
-            for (j, &v) in p.vertices.iter().enumerate() {
+            for &v in &p.vertices {
                 let v = v as usize;
-                if j != p.apex_slot as usize && self.local_stamp[v] != stamp {
-                    if n_local == 64 {
-                        return Ok(false);
-                    }
-                    self.local_stamp[v] = stamp;
-                    self.local_bit[v] = n_local as u8;
-                    n_local += 1;
-                }
+                let fresh = (self.local_stamp[v] != stamp) as u32;
+                let old = self.local_bit[v] as u32;
+                self.local_bit[v] = (fresh * n_local.min(255) + (1 - fresh) * old) as u8;
+                self.local_stamp[v] = stamp;
+                n_local += fresh;
             }
+        }
+        if n_local > 64 {
+            return Ok(false);
         }
         // At most n_pending · (D − 1) keys: a load of at most 3/4.
         let want = (4 * n_pending * (D - 1)).div_ceil(3).next_power_of_two().max(16);
@@ -613,23 +635,24 @@ impl<const D: usize> ConvexHull<D> {
             s.ridges = vec![RidgeSlot { stamp: 0, key: 0, pending: EMPTY_SLOT }; want];
         }
         let mask = s.ridges.len() - 1;
+        // Slots linked so far: every new facet has `D − 1` sub-ridges through the apex.
+        let mut linked = 0usize;
         for idx in 0..n_pending {
             let p = &s.pending[idx];
             let apex = p.apex_slot as usize;
             let bits: [u64; D] = std::array::from_fn(|j| 1u64 << self.local_bit[p.vertices[j] as usize]);
-            let full = (0..D).filter(|&j| j != apex).fold(0u64, |m, j| m | bits[j]);
+            let full = bits.iter().fold(0u64, |m, b| m | b) & !bits[apex];
             let f = p.replaced as usize;
             for j in 0..D {
-                if j == apex || s.pending[idx].neighbors[j] != Ix::MAX {
+                if j == apex {
                     continue;
                 }
                 // When the replaced facet's ridge opposite vertex j is on the horizon too,
-                // its new facet is the partner.
+                // its new facet is the partner (which finds this one the same way).
                 let g = self.facets[f].neighbors[j] as usize;
                 if !self.facets[g].visible {
-                    let other = self.horizon[f][j] as usize;
-                    s.pending[other].neighbors[apex] = idx as Ix;
-                    s.pending[idx].neighbors[j] = other as Ix;
+                    s.pending[idx].neighbors[j] = self.horizon[f][j];
+                    linked += 1;
                     continue;
                 }
                 let key = full & !bits[j];
@@ -649,14 +672,23 @@ impl<const D: usize> ConvexHull<D> {
                         r.pending = EMPTY_SLOT;
                         s.pending[other].neighbors[other_slot] = idx as Ix;
                         s.pending[idx].neighbors[j] = other as Ix;
+                        linked += 2;
                         break;
                     }
                     at = (at + 1) & mask;
                 }
             }
         }
-        let linked = s.pending.iter().all(|p| (0..D).all(|j| j == p.apex_slot as usize || p.neighbors[j] != Ix::MAX));
-        if linked { Ok(true) } else { Err(HullError::Degenerate { index: q }) }
+        // Each slot is filled once (a shortcut fills its own, a match both), so the count
+        // tells whether all are.
+        if linked == n_pending * (D - 1) {
+            debug_assert!(
+                s.pending.iter().all(|p| (0..D).all(|j| j == p.apex_slot as usize || p.neighbors[j] != Ix::MAX))
+            );
+            Ok(true)
+        } else {
+            Err(HullError::Degenerate { index: q })
+        }
     }
 
     /// Links by walking around the (D−2)-face that two new facets share, through visible

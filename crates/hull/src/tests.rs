@@ -173,14 +173,13 @@ fn limiting_facet_scales_the_ball_about_its_centre() {
     let mut hull = ConvexHull::<6>::new(&points, HullConfig::default()).unwrap();
     let c = [0.3, -0.2, 0.1, 0.0, 0.25, -0.1];
     hull.set_ball_center(c);
+    let score = |f: &FacetRef<'_, 6>| f.offset / (1.0 + f.normal.iter().zip(&c).map(|(a, b)| a * b).sum::<f64>());
     for _ in 0..30 {
-        let brute = hull
-            .facets()
-            .map(|f| (f.offset / (1.0 + f.normal.iter().zip(&c).map(|(a, b)| a * b).sum::<f64>()), f.id))
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .unwrap();
+        let brute = hull.facets().map(|f| score(&f)).min_by(|a, b| a.total_cmp(b)).unwrap();
         let (f, k) = hull.limiting_facet();
-        assert_eq!((k, f.id), brute);
+        // The hull sums its dot products in another order: equal to rounding.
+        assert!((k - brute).abs() <= 1e-14 * brute.abs(), "{k} against {brute}");
+        assert!((score(&f) - brute).abs() <= 1e-14 * brute.abs(), "the facet's own score {} against {brute}", score(&f));
         let p: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.5..1.5));
         hull.add_point(p).unwrap();
     }
