@@ -143,16 +143,29 @@ struct Pending<const D: usize> {
 #[derive(Debug, Clone)]
 struct Scratch<const D: usize> {
     visible: Vec<Ix>,
+    /// The horizon ridges as (visible facet, slot of the invisible neighbour), in the
+    /// order the visibility search met them.
+    ridges_out: Vec<(Ix, u8)>,
     pending: Vec<Pending<D>>,
     new_ids: Vec<FacetId>,
     orphans: Vec<usize>,
     /// Open-addressing table of the sub-ridges through the new point, for linking.
     ridges: Vec<RidgeSlot>,
+    /// The sub-ridges to look up in `ridges`: (key, new facet `<< 8 |` slot).
+    keys: Vec<(u64, Ix)>,
 }
 
 impl<const D: usize> Default for Scratch<D> {
     fn default() -> Self {
-        Self { visible: Vec::new(), pending: Vec::new(), new_ids: Vec::new(), orphans: Vec::new(), ridges: Vec::new() }
+        Self {
+            visible: Vec::new(),
+            ridges_out: Vec::new(),
+            pending: Vec::new(),
+            new_ids: Vec::new(),
+            orphans: Vec::new(),
+            ridges: Vec::new(),
+            keys: Vec::new(),
+        }
     }
 }
 
@@ -161,8 +174,8 @@ impl<const D: usize> Default for Scratch<D> {
 #[derive(Debug, Clone, Copy)]
 struct RidgeSlot {
     stamp: u32,
-    /// `D ·` the new facet (its index among the pending ones) `+` the slot of the vertex
-    /// the sub-ridge leaves out; `EMPTY_SLOT` once matched.
+    /// The new facet (its index among the pending ones) shifted by 8 bits, or'ed with
+    /// the slot of the vertex the sub-ridge leaves out; `EMPTY_SLOT` once matched.
     pending: Ix,
     /// The sub-ridge's vertices as bits of their local numbers.
     key: u64,
@@ -464,16 +477,20 @@ impl<const D: usize> ConvexHull<D> {
         // Breadth first over the visible facets. A neighbour seen before is measured again
         // (to the same value) rather than branched around, and is queued only when new
         // and visible: `s.visible` is written ahead of its logical length `n`.
+        // The ridges to invisible neighbours (the horizon) are listed the same way.
         s.visible.push(start as Ix);
-        let (mut i, mut n) = (0, 1);
+        let (mut i, mut n, mut nh) = (0, 1, 0);
         while i < n {
             let f = s.visible[i] as usize;
             i += 1;
             if s.visible.len() < n + D {
                 s.visible.resize(2 * (n + D), 0);
             }
+            if s.ridges_out.len() < nh + D {
+                s.ridges_out.resize(2 * (nh + D), (0, 0));
+            }
             let neighbors = self.facets[f].neighbors;
-            for g in neighbors {
+            for (slot, g) in neighbors.into_iter().enumerate() {
                 let facet = &mut self.facets[g as usize];
                 let fresh = facet.visit != epoch;
                 let d = dot(&facet.normal, &point) - facet.offset;
@@ -483,24 +500,24 @@ impl<const D: usize> ConvexHull<D> {
                 facet.visible = visible;
                 s.visible[n] = g;
                 n += (fresh & visible) as usize;
+                s.ridges_out[nh] = (f as Ix, slot as u8);
+                nh += (!visible) as usize;
             }
         }
         s.visible.truncate(n);
+        s.ridges_out.truncate(nh);
         // New facets: one per horizon ridge, computed before anything changes. The new
         // hyperplane is in the pencil of the two facets at the ridge. Its rounding error
         // on the vertices is bounded from theirs; where the bound is not small enough it
         // is measured, and where rounding shows the hyperplane is recomputed from them.
         let check = 1e-2 * tol;
         let rounding = self.rounding;
-        for vi in 0..s.visible.len() {
-            let f = s.visible[vi] as usize;
-            for slot in 0..D {
+        for &(f, slot) in &s.ridges_out {
+            let (f, slot) = (f as usize, slot as usize);
+            {
                 let fa = &self.facets[f];
                 let g = fa.neighbors[slot];
                 let ga = &self.facets[g as usize];
-                if ga.visible {
-                    continue;
-                }
                 let mut vertices = fa.vertices;
                 vertices[slot] = qi;
                 let (df, dg) = (fa.dist, ga.dist);
@@ -601,6 +618,10 @@ impl<const D: usize> ConvexHull<D> {
     /// [`HullError::Degenerate`] when a sub-ridge does not pair up.
     fn link_by_masks(&mut self, q: usize, s: &mut Scratch<D>) -> Result<bool, HullError> {
         let n_pending = s.pending.len();
+        if n_pending >= 1 << 24 {
+            // A table slot keeps the new facet's index in 24 bits.
+            return Ok(false);
+        }
         if self.local_stamp.len() < self.points.len() {
             self.local_stamp.resize(self.points.len(), 0);
             self.local_bit.resize(self.points.len(), 0);
@@ -629,54 +650,66 @@ impl<const D: usize> ConvexHull<D> {
         if n_local > 64 {
             return Ok(false);
         }
-        // At most n_pending · (D − 1) keys: a load of at most 3/4.
-        let want = (4 * n_pending * (D - 1)).div_ceil(3).next_power_of_two().max(16);
-        if s.ridges.len() < want {
-            s.ridges = vec![RidgeSlot { stamp: 0, key: 0, pending: EMPTY_SLOT }; want];
-        }
-        let mask = s.ridges.len() - 1;
         // Slots linked so far: every new facet has `D − 1` sub-ridges through the apex.
         let mut linked = 0usize;
+        // First the shortcuts, without branching: when the replaced facet's ridge
+        // opposite vertex j is on the horizon too, its new facet is the partner (which
+        // finds this one the same way). The other sub-ridges are listed for the table.
+        let most = n_pending * (D - 1);
+        if s.keys.len() < most {
+            s.keys.resize(most, (0, 0));
+        }
+        let mut n_keys = 0;
         for idx in 0..n_pending {
-            let p = &s.pending[idx];
+            let p = &mut s.pending[idx];
             let apex = p.apex_slot as usize;
             let bits: [u64; D] = std::array::from_fn(|j| 1u64 << self.local_bit[p.vertices[j] as usize]);
             let full = bits.iter().fold(0u64, |m, b| m | b) & !bits[apex];
             let f = p.replaced as usize;
-            for j in 0..D {
-                if j == apex {
-                    continue;
-                }
-                // When the replaced facet's ridge opposite vertex j is on the horizon too,
-                // its new facet is the partner (which finds this one the same way).
+            for jj in 0..D - 1 {
+                // Every slot but the apex's, without a branch.
+                let j = jj + (jj >= apex) as usize;
                 let g = self.facets[f].neighbors[j] as usize;
-                if !self.facets[g].visible {
-                    s.pending[idx].neighbors[j] = self.horizon[f][j];
-                    linked += 1;
-                    continue;
+                // 1 when the neighbour is visible (no shortcut), else 0; integer arithmetic
+                // keeps the compiler from branching on it.
+                let hashed = self.facets[g].visible as Ix;
+                // The partner, or `Ix::MAX` (all ones) when not a shortcut.
+                p.neighbors[j] = self.horizon[f][j] | hashed.wrapping_neg();
+                linked += (1 - hashed) as usize;
+                s.keys[n_keys] = (full & !bits[j], ((idx as Ix) << 8) | j as Ix);
+                n_keys += hashed as usize;
+            }
+        }
+        // Then the table: each listed sub-ridge is met twice, once to enter it and once
+        // to match it. A load of at most 1/2; a slot is current when its stamp is this
+        // insertion's.
+        let want = (2 * n_keys).next_power_of_two().max(16);
+        if s.ridges.len() < want {
+            s.ridges.resize(want, RidgeSlot { stamp: 0, key: 0, pending: EMPTY_SLOT });
+        }
+        let mask = want - 1;
+        for &(key, here) in &s.keys[..n_keys] {
+            let (idx, j) = ((here >> 8) as usize, (here & 0xff) as usize);
+            let mut at = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 40) as usize & mask;
+            loop {
+                let r = &mut s.ridges[at];
+                if r.stamp != stamp {
+                    *r = RidgeSlot { stamp, key, pending: here };
+                    break;
                 }
-                let key = full & !bits[j];
-                let mut at = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 40) as usize & mask;
-                loop {
-                    let r = &mut s.ridges[at];
-                    if r.stamp != stamp {
-                        *r = RidgeSlot { stamp, key, pending: (idx * D + j) as Ix };
-                        break;
+                if r.key == key {
+                    if r.pending == EMPTY_SLOT {
+                        // A third new facet on one sub-ridge.
+                        return Err(HullError::Degenerate { index: q });
                     }
-                    if r.key == key {
-                        if r.pending == EMPTY_SLOT {
-                            // A third new facet on one sub-ridge.
-                            return Err(HullError::Degenerate { index: q });
-                        }
-                        let (other, other_slot) = (r.pending as usize / D, r.pending as usize % D);
-                        r.pending = EMPTY_SLOT;
-                        s.pending[other].neighbors[other_slot] = idx as Ix;
-                        s.pending[idx].neighbors[j] = other as Ix;
-                        linked += 2;
-                        break;
-                    }
-                    at = (at + 1) & mask;
+                    let (other, other_slot) = ((r.pending >> 8) as usize, (r.pending & 0xff) as usize);
+                    r.pending = EMPTY_SLOT;
+                    s.pending[other].neighbors[other_slot] = idx as Ix;
+                    s.pending[idx].neighbors[j] = other as Ix;
+                    linked += 2;
+                    break;
                 }
+                at = (at + 1) & mask;
             }
         }
         // Each slot is filled once (a shortcut fills its own, a match both), so the count
