@@ -211,6 +211,9 @@ pub struct ConvexHull<const D: usize> {
     /// local number then.
     local_stamp: Vec<u32>,
     local_bit: Vec<u8>,
+    /// Whether `local_bit` has ever been numbered per insertion; until then it is the
+    /// identity.
+    numbered_locally: bool,
     scratch: Scratch<D>,
 }
 
@@ -277,6 +280,7 @@ impl<const D: usize> ConvexHull<D> {
             epoch: 0,
             link_epoch: 0,
             local_stamp: Vec::new(),
+            numbered_locally: false,
             local_bit: Vec::new(),
             scratch: Scratch::default(),
         };
@@ -585,9 +589,11 @@ impl<const D: usize> ConvexHull<D> {
             let mut neighbors: [Ix; D] = pending.map(|k| s.new_ids[k as usize] as Ix);
             neighbors[p.apex_slot as usize] = p.across;
             self.facets[id].neighbors = neighbors;
-            let across = &mut self.facets[p.across as usize];
-            if let Some(k) = across.neighbors.iter().position(|&n| n == p.replaced) {
-                across.neighbors[k] = id as Ix;
+            // The old facet's slot that pointed at the replaced one now points here
+            // (selected with masks: a search would branch unpredictably).
+            for n in self.facets[p.across as usize].neighbors.iter_mut() {
+                let hit = (*n == p.replaced) as Ix;
+                *n = (*n & hit.wrapping_sub(1)) | (id as Ix & hit.wrapping_neg());
             }
         }
         Ok(())
@@ -612,30 +618,16 @@ impl<const D: usize> ConvexHull<D> {
         }
     }
 
-    /// Links through a hash table of sub-ridges written as bit masks over the horizon's
-    /// vertices (numbered locally), so that keys compare exactly. Returns `false`, having
-    /// linked nothing, when the horizon has more than 64 vertices, and
-    /// [`HullError::Degenerate`] when a sub-ridge does not pair up.
-    fn link_by_masks(&mut self, q: usize, s: &mut Scratch<D>) -> Result<bool, HullError> {
-        let n_pending = s.pending.len();
-        if n_pending >= 1 << 24 {
-            // A table slot keeps the new facet's index in 24 bits.
-            return Ok(false);
-        }
+    /// Numbers the vertices of the new facets `0, 1, …` in `local_bit` for the insertion
+    /// `stamp`; `false` when there are more than 64. The apex gets a number too (its bit
+    /// is left out of every key).
+    fn number_locally(&mut self, s: &Scratch<D>, stamp: u32) -> bool {
+        self.numbered_locally = true;
         if self.local_stamp.len() < self.points.len() {
             self.local_stamp.resize(self.points.len(), 0);
             self.local_bit.resize(self.points.len(), 0);
         }
-        self.link_epoch = self.link_epoch.wrapping_add(1);
-        if self.link_epoch == 0 {
-            // The stamps wrapped: clear them so that nothing stale looks current.
-            self.local_stamp.iter_mut().for_each(|x| *x = 0);
-            s.ridges.iter_mut().for_each(|r| r.stamp = 0);
-            self.link_epoch = 1;
-        }
-        let stamp = self.link_epoch;
-        // Number the vertices without branching on whether each is new: the apex gets a
-        // number too (its bit is left out of every key), and the count is checked after.
+        // Without branching on whether each vertex is new; the count is checked after.
         let mut n_local = 0u32;
         for p in &s.pending {
             for &v in &p.vertices {
@@ -647,7 +639,36 @@ impl<const D: usize> ConvexHull<D> {
                 n_local += fresh;
             }
         }
-        if n_local > 64 {
+        n_local <= 64
+    }
+
+    /// Links through a hash table of sub-ridges written as bit masks over the horizon's
+    /// vertices (numbered locally), so that keys compare exactly. Returns `false`, having
+    /// linked nothing, when the horizon has more than 64 vertices, and
+    /// [`HullError::Degenerate`] when a sub-ridge does not pair up.
+    fn link_by_masks(&mut self, q: usize, s: &mut Scratch<D>) -> Result<bool, HullError> {
+        let n_pending = s.pending.len();
+        if n_pending >= 1 << 24 {
+            // A table slot keeps the new facet's index in 24 bits.
+            return Ok(false);
+        }
+        self.link_epoch = self.link_epoch.wrapping_add(1);
+        if self.link_epoch == 0 {
+            // The stamps wrapped: clear them so that nothing stale looks current.
+            self.local_stamp.iter_mut().for_each(|x| *x = 0);
+            s.ridges.iter_mut().for_each(|r| r.stamp = 0);
+            self.link_epoch = 1;
+        }
+        let stamp = self.link_epoch;
+        let n_points = self.points.len();
+        if n_points <= 64 && !self.numbered_locally {
+            // Few enough points to number them all once: a vertex's bit is its index
+            // (until local numbering first overwrites it; a failed insertion can bring
+            // the count back to 64).
+            while self.local_bit.len() < n_points {
+                self.local_bit.push(self.local_bit.len() as u8);
+            }
+        } else if !self.number_locally(s, stamp) {
             return Ok(false);
         }
         // Slots linked so far: every new facet has `D − 1` sub-ridges through the apex.
