@@ -353,47 +353,59 @@ impl<const D: usize> ConvexHull<D> {
         offset: f64,
         error: f64,
     ) -> FacetId {
-        let id = if let Some(id) = self.free.pop() {
-            let f = &mut self.facets[id];
-            f.vertices = vertices;
-            f.neighbors = neighbors;
-            f.normal = normal;
-            f.offset = offset;
-            f.error = error;
-            f.alive = true;
-            f.visible = false;
-            if let Some(o) = self.outside.get_mut(id) {
-                o.clear();
-            }
-            id
-        } else {
-            self.facets.push(Facet {
-                normal,
-                offset,
-                vertices,
-                neighbors,
-                error,
-                visit: 0,
-                alive: true,
-                visible: false,
-                dist: 0.0,
-            });
-            if self.building {
-                self.outside.push(Vec::new());
-            }
-            self.horizon.push([Ix::MAX; D]);
-            self.offsets.push(f64::INFINITY);
-            if self.center.is_some() {
-                self.scores.push(f64::INFINITY);
-            }
-            self.facets.len() - 1
-        };
+        let id = self.allocate_facet();
+        self.write_facet(id, vertices, neighbors, normal, offset, error);
+        id
+    }
+
+    /// A free facet slot (dead until written), reused or new.
+    fn allocate_facet(&mut self) -> FacetId {
+        if let Some(id) = self.free.pop() {
+            return id;
+        }
+        self.facets.push(Facet {
+            normal: [0.0; D],
+            offset: f64::INFINITY,
+            vertices: [0; D],
+            neighbors: [0; D],
+            error: 0.0,
+            visit: 0,
+            alive: false,
+            visible: false,
+            dist: 0.0,
+        });
+        if self.building {
+            self.outside.push(Vec::new());
+        }
+        self.horizon.push([Ix::MAX; D]);
+        self.offsets.push(f64::INFINITY);
+        if self.center.is_some() {
+            self.scores.push(f64::INFINITY);
+        }
+        self.facets.len() - 1
+    }
+
+    /// Makes slot `id` (from [`allocate_facet`](Self::allocate_facet)) a live facet.
+    fn write_facet(
+        &mut self,
+        id: FacetId,
+        vertices: [Ix; D],
+        neighbors: [Ix; D],
+        normal: [f64; D],
+        offset: f64,
+        error: f64,
+    ) {
+        let visit = self.facets[id].visit;
+        self.facets[id] =
+            Facet { normal, offset, vertices, neighbors, error, visit, alive: true, visible: false, dist: 0.0 };
+        if let Some(o) = self.outside.get_mut(id) {
+            o.clear();
+        }
         self.n_alive += 1;
         self.offsets[id] = offset;
         if let Some(c) = &self.center {
             self.scores[id] = offset / (1.0 + dot(&normal, c));
         }
-        id
     }
 
     fn kill_facet(&mut self, f: FacetId) {
@@ -576,19 +588,21 @@ impl<const D: usize> ConvexHull<D> {
                 s.orphans.append(o);
             }
         }
-        for p in &s.pending {
-            let id = self.push_facet(p.vertices, [Ix::MAX; D], p.normal, p.offset, p.error);
+        // Slots for the new facets first, so that each is written once and whole.
+        for _ in 0..s.pending.len() {
+            let id = self.allocate_facet();
             s.new_ids.push(id);
         }
         self.free.extend(s.visible.iter().map(|&f| f as usize));
         for (p, &id) in s.pending.iter().zip(&s.new_ids) {
             // Map every slot through the new ids (the apex slot through id 0, without a
             // branch), then put the old facet across the horizon ridge in the apex slot.
-            let mut pending = p.neighbors;
-            pending[p.apex_slot as usize] = 0;
-            let mut neighbors: [Ix; D] = pending.map(|k| s.new_ids[k as usize] as Ix);
+            let mut neighbors = [0; D];
+            for (n, &k) in neighbors.iter_mut().zip(&p.neighbors) {
+                *n = s.new_ids[(k as usize) * (k != Ix::MAX) as usize] as Ix;
+            }
             neighbors[p.apex_slot as usize] = p.across;
-            self.facets[id].neighbors = neighbors;
+            self.write_facet(id, p.vertices, neighbors, p.normal, p.offset, p.error);
             // The old facet's slot that pointed at the replaced one now points here
             // (selected with masks: a search would branch unpredictably).
             for n in self.facets[p.across as usize].neighbors.iter_mut() {
