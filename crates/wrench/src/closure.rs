@@ -20,7 +20,7 @@
 
 use crate::gws::Support;
 use grasp::{Bounds, Quality, QualityReport, Witness, Wrench};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 /// Support queries before the decision is left to the hull algorithm.
 pub const MAX_STEPS: usize = 64;
@@ -42,15 +42,15 @@ pub fn force_closure<S: Support>(
     }
     // Start from the initial point nearest the origin.
     let start = *initial.iter().min_by(|a, b| a.norm_squared().total_cmp(&b.norm_squared()))?;
-    let mut simplex = vec![start];
-    let mut weights = vec![1.0];
+    let mut simplex = Simplex { points: [start; 7], weights: [1.0; 7], gram: [[0.0; 7]; 7], len: 0 };
+    simplex.push(start, 1.0);
     let mut x = start;
     let mut upper = f64::INFINITY;
     for step in 0..MAX_STEPS {
         let norm = x.norm();
         if norm <= 1e-12 * scale {
             // The origin is (to rounding) in conv(S): proven inside only by a full simplex.
-            return enclosing(&simplex, center, upper, zero_support, step);
+            return enclosing(simplex.points(), center, upper, zero_support, step);
         }
         let u = -x / norm;
         let (h, w) = space.support(&u);
@@ -58,7 +58,7 @@ pub fn force_closure<S: Support>(
             let report = QualityReport {
                 quality: Quality::NotForceClosure(Witness { direction: u, support: h }),
                 iterations: step,
-                n_vertices: simplex.len(),
+                n_vertices: simplex.len,
                 n_facets: 0,
             };
             return Some(report);
@@ -67,75 +67,137 @@ pub fn force_closure<S: Support>(
         // A full simplex whose nearest point is not the origin means rounding went wrong
         // in the minor cycle (seven affinely independent points span R⁶): leave it to the
         // hull. Cycling is bounded by `MAX_STEPS`.
-        if simplex.len() >= 7 {
+        if simplex.len >= 7 {
             return None;
         }
-        simplex.push(w);
-        weights.push(0.0);
-        x = nearest_in(&mut simplex, &mut weights)?;
+        simplex.push(w, 0.0);
+        x = nearest_in(&mut simplex)?;
     }
     None
 }
 
+/// At most seven points of the set with their convex weights: the simplex of Wolfe's
+/// algorithm, kept on the stack.
+struct Simplex {
+    points: [Wrench; 7],
+    weights: [f64; 7],
+    /// The points' dot products, kept up to date as points come and go.
+    gram: [[f64; 7]; 7],
+    len: usize,
+}
+
+impl Simplex {
+    fn points(&self) -> &[Wrench] {
+        &self.points[..self.len]
+    }
+
+    fn push(&mut self, w: Wrench, weight: f64) {
+        let n = self.len;
+        self.points[n] = w;
+        self.weights[n] = weight;
+        for i in 0..=n {
+            let d = self.points[i].dot(&w);
+            self.gram[i][n] = d;
+            self.gram[n][i] = d;
+        }
+        self.len += 1;
+    }
+
+    fn swap_remove(&mut self, i: usize) {
+        self.len -= 1;
+        let last = self.len;
+        self.points[i] = self.points[last];
+        self.weights[i] = self.weights[last];
+        self.gram[i] = self.gram[last];
+        for row in &mut self.gram[..last] {
+            row[i] = row[last];
+        }
+        self.gram[i][i] = self.gram[last][last];
+    }
+}
+
 /// Wolfe's minor cycle: moves the weights to the point of `conv(simplex)` nearest the
 /// origin, dropping the points that end with weight zero; returns that point.
-fn nearest_in(simplex: &mut Vec<Wrench>, weights: &mut Vec<f64>) -> Option<Wrench> {
+fn nearest_in(simplex: &mut Simplex) -> Option<Wrench> {
     for _ in 0..8 {
-        let affine = affine_nearest(simplex)?;
-        if affine.iter().all(|&a| a > 0.0) {
-            *weights = affine;
+        let n = simplex.len;
+        let affine = affine_nearest(&simplex.gram, n)?;
+        if affine[..n].iter().all(|&a| a > 0.0) {
+            simplex.weights[..n].copy_from_slice(&affine[..n]);
             break;
         }
         // Step from the current weights toward the affine minimiser until a weight
         // reaches zero, and drop that point.
         let mut theta = 1.0f64;
-        for (&l, &a) in weights.iter().zip(&affine) {
+        for (&l, &a) in simplex.weights[..n].iter().zip(&affine) {
             if a <= 0.0 && l - a > 0.0 {
                 theta = theta.min(l / (l - a));
             }
         }
-        for (l, a) in weights.iter_mut().zip(&affine) {
+        for (l, a) in simplex.weights[..n].iter_mut().zip(&affine) {
             *l = (1.0 - theta) * *l + theta * a;
         }
         let mut i = 0;
-        while i < simplex.len() {
-            if weights[i] <= 1e-15 {
+        while i < simplex.len {
+            if simplex.weights[i] <= 1e-15 {
                 simplex.swap_remove(i);
-                weights.swap_remove(i);
             } else {
                 i += 1;
             }
         }
-        if simplex.is_empty() {
+        if simplex.len == 0 {
             return None;
         }
-        let total: f64 = weights.iter().sum();
-        weights.iter_mut().for_each(|l| *l /= total);
+        let total: f64 = simplex.weights[..simplex.len].iter().sum();
+        simplex.weights[..simplex.len].iter_mut().for_each(|l| *l /= total);
     }
-    Some(simplex.iter().zip(weights.iter()).map(|(p, &l)| p * l).sum())
+    Some(simplex.points().iter().zip(&simplex.weights).map(|(p, &l)| p * l).sum())
 }
 
-/// The affine weights (summing to 1) of the point of `aff(points)` nearest the origin,
-/// from the bordered Gram system; `None` when the points are affinely dependent to
-/// rounding.
-fn affine_nearest(points: &[Wrench]) -> Option<Vec<f64>> {
-    let n = points.len();
+/// The affine weights (summing to 1, the first `n` entries) of the point nearest the
+/// origin of the affine hull of `n` points with Gram matrix `gram`, from the bordered
+/// system, solved by Gaussian
+/// elimination with partial pivoting on the stack; `None` when the points are affinely
+/// dependent to rounding.
+fn affine_nearest(gram: &[[f64; 7]; 7], n: usize) -> Option<[f64; 7]> {
+    let mut out = [0.0; 7];
     if n == 1 {
-        return Some(vec![1.0]);
+        out[0] = 1.0;
+        return Some(out);
     }
-    let mut m = DMatrix::zeros(n + 1, n + 1);
-    let mut rhs = DVector::zeros(n + 1);
+    // Rows 0..n: [G | 1 | 0], row n: [1 … 1 | 0 | 1]; the last column is the right side.
+    let size = n + 1;
+    let mut m = [[0.0f64; 9]; 8];
     for i in 0..n {
         for j in 0..n {
-            m[(i, j)] = points[i].dot(&points[j]);
+            m[i][j] = gram[i][j];
         }
-        m[(i, n)] = 1.0;
-        m[(n, i)] = 1.0;
+        m[i][n] = 1.0;
+        m[n][i] = 1.0;
     }
-    rhs[n] = 1.0;
-    let solution = m.lu().solve(&rhs)?;
-    let weights: Vec<f64> = solution.iter().take(n).copied().collect();
-    weights.iter().all(|w| w.is_finite()).then_some(weights)
+    m[n][size] = 1.0;
+    for c in 0..size {
+        let pivot = (c..size).max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))?;
+        if m[pivot][c] == 0.0 || !m[pivot][c].is_finite() {
+            return None;
+        }
+        m.swap(c, pivot);
+        for r in c + 1..size {
+            let factor = m[r][c] / m[c][c];
+            if factor != 0.0 {
+                for k in c..=size {
+                    m[r][k] -= factor * m[c][k];
+                }
+            }
+        }
+    }
+    let mut x = [0.0f64; 8];
+    for r in (0..size).rev() {
+        let tail: f64 = (r + 1..size).map(|k| m[r][k] * x[k]).sum();
+        x[r] = (m[r][size] - tail) / m[r][r];
+    }
+    out[..n].copy_from_slice(&x[..n]);
+    out[..n].iter().all(|w| w.is_finite()).then_some(out)
 }
 
 /// The proof of force closure from a simplex that contains the origin: with seven

@@ -112,10 +112,29 @@ fn from_array(a: &[f64; 6]) -> Wrench {
 }
 
 /// A unit direction orthogonal to the linear span of `points`, if they do not span R⁶.
-fn null_direction(points: &[Wrench], rank_tol: f64) -> Option<Wrench> {
+pub(crate) fn null_direction(points: &[Wrench], rank_tol: f64) -> Option<Wrench> {
     let mut gram = Matrix6::zeros();
     for w in points {
         gram += w * w.transpose();
+    }
+    // Most spans are plainly full: λ_min ≥ 1 / tr(G⁻¹) and λ_max ≤ tr(G), so when the
+    // first bound beats `rank_tol` times the second there is no null direction, and the
+    // eigen-decomposition (ten times the cost of a Cholesky factor) is not needed.
+    if let Some(l) = gram.cholesky().map(|c| c.unpack()) {
+        // tr(G⁻¹) = ‖L⁻¹‖²_F, with L⁻¹ by forward substitution, column by column.
+        let mut inv_trace = 0.0;
+        for j in 0..6 {
+            let mut x = [0.0f64; 6];
+            for i in j..6 {
+                let rhs = if i == j { 1.0 } else { 0.0 };
+                let s: f64 = (j..i).map(|k| l[(i, k)] * x[k]).sum();
+                x[i] = (rhs - s) / l[(i, i)];
+                inv_trace += x[i] * x[i];
+            }
+        }
+        if inv_trace.is_finite() && inv_trace > 0.0 && 1.0 / inv_trace > rank_tol * gram.trace() {
+            return None;
+        }
     }
     let eig = SymmetricEigen::new(gram);
     let (imin, &min) = eig.eigenvalues.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1))?;

@@ -600,3 +600,33 @@ fn wolfe_decides_most_random_grasps() {
     assert!(decided * 100 >= 95 * n, "{decided} of {n}");
     assert!(fc > n / 4 && fc < decided, "both verdicts occur: {fc}");
 }
+
+proptest! {
+    /// The Cholesky shortcut of `null_direction` never hides a null direction: it agrees
+    /// with the eigenvalue rule on full, exactly deficient and nearly deficient spans.
+    #[test]
+    fn null_direction_agrees_with_the_eigenvalue_rule(seed in any::<u64>(), kind in 0usize..4, count in 3usize..20) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        // A random 5-D subspace; points in it, then lifted off it by 0, 1e-9 or 1e-5.
+        let basis: Vec<Wrench> = (0..5).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect();
+        let lift = [1.0, 0.0, 1e-9, 1e-5][kind];
+        let points: Vec<Wrench> = (0..count)
+            .map(|_| {
+                let inside: Wrench = basis.iter().map(|b| b * rng.random_range(-1.0..1.0)).sum();
+                let off = Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                inside + off * lift
+            })
+            .collect();
+        let rank_tol = quality::DEFAULT_RANK_TOL;
+        let gram: nalgebra::Matrix6<f64> = points.iter().map(|w| w * w.transpose()).sum();
+        let eig = nalgebra::SymmetricEigen::new(gram);
+        let deficient = eig.eigenvalues.min() <= rank_tol * eig.eigenvalues.max();
+        let found = quality::null_direction(&points, rank_tol);
+        prop_assert_eq!(found.is_some(), deficient, "eigenvalues {:?}", eig.eigenvalues);
+        if let Some(u) = found {
+            // The direction is (nearly) orthogonal to every point.
+            let scale = points.iter().map(|w| w.norm()).fold(0.0, f64::max);
+            prop_assert!(points.iter().all(|w| u.dot(w).abs() <= 1e-4 * scale));
+        }
+    }
+}
