@@ -179,7 +179,11 @@ fn limiting_facet_scales_the_ball_about_its_centre() {
         let (f, k) = hull.limiting_facet();
         // The hull sums its dot products in another order: equal to rounding.
         assert!((k - brute).abs() <= 1e-14 * brute.abs(), "{k} against {brute}");
-        assert!((score(&f) - brute).abs() <= 1e-14 * brute.abs(), "the facet's own score {} against {brute}", score(&f));
+        assert!(
+            (score(&f) - brute).abs() <= 1e-14 * brute.abs(),
+            "the facet's own score {} against {brute}",
+            score(&f)
+        );
         let p: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.5..1.5));
         hull.add_point(p).unwrap();
     }

@@ -185,8 +185,9 @@ fn affine_nearest(gram: &[[f64; 7]; 7], n: usize) -> Option<[f64; 7]> {
         for r in c + 1..size {
             let factor = m[r][c] / m[c][c];
             if factor != 0.0 {
-                for k in c..=size {
-                    m[r][k] -= factor * m[c][k];
+                let (above, below) = m.split_at_mut(r);
+                for (x, &p) in below[0][c..=size].iter_mut().zip(&above[c][c..=size]) {
+                    *x -= factor * p;
                 }
             }
         }
