@@ -522,6 +522,9 @@ impl<const D: usize> ConvexHull<D> {
         }
         s.visible.truncate(n);
         s.ridges_out.truncate(nh);
+        // The start was measured again too; it is beyond the tolerance by the callers'
+        // choice, so it stayed visible.
+        debug_assert!(self.facets[start].visible);
         // New facets: one per horizon ridge, computed before anything changes. The new
         // hyperplane is in the pencil of the two facets at the ridge. Its rounding error
         // on the vertices is bounded from theirs; where the bound is not small enough it
@@ -530,54 +533,52 @@ impl<const D: usize> ConvexHull<D> {
         let rounding = self.rounding;
         for &(f, slot) in &s.ridges_out {
             let (f, slot) = (f as usize, slot as usize);
-            {
-                let fa = &self.facets[f];
-                let g = fa.neighbors[slot];
-                let ga = &self.facets[g as usize];
-                let mut vertices = fa.vertices;
-                vertices[slot] = qi;
-                let (df, dg) = (fa.dist, ga.dist);
-                let mut normal = [0.0; D];
-                for k in 0..D {
-                    normal[k] = df * ga.normal[k] - dg * fa.normal[k];
-                }
-                let mut offset = df * ga.offset - dg * fa.offset;
-                let norm = dot(&normal, &normal).sqrt();
-                let mut error = f64::INFINITY;
-                if norm.is_finite() && norm > 0.0 {
-                    let inv = 1.0 / norm;
-                    for x in normal.iter_mut() {
-                        *x *= inv;
-                    }
-                    offset *= inv;
-                    let (af, ag) = (df.abs(), dg.abs());
-                    error = (af * ga.error + ag * fa.error + (af + ag) * rounding) * inv;
-                    if error > check {
-                        error = vertices
-                            .iter()
-                            .map(|&v| (dot(&normal, &self.points[v as usize]) - offset).abs())
-                            .fold(0.0, f64::max)
-                            + rounding;
-                    }
-                    if dot(&normal, &self.interior) >= offset {
-                        error = f64::INFINITY;
-                    }
-                }
-                if error.is_nan() || error > check {
-                    (normal, offset, error) = self.hyperplane(&vertices).ok_or(HullError::Degenerate { index: q })?;
-                }
-                self.horizon[f][slot] = s.pending.len() as Ix;
-                s.pending.push(Pending {
-                    vertices,
-                    across: g,
-                    replaced: f as Ix,
-                    apex_slot: slot as u8,
-                    normal,
-                    offset,
-                    error,
-                    neighbors: [Ix::MAX; D],
-                });
+            let fa = &self.facets[f];
+            let g = fa.neighbors[slot];
+            let ga = &self.facets[g as usize];
+            let mut vertices = fa.vertices;
+            vertices[slot] = qi;
+            let (df, dg) = (fa.dist, ga.dist);
+            let mut normal = [0.0; D];
+            for k in 0..D {
+                normal[k] = df * ga.normal[k] - dg * fa.normal[k];
             }
+            let mut offset = df * ga.offset - dg * fa.offset;
+            let norm = dot(&normal, &normal).sqrt();
+            let mut error = f64::INFINITY;
+            if norm.is_finite() && norm > 0.0 {
+                let inv = 1.0 / norm;
+                for x in normal.iter_mut() {
+                    *x *= inv;
+                }
+                offset *= inv;
+                let (af, ag) = (df.abs(), dg.abs());
+                error = (af * ga.error + ag * fa.error + (af + ag) * rounding) * inv;
+                if error > check {
+                    error = vertices
+                        .iter()
+                        .map(|&v| (dot(&normal, &self.points[v as usize]) - offset).abs())
+                        .fold(0.0, f64::max)
+                        + rounding;
+                }
+                if dot(&normal, &self.interior) >= offset {
+                    error = f64::INFINITY;
+                }
+            }
+            if error.is_nan() || error > check {
+                (normal, offset, error) = self.hyperplane(&vertices).ok_or(HullError::Degenerate { index: q })?;
+            }
+            self.horizon[f][slot] = s.pending.len() as Ix;
+            s.pending.push(Pending {
+                vertices,
+                across: g,
+                replaced: f as Ix,
+                apex_slot: slot as u8,
+                normal,
+                offset,
+                error,
+                neighbors: [Ix::MAX; D],
+            });
         }
         self.link_pending(q, s)?;
         // Commit: kill the visible facets, then create the new ones.
@@ -657,7 +658,9 @@ impl<const D: usize> ConvexHull<D> {
     }
 
     /// Links through a hash table of sub-ridges written as bit masks over the horizon's
-    /// vertices (numbered locally), so that keys compare exactly. Returns `false`, having
+    /// vertices (a vertex's bit is its index while the hull has at most 64 points, else
+    /// its number for this insertion), so that keys compare exactly. Shortcut links (two
+    /// horizon ridges of one old facet) bypass the table. Returns `false`, having
     /// linked nothing, when the horizon has more than 64 vertices, and
     /// [`HullError::Degenerate`] when a sub-ridge does not pair up.
     fn link_by_masks(&mut self, q: usize, s: &mut Scratch<D>) -> Result<bool, HullError> {
