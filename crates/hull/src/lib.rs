@@ -469,6 +469,11 @@ impl<const D: usize> ConvexHull<D> {
     /// `self.scratch.orphans`. The hull is unchanged on error.
     fn insert(&mut self, q: usize, start: FacetId) -> Result<(), HullError> {
         self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            // The marks wrapped: clear them so that no facet looks visited already.
+            self.facets.iter_mut().for_each(|f| f.visit = 0);
+            self.epoch = 1;
+        }
         let epoch = self.epoch;
         let mut scratch = std::mem::take(&mut self.scratch);
         scratch.visible.clear();

@@ -325,3 +325,18 @@ proptest! {
         prop_assert!(hull.validate(true).is_ok(), "{:?}", hull.validate(true));
     }
 }
+
+#[test]
+fn the_visit_marks_survive_their_counter_wrapping() {
+    // Facets born in the insertion before the wrap carry mark 0; the insertion that
+    // wraps must not take them for visited.
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    let points = random_points::<6>(&mut rng, 20);
+    let mut hull = ConvexHull::<6>::new(&points, HullConfig::default()).unwrap();
+    hull.epoch = u32::MAX - 3;
+    for _ in 0..8 {
+        let p: [f64; 6] = std::array::from_fn(|_| rng.random_range(-2.0..2.0));
+        hull.add_point(p).unwrap();
+    }
+    hull.validate(true).unwrap();
+}
