@@ -20,7 +20,7 @@
 
 use crate::gws::Support;
 use grasp::{Bounds, Quality, QualityReport, Witness, Wrench};
-use nalgebra::DMatrix;
+use nalgebra::SMatrix;
 
 /// Support queries before the decision is left to the hull algorithm.
 pub const MAX_STEPS: usize = 64;
@@ -209,7 +209,7 @@ fn enclosing(simplex: &[Wrench], center: &Wrench, upper: f64, zero_support: f64,
     if simplex.len() != 7 {
         return None;
     }
-    let mut a = DMatrix::zeros(7, 7);
+    let mut a = SMatrix::<f64, 7, 7>::zeros();
     for (j, p) in simplex.iter().enumerate() {
         for k in 0..6 {
             a[(k, j)] = p[k];
