@@ -757,7 +757,7 @@ impl<const D: usize> ConvexHull<D> {
         }
         // Each slot is filled once (a shortcut fills its own, a match both), so the count
         // tells whether all are.
-        if linked == n_pending * (D - 1) {
+        if linked == most {
             debug_assert!(
                 s.pending.iter().all(|p| (0..D).all(|j| j == p.apex_slot as usize || p.neighbors[j] != Ix::MAX))
             );
