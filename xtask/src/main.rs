@@ -39,6 +39,10 @@ const TASKS: &[(&str, &str)] = &[
         "bench-quality [--grasps N] [--seed S]",
         "per-grasp time of exact, L∞ and L1 quality, k = 3, 4, 5 (docs/benchmarks.md)",
     ),
+    (
+        "quality-anatomy [--grasps N] [--seed S]",
+        "where the exact measure's work goes: facets created to each gap, the time per facet, and the work a perfect upper bound would save (docs/benchmarks.md)",
+    ),
 ];
 
 /// Sphere radius of the benchmark grasps, in m; also the torque length λ.
@@ -73,6 +77,7 @@ fn main() -> std::process::ExitCode {
         Some("fc-heuristic") => fc_heuristic(&args[1..]),
         Some("q2-error") => q2_error(&args[1..]),
         Some("bench-quality") => bench_quality(&args[1..]),
+        Some("quality-anatomy") => quality_anatomy(&args[1..]),
         Some(other) => Err(format!("unknown task {other:?}")),
         None => {
             usage();
@@ -210,6 +215,86 @@ fn bench_quality(args: &[String]) -> Result<(), String> {
                 facets as f64 / n as f64
             );
         }
+    }
+    Ok(())
+}
+
+/// The exact measure's work on the benchmark grasps of [`bench_quality`] (the same
+/// seeds): facets created until the certified gap first reaches 10⁻¹, 10⁻² and 10⁻³;
+/// the facets created until the lower bound reaches (1 − 10⁻³)·Q, which is where a run
+/// told Q by an oracle (a perfect upper bound from the start) could stop; and the wall
+/// time per facet created, from timed runs at the default tolerance.
+fn quality_anatomy(args: &[String]) -> Result<(), String> {
+    let n = option(args, "--grasps", 300)? as usize;
+    let seed = option(args, "--seed", 1)?;
+    println!(
+        "Means over {n} random force-closure grasps per k on a sphere of radius {RADIUS} m, μ = {MU}, λ = {RADIUS} m, seed {seed} (bench-quality's grasps); one thread.\n"
+    );
+    println!(
+        "| k | facets to gap 1e-1 | to 1e-2 | to 1e-3 (the run) | to lower ≥ (1 − 1e-3)·Q | iterations, the run | iterations, oracle | ns per facet created |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    let exact = evaluator(Method::Exact);
+    let r = TorqueReference::new([0.0; 3], RADIUS).expect("valid");
+    let friction = Friction::new(MU).expect("valid");
+    for k in [3, 4, 5] {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed + k as u64);
+        let grasps = fc_grasps(&mut rng, k, n, &exact);
+        let mut sums = [0.0f64; 6];
+        let (mut seconds, mut facets) = (0.0, 0usize);
+        let tight = QualityConfig { rel_tol: 1e-6, ..QualityConfig::default() };
+        for (g, _) in &grasps {
+            let gws = wrench::GraspWrenchSpace::new(g, friction, &r);
+            let initial = gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm);
+            let mut steps = Vec::new();
+            let report = wrench::ball_quality_traced(
+                &gws,
+                initial.clone(),
+                &grasp::Wrench::zeros(),
+                &tight,
+                &mut |s: &wrench::Step| steps.push(*s),
+            )
+            .map_err(|e| e.to_string())?;
+            let q = report.quality.bounds().upper;
+            let first = |ok: &dyn Fn(&wrench::Step) -> bool| steps.iter().find(|s| ok(s)).or(steps.last()).copied();
+            let at_gap = |tol: f64| first(&|s| s.lower > 0.0 && s.upper - s.lower <= tol * s.upper);
+            let (run, oracle) = (at_gap(1e-3), first(&|s| s.lower >= (1.0 - 1e-3) * q));
+            let (Some(g1), Some(g2), Some(run), Some(oracle)) = (at_gap(1e-1), at_gap(1e-2), run, oracle) else {
+                return Err("a run without steps".into());
+            };
+            for (sum, x) in sums.iter_mut().zip([
+                g1.created,
+                g2.created,
+                run.created,
+                oracle.created,
+                run.iteration,
+                oracle.iteration,
+            ]) {
+                *sum += x as f64;
+            }
+            // The default run, timed; its work is the trace's up to its stopping step.
+            let t = Instant::now();
+            let timed = wrench::sphere_quality(&gws, initial, &QualityConfig::default()).map_err(|e| e.to_string())?;
+            seconds += t.elapsed().as_secs_f64();
+            if timed.iterations != run.iteration {
+                return Err(format!(
+                    "the default run took {} iterations, its trace {}",
+                    timed.iterations, run.iteration
+                ));
+            }
+            facets += run.created;
+        }
+        let m = sums.map(|x| x / n as f64);
+        println!(
+            "| {k} | {:.0} | {:.0} | {:.0} | {:.0} | {:.1} | {:.1} | {:.0} |",
+            m[0],
+            m[1],
+            m[2],
+            m[3],
+            m[4],
+            m[5],
+            seconds * 1e9 / facets as f64
+        );
     }
     Ok(())
 }

@@ -30,7 +30,10 @@ pub use cone::{ConeSupport, ContactCone, EdgeConvention, ProjectionCase, tangent
 pub use gws::{
     GraspWrenchSpace, LinearizedGws, MAX_MINKOWSKI_POINTS, Mapped, Support, UnionGws, minkowski_points, union_points,
 };
-pub use quality::{Goal, QualityConfig, TaskQuality, ball_quality, full_hull_quality, sphere_quality, task_quality};
+pub use quality::{
+    Goal, QualityConfig, Step, TaskQuality, ball_quality, ball_quality_traced, full_hull_quality, sphere_quality,
+    task_quality,
+};
 
 use grasp::{Bounds, Friction, Grasp, Quality, QualityEvaluator, QualityReport, TorqueReference, Wrench};
 

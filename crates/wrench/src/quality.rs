@@ -206,6 +206,37 @@ pub fn ball_quality<S: Support>(
     center: &Wrench,
     config: &QualityConfig,
 ) -> Result<QualityReport, Error> {
+    ball_quality_traced(space, initial, center, config, &mut |_| {})
+}
+
+/// One refinement step of [`ball_quality_traced`], as its bounds stood when the step's
+/// support point had been computed (before it was added to the hull).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    /// The step's number, from 0 (the initial hull).
+    pub iteration: usize,
+    /// The certified lower bound so far; 0 while the origin is not yet known inside.
+    pub lower: f64,
+    /// The smallest support value so far: the certified upper bound.
+    pub upper: f64,
+    /// Live facets of the inner hull.
+    pub n_facets: usize,
+    /// The initial hull's facets plus those every insertion so far created, the ones
+    /// that have died since included: the measure of the algorithm's work.
+    pub created: usize,
+}
+
+/// [`ball_quality`], calling `observe` at every refinement step that does not end in
+/// `NotForceClosure`: convergence traces for studies of the algorithm. The steps depend
+/// on the goal and the tolerances only through where they stop, so a trace to a tight
+/// tolerance holds every looser run as its prefix.
+pub fn ball_quality_traced<S: Support>(
+    space: &S,
+    initial: Vec<Wrench>,
+    center: &Wrench,
+    config: &QualityConfig,
+    observe: &mut dyn FnMut(&Step),
+) -> Result<QualityReport, Error> {
     if let Some(&value) = center.iter().find(|x| !x.is_finite()) {
         return Err(Error::NonFiniteCenter { value });
     }
@@ -238,6 +269,7 @@ pub fn ball_quality<S: Support>(
     let mut upper = f64::INFINITY;
     let mut lower = 0.0f64;
     let mut inside = false;
+    let mut created = hull.n_facets();
     for iteration in 0..=config.max_iterations {
         // A facet through the origin to rounding (offset ≤ zero_support) does not prove
         // the origin inside: it may lie on the boundary, as for contacts on one face.
@@ -259,15 +291,16 @@ pub fn ball_quality<S: Support>(
         upper = upper.min(h / (1.0 + u.dot(center)));
         if inside {
             lower = lower.max(b);
-            if config.settled(lower, upper) {
-                return Ok(report(Quality::ForceClosure(Bounds { lower, upper }), iteration, Some(&hull)));
-            }
+        }
+        observe(&Step { iteration, lower, upper, n_facets: hull.n_facets(), created });
+        if inside && config.settled(lower, upper) {
+            return Ok(report(Quality::ForceClosure(Bounds { lower, upper }), iteration, Some(&hull)));
         }
         if iteration == config.max_iterations {
             break;
         }
         match hull.add_point_near(to_array(&w), Some(id)) {
-            Ok(Insertion::Added { .. }) => {}
+            Ok(Insertion::Added { new_facets }) => created += new_facets,
             // The support point is within the hull's tolerance of the facet: the facet is
             // as far out as the set reaches, to rounding.
             Ok(Insertion::Inside) | Err(HullError::Degenerate { .. }) => {

@@ -630,3 +630,43 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, rng_seed: proptest::test_runner::RngSeed::Fixed(24), ..ProptestConfig::default() })]
+
+    /// The trace of a run: one step per iteration, bounds that only tighten, the report's
+    /// bounds at the last step, work that grows by each insertion's facets, and a looser
+    /// run as a prefix of a tighter one.
+    #[test]
+    fn the_trace_is_the_run(seed in any::<u64>(), k in 3usize..6) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, k);
+        let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
+        let initial = gws.edge_wrenches(4, EdgeConvention::UnitNorm);
+        let trace = |rel_tol: f64| {
+            let mut steps = Vec::new();
+            let config = QualityConfig { rel_tol, ..QualityConfig::default() };
+            let r = ball_quality_traced(&gws, initial.clone(), &Wrench::zeros(), &config, &mut |s| steps.push(*s)).unwrap();
+            (r, steps)
+        };
+        let (loose, coarse) = trace(1e-2);
+        let (tight, fine) = trace(1e-4);
+        prop_assume!(tight.quality.is_force_closure());
+        prop_assert_eq!(loose.quality.bounds(), sphere_quality(&gws, initial.clone(), &QualityConfig { rel_tol: 1e-2, ..QualityConfig::default() }).unwrap().quality.bounds());
+        for (r, steps) in [(&loose, &coarse), (&tight, &fine)] {
+            prop_assert_eq!(steps.len(), r.iterations + 1);
+            let last = steps.last().unwrap();
+            prop_assert_eq!((last.lower, last.upper), (r.quality.bounds().lower, r.quality.bounds().upper));
+            prop_assert_eq!(last.n_facets, r.n_facets);
+            for (i, w) in steps.windows(2).enumerate() {
+                prop_assert_eq!(w[1].iteration, i + 1);
+                prop_assert!(w[1].lower >= w[0].lower && w[1].upper <= w[0].upper, "{:?}", w);
+                // Each insertion creates at least the facets the hull gained.
+                prop_assert!(w[1].created - w[0].created >= w[1].n_facets.saturating_sub(w[0].n_facets), "{:?}", w);
+                prop_assert!(w[1].created > w[0].created, "{:?}", w);
+            }
+        }
+        prop_assert!(coarse.len() <= fine.len());
+        prop_assert_eq!(&fine[..coarse.len()], &coarse[..]);
+    }
+}
