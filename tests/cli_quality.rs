@@ -118,3 +118,38 @@ fn task_tws_errors() {
     assert!(run(format!("{ok}}}")).contains("task_wrenches"));
     assert!(run(format!(r#"{ok},"task_wrenches":[[0,0,0,0,0,0]]}}"#)).contains("task wrench 0 is zero"));
 }
+
+/// The lines with their timings zeroed.
+fn untimed(lines: Vec<cli::QualityLine>) -> Vec<cli::QualityLine> {
+    lines.into_iter().map(|l| cli::QualityLine { micros: 0.0, ..l }).collect()
+}
+
+#[test]
+fn threads_keep_the_files_order_and_its_first_error() {
+    // The example's grasps repeated, so that workers interleave.
+    let mut input = example();
+    let grasps = input.grasps.clone();
+    for _ in 0..5 {
+        input.grasps.extend(grasps.iter().cloned());
+    }
+    let run = |threads| evaluate(&input, &QualityOptions { threads, ..QualityOptions::default() });
+    let one = untimed(run(1).unwrap());
+    assert_eq!(one.len(), input.grasps.len());
+    assert!(one.iter().enumerate().all(|(i, l)| l.index == i));
+    for threads in [0, 2, 3, 64] {
+        assert_eq!(untimed(run(threads).unwrap()), one, "{threads} threads");
+    }
+    // Two bad grasps: the error names the first, whatever thread met it.
+    let ok = r#"{"point":[0,0,0.05],"normal":[0,0,1]}"#;
+    let bad = r#"{"point":[0,0,0],"normal":[0,0,0]}"#;
+    let good = format!(r#"{{"contacts":[{ok}]}}"#);
+    let mut list = vec![good.clone(); 40];
+    list[17] = format!(r#"{{"contacts":[{ok},{bad}]}}"#);
+    list[31] = format!(r#"{{"contacts":[{bad}]}}"#);
+    let text = format!(r#"{{"mu":0.5,"grasps":[{}]}}"#, list.join(","));
+    let input = QualityInput::parse(&text).unwrap();
+    for threads in [1, 2, 5] {
+        let e = evaluate(&input, &QualityOptions { threads, ..QualityOptions::default() }).unwrap_err().to_string();
+        assert!(e.contains("grasp 17"), "{threads} threads: {e}");
+    }
+}

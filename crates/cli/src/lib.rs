@@ -161,12 +161,54 @@ pub struct QualityOptions {
     pub tws: Tws,
     /// Tolerances.
     pub config: QualityConfig,
+    /// Worker threads; 0 means one per core. The lines come in the file's order
+    /// whatever the count, and each line's `micros` is its grasp's time on its thread.
+    pub threads: usize,
 }
 
 impl Default for QualityOptions {
     fn default() -> Self {
-        Self { method: Method::Exact, tws: Tws::Sphere, config: QualityConfig::default() }
+        Self { method: Method::Exact, tws: Tws::Sphere, config: QualityConfig::default(), threads: 0 }
     }
+}
+
+/// `f(0), …, f(n − 1)` on `threads` scoped workers (0: one per core) that take the
+/// next index as they finish, in index order; the first error by index wins, as it
+/// would one at a time.
+fn map_indices<T: Send>(
+    n: usize,
+    threads: usize,
+    f: impl Fn(usize) -> Result<T, Error> + Sync,
+) -> Result<Vec<T>, Error> {
+    let threads = match threads {
+        0 => std::thread::available_parallelism().map_or(1, |t| t.get()),
+        t => t,
+    }
+    .min(n.max(1));
+    if threads == 1 {
+        return (0..n).map(f).collect();
+    }
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut done: Vec<(usize, Result<T, Error>)> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut out = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        if i >= n {
+                            return out;
+                        }
+                        out.push((i, f(i)));
+                    }
+                })
+            })
+            .collect();
+        // A worker that panicked takes its panic to this thread: a bug, not a bad file.
+        workers.into_iter().flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
+    });
+    done.sort_unstable_by_key(|(i, _)| *i);
+    done.into_iter().map(|(_, r)| r).collect()
 }
 
 /// An object and its wrench spaces, built once per run.
@@ -386,7 +428,7 @@ pub fn evaluate_with_object(
     };
     let name = match options.tws {
         Tws::Sphere => {
-            return (0..input.grasps.len()).map(|i| evaluate_one(input, i, options, None)).collect();
+            return map_indices(input.grasps.len(), options.threads, |i| evaluate_one(input, i, options, None));
         }
         Tws::Wrenches => {
             let tasks: Vec<Wrench> = input
@@ -396,7 +438,7 @@ pub fn evaluate_with_object(
                 .iter()
                 .map(|t| Wrench::from_column_slice(t))
                 .collect();
-            return (0..input.grasps.len()).map(|i| evaluate_one(input, i, options, Some(&tasks))).collect();
+            return map_indices(input.grasps.len(), options.threads, |i| evaluate_one(input, i, options, Some(&tasks)));
         }
         Tws::Ows => "ows",
         Tws::OwsGravity => "ows+gravity",
@@ -407,7 +449,7 @@ pub fn evaluate_with_object(
         Tws::OwsExact => Some(ows_ellipsoid::SampledOws::new(&object.ows)?),
         _ => None,
     };
-    (0..input.grasps.len()).map(|i| evaluate_ows(input, i, options, object, exact.as_ref())).collect()
+    map_indices(input.grasps.len(), options.threads, |i| evaluate_ows(input, i, options, object, exact.as_ref()))
 }
 
 /// A fingertip's contact geometry in words, lengths in mm, in its tip link's frame.

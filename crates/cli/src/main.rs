@@ -72,6 +72,9 @@ enum Command {
         object: Option<String>,
         #[command(flatten)]
         object_options: ObjectArgs,
+        /// Worker threads (0: one per core); the lines keep the file's order.
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
     },
     /// Hand models.
     Hand {
@@ -363,7 +366,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             }
             Ok(())
         }
-        Command::Quality { input, method, edges, convention, tws, rel_tol, object, object_options: o } => {
+        Command::Quality { input, method, edges, convention, tws, rel_tol, object, object_options: o, threads } => {
             if !(rel_tol.is_finite() && rel_tol > 0.0) {
                 return Err(format!("--rel-tol must be positive, got {rel_tol}").into());
             }
@@ -386,6 +389,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                     TwsArg::OwsExact => cli::Tws::OwsExact,
                 },
                 config: QualityConfig { rel_tol, ..QualityConfig::default() },
+                threads,
             };
             let file = cli::QualityInput::read(&input)?;
             let ctx = match &object {
