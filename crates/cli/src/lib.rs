@@ -174,7 +174,8 @@ impl Default for QualityOptions {
 
 /// `f(0), …, f(n − 1)` on `threads` scoped workers (0: one per core) that take the
 /// next index as they finish, in index order; the first error by index wins, as it
-/// would one at a time.
+/// would one at a time. Once an index has failed, no later one is started: indices
+/// are handed out in order, so every earlier one has been, and finishes.
 fn map_indices<T: Send>(
     n: usize,
     threads: usize,
@@ -188,18 +189,25 @@ fn map_indices<T: Send>(
     if threads == 1 {
         return (0..n).map(f).collect();
     }
-    let next = std::sync::atomic::AtomicUsize::new(0);
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    // The smallest index that failed so far.
+    let failed = AtomicUsize::new(usize::MAX);
     let mut done: Vec<(usize, Result<T, Error>)> = std::thread::scope(|scope| {
         let workers: Vec<_> = (0..threads)
             .map(|_| {
                 scope.spawn(|| {
                     let mut out = Vec::new();
                     loop {
-                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        if i >= n {
+                        let i = next.fetch_add(1, Ordering::Relaxed);
+                        if i >= n || i > failed.load(Ordering::Relaxed) {
                             return out;
                         }
-                        out.push((i, f(i)));
+                        let r = f(i);
+                        if r.is_err() {
+                            failed.fetch_min(i, Ordering::Relaxed);
+                        }
+                        out.push((i, r));
                     }
                 })
             })
@@ -810,4 +818,27 @@ pub fn parse_joints(model: &hand_kinematics::HandModel, text: &str) -> Result<Ve
         }
     }
     Ok(q)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    /// An early failure stops the workers soon, and the first failure by index is the
+    /// one reported, on any number of threads.
+    #[test]
+    fn a_failure_stops_the_workers() {
+        for threads in [1, 2, 4] {
+            let calls = AtomicUsize::new(0);
+            let r = map_indices(100_000, threads, |i| {
+                calls.fetch_add(1, Ordering::Relaxed);
+                if i == 3 || i == 5 { Err(Error::MissingMu { grasp: i }) } else { Ok(i) }
+            });
+            assert!(matches!(r, Err(Error::MissingMu { grasp: 3 })), "{threads} threads: {r:?}");
+            assert!(calls.load(Ordering::Relaxed) < 1000, "{threads} threads: {} calls", calls.load(Ordering::Relaxed));
+        }
+        let all = map_indices(1000, 3, |i| Ok(2 * i)).unwrap();
+        assert_eq!(all, (0..1000).map(|i| 2 * i).collect::<Vec<_>>());
+    }
 }

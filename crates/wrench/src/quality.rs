@@ -229,7 +229,9 @@ pub struct Step {
 /// [`ball_quality`], calling `observe` at every refinement step that does not end in
 /// `NotForceClosure`: convergence traces for studies of the algorithm. The steps depend
 /// on the goal and the tolerances only through where they stop, so a trace to a tight
-/// tolerance holds every looser run as its prefix.
+/// tolerance holds every looser run as its prefix. Decisions without a hull (a rank
+/// deficient wrench span, and the force-closure test of a closure-only goal when it
+/// decides) take no steps.
 pub fn ball_quality_traced<S: Support>(
     space: &S,
     initial: Vec<Wrench>,
