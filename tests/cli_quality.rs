@@ -149,7 +149,16 @@ fn threads_keep_the_files_order_and_its_first_error() {
     let text = format!(r#"{{"mu":0.5,"grasps":[{}]}}"#, list.join(","));
     let input = QualityInput::parse(&text).unwrap();
     for threads in [1, 2, 5] {
-        let e = evaluate(&input, &QualityOptions { threads, ..QualityOptions::default() }).unwrap_err().to_string();
+        let options = QualityOptions { threads, ..QualityOptions::default() };
+        let e = evaluate(&input, &options).unwrap_err().to_string();
         assert!(e.contains("grasp 17"), "{threads} threads: {e}");
+        // Streamed, the lines before the bad grasp come out, in order, and then the error.
+        let mut seen = Vec::new();
+        let r = cli::evaluate_each(&input, &options, None, &mut |line| {
+            seen.push(line.index);
+            Ok(())
+        });
+        assert!(r.unwrap_err().to_string().contains("grasp 17"), "{threads} threads");
+        assert_eq!(seen, (0..17).collect::<Vec<_>>(), "{threads} threads");
     }
 }

@@ -52,6 +52,9 @@ pub enum Error {
     /// An OWS TWS needs an object.
     #[error("--tws {tws} needs --object")]
     NeedsObject { tws: &'static str },
+    /// The results could not be written.
+    #[error("cannot write the results: {0}")]
+    Output(std::io::Error),
 }
 
 /// One contact as written in files (shared with the planner's output).
@@ -172,49 +175,80 @@ impl Default for QualityOptions {
     }
 }
 
+/// Grasps evaluated between two hand-overs of a streamed run: results wait for at most
+/// this many, and a block's workers are joined before the next block starts.
+pub const STREAM_BLOCK: usize = 1024;
+
 /// `f(0), …, f(n − 1)` on `threads` scoped workers (0: one per core) that take the
-/// next index as they finish, in index order; the first error by index wins, as it
-/// would one at a time. Once an index has failed, no later one is started: indices
-/// are handed out in order, so every earlier one has been, and finishes.
-fn map_indices<T: Send>(
+/// next index as they finish, handed to `sink` in index order, a block of
+/// [`STREAM_BLOCK`] indices at a time. It stops at the first error by index, as one
+/// at a time would: the results before it have gone to `sink`, and no index after it
+/// is started once it has failed. An error from `sink` stops the run too.
+fn for_each_index<T: Send>(
     n: usize,
     threads: usize,
     f: impl Fn(usize) -> Result<T, Error> + Sync,
-) -> Result<Vec<T>, Error> {
+    sink: &mut dyn FnMut(T) -> Result<(), Error>,
+) -> Result<(), Error> {
     let threads = match threads {
         0 => std::thread::available_parallelism().map_or(1, |t| t.get()),
         t => t,
+    };
+    let mut start = 0;
+    while start < n {
+        let len = STREAM_BLOCK.min(n - start);
+        for r in map_block(len, threads.min(len), |j| f(start + j)) {
+            sink(r?)?;
+        }
+        start += len;
     }
-    .min(n.max(1));
-    if threads == 1 {
-        return (0..n).map(f).collect();
-    }
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    let next = AtomicUsize::new(0);
-    // The smallest index that failed so far.
-    let failed = AtomicUsize::new(usize::MAX);
-    let mut done: Vec<(usize, Result<T, Error>)> = std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..threads)
-            .map(|_| {
-                scope.spawn(|| {
-                    let mut out = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, Ordering::Relaxed);
-                        if i >= n || i > failed.load(Ordering::Relaxed) {
-                            return out;
+    Ok(())
+}
+
+/// `f(0), …, f(n − 1)` on `threads` scoped workers, in index order; past the first
+/// error it may hold only some of the later ones. Once an index has failed, no later
+/// one is started: indices are handed out in order, so every earlier one has been, and
+/// finishes.
+fn map_block<T: Send>(n: usize, threads: usize, f: impl Fn(usize) -> Result<T, Error> + Sync) -> Vec<Result<T, Error>> {
+    let mut done: Vec<(usize, Result<T, Error>)> = if threads <= 1 {
+        let mut out = Vec::with_capacity(n);
+        for i in 0..n {
+            let r = f(i);
+            let failed = r.is_err();
+            out.push((i, r));
+            if failed {
+                break;
+            }
+        }
+        out
+    } else {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let next = AtomicUsize::new(0);
+        // The smallest index that failed so far.
+        let failed = AtomicUsize::new(usize::MAX);
+        std::thread::scope(|scope| {
+            let workers: Vec<_> = (0..threads)
+                .map(|_| {
+                    scope.spawn(|| {
+                        let mut out = Vec::new();
+                        loop {
+                            let i = next.fetch_add(1, Ordering::Relaxed);
+                            if i >= n || i > failed.load(Ordering::Relaxed) {
+                                return out;
+                            }
+                            let r = f(i);
+                            if r.is_err() {
+                                failed.fetch_min(i, Ordering::Relaxed);
+                            }
+                            out.push((i, r));
                         }
-                        let r = f(i);
-                        if r.is_err() {
-                            failed.fetch_min(i, Ordering::Relaxed);
-                        }
-                        out.push((i, r));
-                    }
+                    })
                 })
-            })
-            .collect();
-        // A worker that panicked takes its panic to this thread: a bug, not a bad file.
-        workers.into_iter().flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
-    });
+                .collect();
+            // A worker that panicked takes its panic to this thread: a bug, not a bad file.
+            workers.into_iter().flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
+        })
+    };
     done.sort_unstable_by_key(|(i, _)| *i);
     done.into_iter().map(|(_, r)| r).collect()
 }
@@ -421,6 +455,25 @@ pub fn evaluate_with_object(
     options: &QualityOptions,
     object: Option<&ObjectContext>,
 ) -> Result<Vec<QualityLine>, Error> {
+    let mut lines = Vec::with_capacity(input.grasps.len());
+    evaluate_each(input, options, object, &mut |line| {
+        lines.push(line);
+        Ok(())
+    })?;
+    Ok(lines)
+}
+
+/// Evaluates every grasp of `input` as [`evaluate_with_object`] does, handing the lines
+/// to `sink` in the file's order a block of [`STREAM_BLOCK`] grasps at a time: memory
+/// stays bounded by a block's lines, whatever the file's length. On the first bad grasp
+/// the lines before it have gone to `sink`, and the error names it; an error from
+/// `sink` (e.g. [`Error::Output`]) stops the run.
+pub fn evaluate_each(
+    input: &QualityInput,
+    options: &QualityOptions,
+    object: Option<&ObjectContext>,
+    sink: &mut dyn FnMut(QualityLine) -> Result<(), Error>,
+) -> Result<(), Error> {
     if input.grasps.is_empty() {
         return Err(Error::NoGrasps);
     }
@@ -436,7 +489,12 @@ pub fn evaluate_with_object(
     };
     let name = match options.tws {
         Tws::Sphere => {
-            return map_indices(input.grasps.len(), options.threads, |i| evaluate_one(input, i, options, None));
+            return for_each_index(
+                input.grasps.len(),
+                options.threads,
+                |i| evaluate_one(input, i, options, None),
+                sink,
+            );
         }
         Tws::Wrenches => {
             let tasks: Vec<Wrench> = input
@@ -446,7 +504,12 @@ pub fn evaluate_with_object(
                 .iter()
                 .map(|t| Wrench::from_column_slice(t))
                 .collect();
-            return map_indices(input.grasps.len(), options.threads, |i| evaluate_one(input, i, options, Some(&tasks)));
+            return for_each_index(
+                input.grasps.len(),
+                options.threads,
+                |i| evaluate_one(input, i, options, Some(&tasks)),
+                sink,
+            );
         }
         Tws::Ows => "ows",
         Tws::OwsGravity => "ows+gravity",
@@ -457,7 +520,12 @@ pub fn evaluate_with_object(
         Tws::OwsExact => Some(ows_ellipsoid::SampledOws::new(&object.ows)?),
         _ => None,
     };
-    map_indices(input.grasps.len(), options.threads, |i| evaluate_ows(input, i, options, object, exact.as_ref()))
+    for_each_index(
+        input.grasps.len(),
+        options.threads,
+        |i| evaluate_ows(input, i, options, object, exact.as_ref()),
+        sink,
+    )
 }
 
 /// A fingertip's contact geometry in words, lengths in mm, in its tip link's frame.
@@ -825,20 +893,62 @@ mod tests {
     use super::*;
     use std::sync::atomic::{AtomicUsize, Ordering};
 
-    /// An early failure stops the workers soon, and the first failure by index is the
-    /// one reported, on any number of threads.
+    fn run(
+        n: usize,
+        threads: usize,
+        f: impl Fn(usize) -> Result<usize, Error> + Sync,
+    ) -> (Vec<usize>, Result<(), Error>) {
+        let mut got = Vec::new();
+        let r = for_each_index(n, threads, f, &mut |i| {
+            got.push(i);
+            Ok(())
+        });
+        (got, r)
+    }
+
+    /// An early failure stops the workers soon, the first failure by index is the one
+    /// reported, and every result before it has been handed on, on any number of threads.
     #[test]
     fn a_failure_stops_the_workers() {
         for threads in [1, 2, 4] {
-            let calls = AtomicUsize::new(0);
-            let r = map_indices(100_000, threads, |i| {
-                calls.fetch_add(1, Ordering::Relaxed);
-                if i == 3 || i == 5 { Err(Error::MissingMu { grasp: i }) } else { Ok(i) }
-            });
-            assert!(matches!(r, Err(Error::MissingMu { grasp: 3 })), "{threads} threads: {r:?}");
-            assert!(calls.load(Ordering::Relaxed) < 1000, "{threads} threads: {} calls", calls.load(Ordering::Relaxed));
+            for bad in [3, STREAM_BLOCK + 3] {
+                let calls = AtomicUsize::new(0);
+                let (got, r) = run(100_000, threads, |i| {
+                    calls.fetch_add(1, Ordering::Relaxed);
+                    if i == bad || i == bad + 2 { Err(Error::MissingMu { grasp: i }) } else { Ok(i) }
+                });
+                assert!(matches!(r, Err(Error::MissingMu { grasp }) if grasp == bad), "{threads} threads: {r:?}");
+                assert_eq!(got, (0..bad).collect::<Vec<_>>(), "{threads} threads");
+                let calls = calls.load(Ordering::Relaxed);
+                assert!(calls < bad + 1000, "{threads} threads: {calls} calls");
+            }
         }
-        let all = map_indices(1000, 3, |i| Ok(2 * i)).unwrap();
-        assert_eq!(all, (0..1000).map(|i| 2 * i).collect::<Vec<_>>());
+        let (all, r) = run(3 * STREAM_BLOCK + 7, 3, |i| Ok(2 * i));
+        assert!(r.is_ok());
+        assert_eq!(all, (0..3 * STREAM_BLOCK + 7).map(|i| 2 * i).collect::<Vec<_>>());
+    }
+
+    /// A sink that fails stops the run within the block it failed in.
+    #[test]
+    fn a_failing_sink_stops_the_run() {
+        for threads in [1, 2] {
+            let calls = AtomicUsize::new(0);
+            let mut seen = 0;
+            let r = for_each_index(
+                100 * STREAM_BLOCK,
+                threads,
+                |i| {
+                    calls.fetch_add(1, Ordering::Relaxed);
+                    Ok(i)
+                },
+                &mut |i| {
+                    seen += 1;
+                    if i == 10 { Err(Error::Output(std::io::Error::other("closed"))) } else { Ok(()) }
+                },
+            );
+            assert!(matches!(r, Err(Error::Output(_))), "{threads} threads: {r:?}");
+            assert_eq!(seen, 11);
+            assert_eq!(calls.load(Ordering::Relaxed), STREAM_BLOCK, "{threads} threads");
+        }
     }
 }

@@ -406,11 +406,13 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                 }
                 None => None,
             };
-            let lines = cli::evaluate_with_object(&file, &options, ctx.as_ref())?;
-            let mut out = std::io::stdout().lock();
-            for line in lines {
-                writeln!(out, "{}", serde_json::to_string(&line)?)?;
-            }
+            // Lines go out as they are done, in the file's order; a closed pipe stops the run.
+            let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+            cli::evaluate_each(&file, &options, ctx.as_ref(), &mut |line| {
+                serde_json::to_writer(&mut out, &line).map_err(|e| cli::Error::Output(e.into()))?;
+                writeln!(out).map_err(cli::Error::Output)
+            })?;
+            out.flush().map_err(cli::Error::Output)?;
             Ok(())
         }
     }
@@ -419,6 +421,10 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
 fn main() -> ExitCode {
     match run(Args::parse()) {
         Ok(()) => ExitCode::SUCCESS,
+        // A reader that closed the pipe (`grasp quality … | head`) has all it wanted.
+        Err(e) if matches!(e.downcast_ref(), Some(cli::Error::Output(io)) if io.kind() == std::io::ErrorKind::BrokenPipe) => {
+            ExitCode::SUCCESS
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)
