@@ -102,6 +102,11 @@ fn bad_files_name_the_grasp_and_field() {
     check(r#"{"mu":0.5,"grasps":[]}"#, &["no grasps"]);
     check(r#"{"mu":0.5,"grasps":[{"contacts":[{"point":[0,0],"normal":[0,0,1]}]}]}"#, &["parse"]);
     check(r#"{"mu":0.5,"grasps":[{"contacts":[{"point":[0,0,1e999],"normal":[0,0,1]}]}]}"#, &["parse"]);
+    // A torque length nine orders of magnitude below the grasp: the ratio is named.
+    check(
+        &format!(r#"{{"mu":0.5,"torque_length":1e-9,"grasps":[{{"contacts":[{ok}]}},{{"contacts":[{ok}]}}]}}"#),
+        &["grasp 0", "contact 0", "5.000e7 torque lengths", "choose λ"],
+    );
 }
 
 #[test]
@@ -117,6 +122,8 @@ fn task_tws_errors() {
     };
     assert!(run(format!("{ok}}}")).contains("task_wrenches"));
     assert!(run(format!(r#"{ok},"task_wrenches":[[0,0,0,0,0,0]]}}"#)).contains("task wrench 0 is zero"));
+    let far = r#"{"mu":0.5,"torque_length":1e-9,"grasps":[{"contacts":[{"point":[0,0,0.05],"normal":[0,0,1]}]}]"#;
+    assert!(run(format!(r#"{far},"task_wrenches":[[0,0,1,0,0,0]]}}"#)).contains("torque lengths"));
 }
 
 /// The lines with their timings zeroed.

@@ -17,6 +17,13 @@ impl<T: Support + ?Sized> Support for &T {
     }
 }
 
+/// The largest lever ratio `‖c − r‖/λ` that [`GraspWrenchSpace::check_scale`] accepts
+/// (dimensionless).
+pub const MAX_LEVER_RATIO: f64 = 1e6;
+/// The smallest nonzero lever ratio `‖c − r‖/λ` that [`GraspWrenchSpace::check_scale`]
+/// accepts (dimensionless).
+pub const MIN_LEVER_RATIO: f64 = 1e-6;
+
 /// The exact grasp wrench space of eq. (6.3): the Minkowski sum of the contacts' cone
 /// wrench spaces, each finger pushing with at most 1 N inside its friction cone.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,6 +40,34 @@ impl GraspWrenchSpace {
     /// The contacts' cones.
     pub fn cones(&self) -> &[ContactCone] {
         &self.cones
+    }
+
+    /// Checks that forces and torques/λ can be resolved together: the largest lever
+    /// ratio `‖c − r‖/λ` over the contacts must lie in
+    /// [[`MIN_LEVER_RATIO`], [`MAX_LEVER_RATIO`]], or be 0 (every contact at `r`, with
+    /// torques exactly zero). Outside, one block of the wrenches is below the hull's
+    /// relative tolerance of the other, and the sphere measure would be decided by
+    /// rounding. The OWS measures rescale the wrenches themselves and do not need this.
+    pub fn check_scale(&self) -> Result<(), Error> {
+        let (contact, ratio) = self
+            .cones
+            .iter()
+            // Scaled first, so that a tiny lever arm does not square to zero.
+            .map(|c| {
+                let (v, m) = (c.lever(), c.lever().amax());
+                match m {
+                    0.0 => 0.0,
+                    m if m.is_finite() => m * (v / m).norm(),
+                    _ => f64::INFINITY,
+                }
+            })
+            .enumerate()
+            .fold((0, 0.0f64), |best, (i, r)| if r > best.1 { (i, r) } else { best });
+        if ratio == 0.0 || (MIN_LEVER_RATIO..=MAX_LEVER_RATIO).contains(&ratio) {
+            Ok(())
+        } else {
+            Err(Error::LeverRatio { contact, ratio })
+        }
     }
 
     /// The union of `m` edge wrenches per contact: points of the GWS (the other fingers

@@ -28,7 +28,8 @@ pub mod quality;
 
 pub use cone::{ConeSupport, ContactCone, EdgeConvention, ProjectionCase, tangent_basis};
 pub use gws::{
-    GraspWrenchSpace, LinearizedGws, MAX_MINKOWSKI_POINTS, Mapped, Support, UnionGws, minkowski_points, union_points,
+    GraspWrenchSpace, LinearizedGws, MAX_LEVER_RATIO, MAX_MINKOWSKI_POINTS, MIN_LEVER_RATIO, Mapped, Support, UnionGws,
+    minkowski_points, union_points,
 };
 pub use quality::{
     Goal, QualityConfig, Step, TaskQuality, ball_quality, ball_quality_traced, full_hull_quality, sphere_quality,
@@ -66,6 +67,23 @@ pub enum Error {
     /// No facet of the inner hull faces a task wrench's ray: the hull is broken.
     #[error("no hull facet bounds the ray of task wrench {task}")]
     NoRayExit { task: usize },
+    /// The contacts are too far from (or too near to) the reference point for the torque
+    /// length λ: torques/λ and forces differ too much in scale to be resolved together.
+    #[error(
+        "contact {contact} is {ratio:.3e} torque lengths from the reference point; the largest lever arm over \
+         λ must lie in [{min:e}, {max:e}] (or be 0) for forces and torques/λ to be resolved together: \
+         choose λ near the grasp's size",
+        min = gws::MIN_LEVER_RATIO,
+        max = gws::MAX_LEVER_RATIO
+    )]
+    LeverRatio { contact: usize, ratio: f64 },
+    /// The wrench space is thinner than the hull's tolerance in some direction, yet its
+    /// support does not show it flat there: neither verdict can be proved at this scale.
+    #[error(
+        "the wrench space is thinner than the hull's tolerance in {missing} direction(s) but not flat to zero \
+         support ({source}); forces and torques/λ may differ too much in scale, or the contacts be nearly collinear"
+    )]
+    Thin { missing: usize, source: hull::HullError },
     /// The hull failed.
     #[error("convex hull: {0}")]
     Hull(#[from] hull::HullError),
@@ -118,6 +136,7 @@ impl SphereEvaluator {
     /// Evaluates one grasp; an error means the hull numerics failed.
     pub fn try_quality(&self, grasp: &Grasp) -> Result<QualityReport, Error> {
         let gws = GraspWrenchSpace::new(grasp, self.friction, &self.reference);
+        gws.check_scale()?;
         match self.method {
             Method::Exact => {
                 let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);

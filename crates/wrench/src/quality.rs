@@ -111,12 +111,24 @@ fn from_array(a: &[f64; 6]) -> Wrench {
     Wrench::from_column_slice(a)
 }
 
-/// A unit direction orthogonal to the linear span of `points`, if they do not span R⁶.
+/// A unit direction orthogonal to the linear span of `points`, if they do not span R⁶
+/// to within `rank_tol`.
+///
+/// The test is made with the torque block scaled so that it weighs as much as the force
+/// block (equal traces of the Gram matrix's diagonal blocks), so it does not depend on
+/// the torque length λ: force closure does not, and a λ far from the grasp's size must
+/// not make a full span look deficient. A span whose torques (or forces) are all zero
+/// is left unscaled and found deficient.
 pub(crate) fn null_direction(points: &[Wrench], rank_tol: f64) -> Option<Wrench> {
     let mut gram = Matrix6::zeros();
     for w in points {
         gram += w * w.transpose();
     }
+    let (force, torque) = ((0..3).map(|i| gram[(i, i)]).sum::<f64>(), (3..6).map(|i| gram[(i, i)]).sum::<f64>());
+    let beta = if force > 0.0 && torque > 0.0 && (force / torque).is_finite() { (force / torque).sqrt() } else { 1.0 };
+    let scale = Wrench::from_fn(|i, _| if i < 3 { 1.0 } else { beta });
+    // D G D with D = diag(1, 1, 1, β, β, β).
+    let gram = Matrix6::from_fn(|i, j| gram[(i, j)] * scale[i] * scale[j]);
     // Most spans are plainly full: λ_min ≥ 1 / tr(G⁻¹) and λ_max ≤ tr(G), so when the
     // first bound beats `rank_tol` times the second there is no null direction, and the
     // eigen-decomposition (ten times the cost of a Cholesky factor) is not needed.
@@ -139,7 +151,8 @@ pub(crate) fn null_direction(points: &[Wrench], rank_tol: f64) -> Option<Wrench>
     let eig = SymmetricEigen::new(gram);
     let (imin, &min) = eig.eigenvalues.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1))?;
     let max = eig.eigenvalues.max();
-    (min <= rank_tol * max).then(|| eig.eigenvectors.column(imin).into_owned())
+    // v ⊥ D w for every w means D v ⊥ w.
+    (min <= rank_tol * max).then(|| eig.eigenvectors.column(imin).component_mul(&scale).normalize())
 }
 
 /// Builds a full-dimensional hull of `points`; where they lie in a hyperplane, adds the
@@ -166,7 +179,12 @@ fn initial_hull<S: Support>(
         }
     }
     let arrays: Vec<[f64; 6]> = points.iter().map(to_array).collect();
-    ConvexHull::<6>::new(&arrays, config.hull).map_err(Error::Hull)
+    ConvexHull::<6>::new(&arrays, config.hull).map_err(|e| match e {
+        HullError::LowerDimensional { affine_dim, dim } => {
+            Error::Thin { missing: dim - affine_dim.min(dim), source: e }
+        }
+        e => Error::Hull(e),
+    })
 }
 
 fn report(quality: Quality, iterations: usize, hull: Option<&ConvexHull<6>>) -> QualityReport {
@@ -248,11 +266,14 @@ pub fn ball_quality_traced<S: Support>(
     let centred = center.norm() == 0.0;
     if let Some(u) = null_direction(&initial, config.rank_tol) {
         // The set lies in the hyperplane u·w = 0 (it contains the origin), so no wrench
-        // along ±u can be resisted.
+        // along ±u can be resisted: said only when the set's own support confirms it.
+        // A set that is thin along u but reaches out both ways goes to the hull.
         let (hp, _) = space.support(&u);
         let (hm, _) = space.support(&-u);
         let (direction, support) = if hp <= hm { (u, hp) } else { (-u, hm) };
-        return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+        if support <= config.zero_support {
+            return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+        }
     }
     // Force closure alone: Wolfe's minimum-norm-point iteration usually decides it with
     // a few support queries and no hull; where it cannot, the hull does.
@@ -358,8 +379,11 @@ pub fn task_quality<S: Support>(
     }
     let n = tasks.len();
     let mut per_task = vec![Bounds { lower: 0.0, upper: f64::INFINITY }; n];
-    if let Some(u) = null_direction(&initial, config.rank_tol) {
+    if let Some(u) = null_direction(&initial, config.rank_tol)
+        && space.support(&u).0.max(space.support(&-u).0) <= config.zero_support
+    {
         // The set lies in the hyperplane u·w = 0: a task wrench off it scales by 0 only.
+        // (A set only thin along u, reaching out both ways, goes to the hull.)
         for (b, t) in per_task.iter_mut().zip(tasks) {
             if u.dot(t).abs() > 1e-9 * t.norm() {
                 b.upper = 0.0;
@@ -485,7 +509,10 @@ pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<Qu
         let support = points.iter().map(|w| u.dot(w)).fold(f64::NEG_INFINITY, f64::max);
         let minus = points.iter().map(|w| -u.dot(w)).fold(f64::NEG_INFINITY, f64::max);
         let (direction, support) = if support <= minus { (u, support) } else { (-u, minus) };
-        return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+        // As in `ball_quality`: only a support that confirms it proves the verdict.
+        if support <= config.zero_support {
+            return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+        }
     }
     let arrays: Vec<[f64; 6]> = points.iter().map(to_array).collect();
     let hull = match ConvexHull::<6>::new(&arrays, config.hull) {

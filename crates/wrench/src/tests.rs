@@ -229,6 +229,114 @@ fn degenerate_grasps_are_not_force_closure() {
     );
 }
 
+/// Contacts on a line but for the middle one, `delta` off it: the span is deficient to
+/// the rank tolerance for small `delta` without being flat. Whatever the verdict, its
+/// evidence must hold for the set itself: a NotForceClosure witness has support at most
+/// `zero_support` along its direction (recomputed here), and a ForceClosure lower bound
+/// is positive and below the support in sampled directions.
+#[test]
+fn a_nearly_flat_span_gets_a_verdict_its_evidence_supports() {
+    let r = RADIUS;
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for delta in [0.0, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6] {
+        let grasp = Grasp::new(vec![
+            c([-r, 0.0, 0.0], [0.0, 0.3, 1.0]),
+            c([0.0, delta, 0.0], [0.0, 1.0, -0.2]),
+            c([r, 0.0, 0.0], [0.0, -0.6, -1.0]),
+            c([0.5 * r, 0.0, 0.0], [0.0, -1.0, 0.1]),
+        ])
+        .unwrap();
+        let gws = GraspWrenchSpace::new(&grasp, mu(0.8), &reference());
+        let config = QualityConfig::default();
+        for goal in [Goal::Value, Goal::ForceClosure] {
+            let eval = SphereEvaluator::new(mu(0.8), reference(), Method::Exact)
+                .unwrap()
+                .with_config(QualityConfig { goal, ..config });
+            match eval.try_quality(&grasp).map(|r| r.quality) {
+                Ok(Quality::NotForceClosure(Witness { direction, support })) => {
+                    let (h, _) = gws.support(&direction);
+                    assert!(
+                        support <= config.zero_support && h <= config.zero_support,
+                        "δ = {delta}, {goal:?}: witness support {support}, recomputed {h}"
+                    );
+                }
+                Ok(Quality::ForceClosure(b)) => {
+                    assert!(b.lower > 0.0, "δ = {delta}");
+                    let sampled = sampled_upper(&gws, &mut rng, 2000);
+                    assert!(b.lower <= sampled * (1.0 + 1e-9), "δ = {delta}: {b:?} above {sampled}");
+                }
+                Ok(Quality::Undecided(_)) | Err(Error::Thin { .. }) => {}
+                other => panic!("δ = {delta}, {goal:?}: {other:?}"),
+            }
+        }
+    }
+}
+
+/// A polytope's support, for sets no grasp makes.
+struct Points(Vec<Wrench>);
+
+impl Support for Points {
+    fn support(&self, u: &Wrench) -> (f64, Wrench) {
+        let w = self.0.iter().max_by(|a, b| u.dot(a).total_cmp(&u.dot(b))).unwrap();
+        (u.dot(w), *w)
+    }
+}
+
+/// A cross-polytope squashed along one axis: flat to zero support there is not force
+/// closure (the rank test's witness); thinner than the hull's tolerance but reaching
+/// out both ways is `Error::Thin`; thick enough, a value.
+#[test]
+fn a_set_thinner_than_the_hull_is_a_typed_error() {
+    let set = |t: f64| {
+        let mut p: Vec<Wrench> = (0..5).flat_map(|i| [Wrench::ith(i, 1.0), Wrench::ith(i, -1.0)]).collect();
+        p.extend([Wrench::ith(5, t), Wrench::ith(5, -t)]);
+        Points(p)
+    };
+    let run = |t: f64| {
+        let s = set(t);
+        sphere_quality(&s, s.0.clone(), &QualityConfig::default())
+    };
+    let q = run(1e-13).unwrap().quality;
+    let Quality::NotForceClosure(w) = q else { panic!("{q:?}") };
+    assert!(w.support <= 1e-12 && w.direction[5].abs() > 0.99, "{w:?}");
+    let e = run(1e-11).unwrap_err();
+    assert!(matches!(e, Error::Thin { missing: 1, .. }), "{e:?}");
+    assert!(e.to_string().contains("thinner than the hull's tolerance"), "{e}");
+    let q = run(1e-6).unwrap().quality;
+    let b = q.bounds();
+    assert!(q.is_force_closure() && (b.lower - 1e-6).abs() < 1e-9 && b.upper >= b.lower, "{q:?}");
+}
+
+/// The torque length must be commensurate with the lever arms: a typed error names the
+/// contact and the ratio outside [1e-6, 1e6]; at the ends of the range, and for contacts
+/// all at the reference point, there is a verdict.
+#[test]
+fn a_torque_length_far_from_the_grasp_is_a_typed_error() {
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let grasp = sphere_grasp(&mut rng, 4);
+    let at = |lambda: f64| {
+        let r = TorqueReference::new([0.0; 3], lambda).unwrap();
+        SphereEvaluator::new(mu(0.5), r, Method::Exact).unwrap().try_quality(&grasp)
+    };
+    for lambda in [RADIUS * 1e7, RADIUS * 1e-7, 1e300] {
+        let e = at(lambda).unwrap_err();
+        let Error::LeverRatio { ratio, .. } = e else { panic!("λ = {lambda}: {e:?}") };
+        assert!((ratio - RADIUS / lambda).abs() <= 1e-9 * ratio, "λ = {lambda}: {ratio}");
+        assert!(e.to_string().contains("choose λ near the grasp's size"));
+    }
+    for lambda in [RADIUS * 0.99e6, RADIUS * 1.01e-6] {
+        assert!(at(lambda).is_ok(), "λ = {lambda}");
+    }
+    // A contact at 1e300 m overflows nothing: the ratio is named.
+    let far = Grasp::new(vec![c([1e300, 0.0, 0.0], [1.0, 0.0, 0.0]), c([0.0, 0.0, RADIUS], [0.0, 0.0, 1.0])]).unwrap();
+    let e = SphereEvaluator::new(mu(0.5), reference(), Method::Exact).unwrap().try_quality(&far).unwrap_err();
+    assert!(matches!(e, Error::LeverRatio { contact: 0, .. }), "{e:?}");
+    // Every contact at the reference point: torques are exactly zero, not badly scaled.
+    let at_r = Grasp::new(vec![c([0.0; 3], [0.0, 0.0, 1.0]), c([0.0; 3], [0.0, 0.0, -1.0])]).unwrap();
+    let q = SphereEvaluator::new(mu(0.5), reference(), Method::Exact).unwrap().try_quality(&at_r).unwrap();
+    assert!(matches!(q.quality, Quality::NotForceClosure(_)), "{q:?}");
+}
+
 #[test]
 fn bad_values_are_typed_errors() {
     assert!(matches!(Contact::new([f64::NAN, 0.0, 0.0], [0.0, 0.0, 1.0]), Err(grasp::Error::NonFinite { .. })));
@@ -603,9 +711,17 @@ fn wolfe_decides_most_random_grasps() {
 
 proptest! {
     /// The Cholesky shortcut of `null_direction` never hides a null direction: it agrees
-    /// with the eigenvalue rule on full, exactly deficient and nearly deficient spans.
+    /// with the eigenvalue rule on full, exactly deficient and nearly deficient spans,
+    /// applied to the points with their torques scaled to weigh as much as their forces;
+    /// so the decision does not change when every torque is scaled by `10^e` (a torque
+    /// length λ off by that factor).
     #[test]
-    fn null_direction_agrees_with_the_eigenvalue_rule(seed in any::<u64>(), kind in 0usize..4, count in 3usize..20) {
+    fn null_direction_agrees_with_the_eigenvalue_rule(
+        seed in any::<u64>(),
+        kind in 0usize..4,
+        count in 3usize..20,
+        e in -8i32..=8,
+    ) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         // A random 5-D subspace; points in it, then lifted off it by 0, 1e-9 or 1e-5.
         let basis: Vec<Wrench> = (0..5).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect();
@@ -617,16 +733,55 @@ proptest! {
                 inside + off * lift
             })
             .collect();
+        let c = 10f64.powi(e);
+        let scaled: Vec<Wrench> = points.iter().map(|w| Wrench::from_fn(|i, _| if i < 3 { w[i] } else { c * w[i] })).collect();
         let rank_tol = quality::DEFAULT_RANK_TOL;
-        let gram: nalgebra::Matrix6<f64> = points.iter().map(|w| w * w.transpose()).sum();
+        // The reference: balance the blocks' sums of squares over the points, then the
+        // eigenvalue rule on Σ w wᵀ.
+        let block = |ws: &[Wrench], r: std::ops::Range<usize>| ws.iter().map(|w| r.clone().map(|i| w[i] * w[i]).sum::<f64>()).sum::<f64>();
+        let beta = (block(&scaled, 0..3) / block(&scaled, 3..6)).sqrt();
+        let balanced: Vec<Wrench> = scaled.iter().map(|w| Wrench::from_fn(|i, _| if i < 3 { w[i] } else { beta * w[i] })).collect();
+        let gram: nalgebra::Matrix6<f64> = balanced.iter().map(|w| w * w.transpose()).sum();
         let eig = nalgebra::SymmetricEigen::new(gram);
         let deficient = eig.eigenvalues.min() <= rank_tol * eig.eigenvalues.max();
-        let found = quality::null_direction(&points, rank_tol);
+        let found = quality::null_direction(&scaled, rank_tol);
         prop_assert_eq!(found.is_some(), deficient, "eigenvalues {:?}", eig.eigenvalues);
+        // Far from the threshold, the torque scale does not change the decision.
+        if kind < 3 {
+            prop_assert_eq!(found.is_some(), quality::null_direction(&points, rank_tol).is_some());
+        }
         if let Some(u) = found {
             // The direction is (nearly) orthogonal to every point.
-            let scale = points.iter().map(|w| w.norm()).fold(0.0, f64::max);
-            prop_assert!(points.iter().all(|w| u.dot(w).abs() <= 1e-4 * scale));
+            let scale = scaled.iter().map(|w| w.norm()).fold(0.0, f64::max);
+            prop_assert!(scaled.iter().all(|w| u.dot(w).abs() <= 1e-4 * scale));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    /// Force closure does not depend on the torque length: over λ from 10⁻⁶ to 10⁶ times
+    /// the grasp's radius (the whole range the lever-ratio check accepts), both the hull-free test and the hull give the verdict they
+    /// give at λ = radius (grasps whose Q there is below 1e-3 N are left out: at the
+    /// extremes their Q may fall below the zero tolerance).
+    #[test]
+    fn force_closure_does_not_depend_on_the_torque_length(seed in any::<u64>(), k in 2usize..6, e in -6i32..=6) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, k);
+        let verdict = |lambda: f64, goal: Goal| {
+            let r = TorqueReference::new([0.0; 3], lambda).unwrap();
+            let eval = SphereEvaluator::new(mu(0.5), r, Method::Exact).unwrap();
+            let q = eval.with_config(QualityConfig { goal, ..QualityConfig::default() }).try_quality(&grasp).unwrap().quality;
+            (q.is_force_closure(), matches!(q, Quality::NotForceClosure(_)), q.bounds().lower)
+        };
+        let (fc, nfc, lower) = verdict(RADIUS, Goal::Value);
+        prop_assume!(nfc || (fc && lower > 1e-3));
+        // Nudged inside the accepted range at its ends.
+        let lambda = RADIUS * 10f64.powi(e) * (1.0 - 1e-3 * e.signum() as f64);
+        for goal in [Goal::Value, Goal::ForceClosure] {
+            let (fc2, nfc2, _) = verdict(lambda, goal);
+            prop_assert_eq!((fc2, nfc2), (fc, nfc), "λ = {}, {:?}", lambda, goal);
         }
     }
 }
