@@ -63,7 +63,7 @@ fn real_urdfs_load_with_the_manifest_joint_counts() {
 /// test; the URDFs carry no pad geometry).
 #[test]
 fn ik_round_trip_on_real_hands() {
-    use hand_kinematics::{Constraints, FingerSpec, Hand, IkConfig, IkSolver, Sidecar, Tip};
+    use hand_kinematics::{Constraints, Hand, IkConfig, IkSolver, Sidecar, Tip};
     use nalgebra::{Isometry3, Vector3};
     use rand::{RngExt, SeedableRng};
     let Some(dir) = tests::shared_data("hands") else { return };
@@ -74,17 +74,7 @@ fn ik_round_trip_on_real_hands() {
         let sidecar = Sidecar {
             name: folder.into(),
             urdf: file.into(),
-            fingers: tips
-                .iter()
-                .enumerate()
-                .map(|(i, t)| FingerSpec {
-                    name: t.to_string(),
-                    tip_link: t.to_string(),
-                    tip: Tip::Pad { point: [0.0; 3], normal: [1.0, 0.0, 0.0], radius: 0.01 },
-                    thumb: i == 0,
-                    max_force: 10.0,
-                })
-                .collect(),
+            fingers: crate::fingers(tips, Tip::Pad { point: [0.0; 3], normal: [1.0, 0.0, 0.0], radius: 0.01 }),
             constraints: Constraints { min_contact_distance: 0.0, max_contact_distance: 1.0 },
         };
         let hand = Hand::new(model, sidecar, dir.join(folder)).unwrap();

@@ -4,7 +4,7 @@
 //! quality re-checks, or says why not. The chapter's uniform contact generator is used:
 //! the hand-driven one needs pads facing the surface, and these sidecars have spheres. Skips, saying why, when the folder is absent.
 
-use hand_kinematics::{Constraints, FingerSpec, Sidecar, Tip};
+use hand_kinematics::{Constraints, Sidecar, Tip};
 use planner::{Error, Generator, PlanConfig, Setup, SetupOptions, TaskSpace};
 use std::time::Duration;
 
@@ -28,17 +28,7 @@ fn sidecar(dir: &std::path::Path, folder: &str, urdf: &str, tips: &[&str]) -> st
     let sidecar = Sidecar {
         name: folder.into(),
         urdf: dir.join(folder).join(urdf).display().to_string(),
-        fingers: tips
-            .iter()
-            .enumerate()
-            .map(|(i, t)| FingerSpec {
-                name: t.to_string(),
-                tip_link: t.to_string(),
-                tip: Tip::Sphere { center: [0.0; 3], radius: 0.008 },
-                thumb: i == 0,
-                max_force: 10.0,
-            })
-            .collect(),
+        fingers: crate::fingers(tips, Tip::Sphere { center: [0.0; 3], radius: 0.008 }),
         constraints: Constraints { min_contact_distance: 0.01, max_contact_distance: 0.3 },
     };
     std::fs::write(out.join("hand.toml"), toml_text(&sidecar)).unwrap();

@@ -517,15 +517,20 @@ pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<Qu
     let arrays: Vec<[f64; 6]> = points.iter().map(to_array).collect();
     let hull = match ConvexHull::<6>::new(&arrays, config.hull) {
         Ok(h) => h,
-        Err(HullError::LowerDimensional { .. }) => {
-            // Spanning R⁶ linearly but flat affinely: the points lie in a hyperplane
-            // u·w = c with c ≠ 0, which misses the origin.
+        Err(e @ HullError::LowerDimensional { affine_dim, dim }) => {
+            // Flat affinely to the hull's tolerance: the points lie in a hyperplane
+            // u·w = c. When c < 0 (or c > 0, along −u) it misses the origin, which the
+            // points' own support along the normal must confirm; a hyperplane through
+            // the origin to rounding, with points on both sides, proves nothing.
             let scale = arrays.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
             let normal = affine_hull(&arrays, config.hull.relative_tolerance * scale).normals()[0];
             let u = from_array(&normal);
-            let c = u.dot(&points[0]);
-            let (direction, support) = if c <= 0.0 { (u, c) } else { (-u, -c) };
-            return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+            let direction = if u.dot(&points[0]) <= 0.0 { u } else { -u };
+            let support = points.iter().map(|w| direction.dot(w)).fold(f64::NEG_INFINITY, f64::max);
+            if support <= config.zero_support {
+                return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+            }
+            return Err(Error::Thin { missing: dim - affine_dim.min(dim), source: e });
         }
         Err(e) => return Err(Error::Hull(e)),
     };

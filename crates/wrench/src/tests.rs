@@ -305,6 +305,19 @@ fn a_set_thinner_than_the_hull_is_a_typed_error() {
     let q = run(1e-6).unwrap().quality;
     let b = q.bounds();
     assert!(q.is_force_closure() && (b.lower - 1e-6).abs() < 1e-9 && b.upper >= b.lower, "{q:?}");
+    // The full-hull baseline decides the same sets the same way.
+    let full = |t: f64| full_hull_quality(&set(t).0, &QualityConfig::default());
+    assert!(matches!(full(1e-13).unwrap().quality, Quality::NotForceClosure(w) if w.support <= 1e-12));
+    assert!(matches!(full(1e-11), Err(Error::Thin { missing: 1, .. })), "{:?}", full(1e-11));
+    let b = full(1e-6).unwrap().quality.bounds();
+    assert!((b.lower - 1e-6).abs() < 1e-9, "{b:?}");
+    // Flat in an affine hyperplane that misses the origin: not force closure, with the
+    // points' support along the witness below zero.
+    let off: Vec<Wrench> =
+        (0..5).flat_map(|i| [Wrench::ith(i, 1.0), Wrench::ith(i, -1.0)]).map(|w| w - Wrench::ith(5, 0.5)).collect();
+    let q = full_hull_quality(&off, &QualityConfig::default()).unwrap().quality;
+    let Quality::NotForceClosure(w) = q else { panic!("{q:?}") };
+    assert!((w.support + 0.5).abs() < 1e-12 && off.iter().all(|p| w.direction.dot(p) <= w.support + 1e-12), "{w:?}");
 }
 
 /// The torque length must be commensurate with the lever arms: a typed error names the
