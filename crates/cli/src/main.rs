@@ -272,6 +272,9 @@ fn plan(a: &PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
     };
     config.validate()?;
     let setup = planner::Setup::load(&hand, &object, options)?;
+    if let Some(w) = setup.size_warning() {
+        eprintln!("warning: {w}");
+    }
     let built = std::time::Instant::now();
     let planner = setup.planner()?;
     let stages_built = built.elapsed();

@@ -271,23 +271,15 @@ fn kabsch(from: &[Vector3<f64>], to: &[Vector3<f64>]) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(ct - rot * cf), rot)
 }
 
+/// Random configurations behind [`IkSolver::span`].
+pub const SPAN_SAMPLES: usize = 256;
+
 impl IkSolver {
     /// A solver for `hand`. Estimates the hand's span (the largest fingertip distance over
     /// random configurations) once, for rejection messages.
     pub fn new(hand: Hand, config: IkConfig) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-        let mut span = 0.0f64;
-        for _ in 0..256 {
-            let q = random_q(&hand, &mut rng);
-            if let Ok(poses) = hand.model.forward(&q) {
-                let tips: Vec<Point3<f64>> = hand.fingers.iter().map(|f| f.tip_in_root(&poses)).collect();
-                for a in &tips {
-                    for b in &tips {
-                        span = span.max((a - b).norm());
-                    }
-                }
-            }
-        }
+        let span = hand.span(&mut rng, SPAN_SAMPLES);
         let library = Library::new(&hand, &mut rng);
         Self { hand, config, span, library }
     }

@@ -156,6 +156,25 @@ fn check_positive(what: String, value: f64) -> Result<(), Error> {
 }
 
 impl Hand {
+    /// The largest distance between two fingertips over `samples` random configurations
+    /// drawn from `rng`, in m: an estimate of how large an object the hand can hold in a
+    /// precision grasp.
+    pub fn span(&self, rng: &mut impl rand::Rng, samples: usize) -> f64 {
+        let mut span = 0.0f64;
+        for _ in 0..samples {
+            let q = self.model.random_configuration(rng);
+            if let Ok(poses) = self.model.forward(&q) {
+                let tips: Vec<Point3<f64>> = self.fingers.iter().map(|f| f.tip_in_root(&poses)).collect();
+                for (i, a) in tips.iter().enumerate() {
+                    for b in &tips[i + 1..] {
+                        span = span.max((a - b).norm());
+                    }
+                }
+            }
+        }
+        span
+    }
+
     /// The contacts the pads make at joint values `q` with the palm at `object_from_palm`:
     /// each pad's point, and its normal reversed as the surface's outward normal (for a
     /// rounded tip, the point of its sphere on the cone axis). This is what IK must

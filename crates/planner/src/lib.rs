@@ -38,7 +38,8 @@ pub use pipeline::{
     candidate_seed,
 };
 pub use setup::{
-    Generator, HumanReference, MinQuality, SCREEN_REL_TOL, Setup, SetupOptions, TaskSpace, load_hand, load_object,
+    Generator, HumanReference, MinQuality, SCREEN_REL_TOL, Setup, SetupOptions, TOO_LARGE_SPANS, TOO_SMALL_SPANS,
+    TaskSpace, load_hand, load_object, size_warning,
 };
 
 use std::path::PathBuf;

@@ -152,6 +152,8 @@ pub struct Setup {
     pub checker: Option<Arc<Checker>>,
     /// Wall time of the setup.
     pub elapsed: Duration,
+    /// The hand's span: the largest fingertip distance over random configurations, in m.
+    pub hand_span: f64,
 }
 
 fn check_positive(what: &'static str, value: f64) -> Result<(), Error> {
@@ -186,7 +188,46 @@ pub fn load_object(path: &Path, scale: f64) -> Result<(Mesh, MeshReport), Error>
     Ok((mesh, report))
 }
 
+/// An object whose smallest bounding-box side is more than this many hand spans is
+/// reported by [`Setup::size_warning`].
+pub const TOO_LARGE_SPANS: f64 = 3.0;
+/// An object whose largest bounding-box side is less than this fraction of the hand's
+/// span is reported by [`Setup::size_warning`].
+pub const TOO_SMALL_SPANS: f64 = 0.01;
+
+/// A warning when an object with bounding-box sides `sides` (m, read at `scale`) is far
+/// from the size of a hand of span `span` (m), as a mesh in the wrong unit makes it (the
+/// planner then finds no grasp, and its rejections do not say why): the smallest side
+/// above [`TOO_LARGE_SPANS`] spans, or the largest below [`TOO_SMALL_SPANS`] of one.
+pub fn size_warning(sides: &nalgebra::Vector3<f64>, span: f64, scale: f64) -> Option<String> {
+    // Three significant digits at any size.
+    let m = |x: f64| if x >= 0.01 { format!("{x:.3}") } else { format!("{x:.3e}") };
+    let box_text = format!("{} × {} × {} m", m(sides.x), m(sides.y), m(sides.z));
+    let span_text = m(span);
+    if sides.min() > TOO_LARGE_SPANS * span {
+        Some(format!(
+            "the object is {box_text} (at --scale {scale}), every side over {TOO_LARGE_SPANS} times the hand's span \
+             of {span_text} m: no precision grasp can reach across it. If the mesh is not in m, give --scale \
+             (0.001 for mm)"
+        ))
+    } else if sides.max() < TOO_SMALL_SPANS * span {
+        Some(format!(
+            "the object is {box_text} (at --scale {scale}), under {TOO_SMALL_SPANS} of the hand's span of {span_text} \
+             m. If the mesh is in m, drop --scale or give 1"
+        ))
+    } else {
+        None
+    }
+}
+
 impl Setup {
+    /// A warning when the object's size is far from the hand's, as a mesh in the wrong
+    /// unit makes it: see [`size_warning`].
+    pub fn size_warning(&self) -> Option<String> {
+        let (lo, hi) = self.mesh.bounding_box();
+        size_warning(&(hi - lo), self.hand_span, self.options.scale)
+    }
+
     /// Loads the hand and object and builds every stage's input.
     pub fn load(hand_path: &Path, object_path: &Path, options: SetupOptions) -> Result<Self, Error> {
         let start = Instant::now();
@@ -249,7 +290,10 @@ impl Setup {
             collider: Arc::new(collider),
             checker,
             elapsed: Duration::ZERO,
+            hand_span: 0.0,
         };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(setup.options.ik.seed);
+        setup.hand_span = setup.hand.span(&mut rng, hand_kinematics::SPAN_SAMPLES);
         match setup.options.min_quality.clone() {
             MinQuality::ForceClosure => {}
             MinQuality::Value(v) => {

@@ -413,3 +413,34 @@ fn a_panicking_stage_stops_the_run_at_once() {
     let asked = counter.0.load(std::sync::atomic::Ordering::Relaxed);
     assert!(asked < 200_000, "{asked} candidates drawn before the panic surfaced");
 }
+
+/// Every bundled hand with every bundled object is of a size the planner can work with,
+/// and no warning is given; the same meshes read in the wrong unit get one that names
+/// `--scale`.
+#[test]
+fn an_object_in_the_wrong_unit_is_warned_about() {
+    let root = root();
+    let mut objects: Vec<PathBuf> = std::fs::read_dir(root.join("objects"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "obj"))
+        .collect();
+    objects.sort();
+    assert!(objects.len() >= 9);
+    for hand in ["dlr_hand_ii", "barrett_bh8_like", "parallel_jaw"] {
+        let hand = load_hand(&root.join("hands").join(hand)).unwrap();
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1);
+        let span = hand.span(&mut rng, hand_kinematics::SPAN_SAMPLES);
+        assert!(span > 0.05 && span < 1.0, "{}: span {span}", hand.name);
+        for o in &objects {
+            let (mesh, _) = load_object(o, 1.0).unwrap();
+            let (lo, hi) = mesh.bounding_box();
+            let sides = hi - lo;
+            assert_eq!(size_warning(&sides, span, 1.0), None, "{} with {}", hand.name, o.display());
+            let mm = size_warning(&(sides * 1000.0), span, 1.0).unwrap_or_else(|| panic!("{}", o.display()));
+            assert!(mm.contains("--scale (0.001 for mm)"), "{mm}");
+            let tiny = size_warning(&(sides * 1e-4), span, 1e-4).unwrap_or_else(|| panic!("{}", o.display()));
+            assert!(tiny.contains("drop --scale") && tiny.contains("e-"), "{tiny}");
+        }
+    }
+}
