@@ -45,9 +45,10 @@ impl GraspWrenchSpace {
     /// Checks that forces and torques/λ can be resolved together: the largest lever
     /// ratio `‖c − r‖/λ` over the contacts must lie in
     /// [[`MIN_LEVER_RATIO`], [`MAX_LEVER_RATIO`]], or be 0 (every contact at `r`, with
-    /// torques exactly zero). Outside, one block of the wrenches is below the hull's
-    /// relative tolerance of the other, and the sphere measure would be decided by
-    /// rounding. The OWS measures rescale the wrenches themselves and do not need this.
+    /// torques exactly zero). Outside, one block of the wrenches is more than 10⁶ times
+    /// the other, and the hull's tolerance, relative to the largest coordinate, comes
+    /// within 20 to 50 of stopping the sphere measure short of its tolerance. The OWS measures rescale the
+    /// wrenches themselves and do not need this.
     pub fn check_scale(&self) -> Result<(), Error> {
         let (contact, ratio) = self
             .cones
