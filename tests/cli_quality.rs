@@ -41,9 +41,27 @@ fn bundled_example_verdicts() {
 fn output_line_has_the_documented_fields() {
     let lines = evaluate(&example(), &QualityOptions::default()).unwrap();
     let json: serde_json::Value = serde_json::to_value(&lines[0]).unwrap();
-    for key in ["index", "force_closure", "lower", "upper", "iterations", "micros"] {
+    for key in ["index", "force_closure", "verdict", "lower", "upper", "converged", "iterations", "micros"] {
         assert!(json.get(key).is_some(), "missing {key}");
     }
+}
+
+/// `converged` says whether the bounds met the tolerance: every decided line of the
+/// bundled example does at the defaults; with a budget of one step, the force-closure
+/// lines say so exactly when their bounds are within the tolerance, and some are not.
+#[test]
+fn converged_says_whether_the_tolerance_was_met() {
+    let lines = evaluate(&example(), &QualityOptions::default()).unwrap();
+    assert!(lines.iter().all(|l| l.converged == (l.verdict != "undecided")), "{lines:?}");
+    let config = wrench::QualityConfig { max_iterations: 1, ..wrench::QualityConfig::default() };
+    let short = evaluate(&example(), &QualityOptions { config, ..QualityOptions::default() }).unwrap();
+    let mut open = 0;
+    for l in short.iter().filter(|l| l.force_closure) {
+        let within = l.upper - l.lower <= (config.rel_tol * l.upper).max(config.abs_tol);
+        assert_eq!(l.converged, within, "{l:?}");
+        open += !within as usize;
+    }
+    assert!(open > 0, "{short:?}");
 }
 
 #[test]

@@ -430,6 +430,12 @@ pub struct QualityLine {
     pub lower: f64,
     /// Certified upper bound on Q.
     pub upper: f64,
+    /// Whether the bounds meet the tolerance asked for, `upper − lower ≤ max(abs_tol,
+    /// rel_tol · upper)`: true for a proof of no force closure (Q = 0), false when
+    /// undecided, and false for force closure when the hull stopped first (its support
+    /// point within the hull's tolerance, or the iteration budget spent).
+    #[serde(default)]
+    pub converged: bool,
     /// Refinement steps.
     pub iterations: usize,
     /// Vertices of the final hull.
@@ -568,24 +574,35 @@ fn evaluate_ows(
     let line = match exact {
         None => {
             let r = ows_ellipsoid::ows_quality(&p.grasp, p.friction, &object.ellipsoid, &options.config)?;
-            report_line(index, &r)
+            report_line(index, &r, &options.config)
         }
         Some(exact) => {
             let t = exact.quality(&p.grasp, p.friction, &options.config)?;
-            task_line(index, &t)
+            task_line(index, &t, &options.config)
         }
     };
     Ok(QualityLine { micros: start.elapsed().as_secs_f64() * 1e6, ..line })
 }
 
-fn report_line(index: usize, r: &grasp::QualityReport) -> QualityLine {
+/// Whether a line's bounds meet `config`'s tolerance: see [`QualityLine::converged`].
+fn converged(verdict: &str, lower: f64, upper: f64, config: &QualityConfig) -> bool {
+    match verdict {
+        "not_force_closure" => true,
+        "force_closure" => config.converged(lower, upper),
+        _ => false,
+    }
+}
+
+fn report_line(index: usize, r: &grasp::QualityReport, config: &QualityConfig) -> QualityLine {
     let b = r.quality.bounds();
+    let verdict = verdict_of(&r.quality);
     QualityLine {
         index,
         force_closure: r.quality.is_force_closure(),
-        verdict: verdict_of(&r.quality).into(),
+        verdict: verdict.into(),
         lower: b.lower,
         upper: b.upper,
+        converged: converged(verdict, b.lower, b.upper, config),
         iterations: r.iterations,
         vertices: r.n_vertices,
         facets: r.n_facets,
@@ -594,7 +611,7 @@ fn report_line(index: usize, r: &grasp::QualityReport) -> QualityLine {
     }
 }
 
-fn task_line(index: usize, t: &wrench::TaskQuality) -> QualityLine {
+fn task_line(index: usize, t: &wrench::TaskQuality, config: &QualityConfig) -> QualityLine {
     let resists = t.bounds.lower > 0.0;
     let verdict = if resists {
         "force_closure"
@@ -609,6 +626,7 @@ fn task_line(index: usize, t: &wrench::TaskQuality) -> QualityLine {
         verdict: verdict.into(),
         lower: t.bounds.lower,
         upper: t.bounds.upper,
+        converged: converged(verdict, t.bounds.lower, t.bounds.upper, config),
         iterations: t.iterations,
         vertices: t.n_vertices,
         facets: t.n_facets,
@@ -632,7 +650,7 @@ fn evaluate_one(
                 .map_err(wrench_err)?
                 .with_config(options.config);
             let r = eval.try_quality(&p.grasp).map_err(wrench_err)?;
-            report_line(index, &r)
+            report_line(index, &r, &options.config)
         }
         Some(tasks) => {
             // Task wrenches are given in N and N·m: scale torques by 1/λ like the GWS.
@@ -665,7 +683,7 @@ fn evaluate_one(
                 }
             }
             .map_err(wrench_err)?;
-            task_line(index, &tq)
+            task_line(index, &tq, &options.config)
         }
     };
     Ok(QualityLine { micros: start.elapsed().as_secs_f64() * 1e6, ..line })

@@ -81,7 +81,8 @@ impl Default for QualityConfig {
 }
 
 impl QualityConfig {
-    fn converged(&self, lower: f64, upper: f64) -> bool {
+    /// Do the bounds meet the stopping rule `upper − lower ≤ max(abs_tol, rel_tol · upper)`?
+    pub fn converged(&self, lower: f64, upper: f64) -> bool {
         upper - lower <= self.abs_tol.max(self.rel_tol * upper.abs())
     }
 
