@@ -144,6 +144,24 @@ fn task_tws_errors() {
     assert!(run(format!(r#"{far},"task_wrenches":[[0,0,1,0,0,0]]}}"#)).contains("torque lengths"));
 }
 
+/// Options that cannot give the number asked for are errors, not ignored: a relative
+/// tolerance outside (0, 1), and a linearised method with a TWS that measures the exact
+/// GWS.
+#[test]
+fn options_that_cannot_apply_are_errors() {
+    for value in [0.0, 1.0, 2.0, f64::NAN, -1e-3] {
+        let config = wrench::QualityConfig { rel_tol: value, ..wrench::QualityConfig::default() };
+        let e = evaluate(&example(), &QualityOptions { config, ..QualityOptions::default() }).unwrap_err();
+        assert!(matches!(e, Error::RelTol { .. }), "{value}: {e}");
+        assert!(e.to_string().contains("(0, 1)"), "{e}");
+    }
+    for tws in [Tws::Ows, Tws::OwsGravity, Tws::OwsExact] {
+        let method = Method::L1 { edges: 8, convention: EdgeConvention::UnitNorm };
+        let e = evaluate(&example(), &QualityOptions { method, tws, ..QualityOptions::default() }).unwrap_err();
+        assert!(matches!(e, Error::MethodNeedsSphere { method: "l1", .. }), "{tws:?}: {e}");
+    }
+}
+
 /// The lines with their timings zeroed.
 fn untimed(lines: Vec<cli::QualityLine>) -> Vec<cli::QualityLine> {
     lines.into_iter().map(|l| cli::QualityLine { micros: 0.0, ..l }).collect()

@@ -52,6 +52,12 @@ pub enum Error {
     /// An OWS TWS needs an object.
     #[error("--tws {tws} needs --object")]
     NeedsObject { tws: &'static str },
+    /// The relative tolerance must lie in (0, 1): at 1 or above, any bounds would do.
+    #[error("--rel-tol must lie in (0, 1), got {value}")]
+    RelTol { value: f64 },
+    /// A linearised GWS was asked for with a TWS that measures the exact one.
+    #[error("--method {method} applies to --tws sphere and wrenches; --tws {tws} measures the exact GWS")]
+    MethodNeedsSphere { method: &'static str, tws: &'static str },
     /// The results could not be written.
     #[error("cannot write the results: {0}")]
     Output(std::io::Error),
@@ -483,6 +489,10 @@ pub fn evaluate_each(
     if input.grasps.is_empty() {
         return Err(Error::NoGrasps);
     }
+    let rel_tol = options.config.rel_tol;
+    if !(rel_tol > 0.0 && rel_tol < 1.0) {
+        return Err(Error::RelTol { value: rel_tol });
+    }
     // With an object, torques are about its centre of mass unless the file says otherwise.
     let defaulted;
     let input = match object {
@@ -521,6 +531,14 @@ pub fn evaluate_each(
         Tws::OwsGravity => "ows+gravity",
         Tws::OwsExact => "ows-exact",
     };
+    let method = match options.method {
+        Method::Exact => None,
+        Method::L1 { .. } => Some("l1"),
+        Method::Linf { .. } => Some("linf"),
+    };
+    if let Some(method) = method {
+        return Err(Error::MethodNeedsSphere { method, tws: name });
+    }
     let object = object.ok_or(Error::NeedsObject { tws: name })?;
     let exact = match options.tws {
         Tws::OwsExact => Some(ows_ellipsoid::SampledOws::new(&object.ows)?),

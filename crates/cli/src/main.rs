@@ -370,9 +370,6 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             Ok(())
         }
         Command::Quality { input, method, edges, convention, tws, rel_tol, object, object_options: o, threads } => {
-            if !(rel_tol.is_finite() && rel_tol > 0.0) {
-                return Err(format!("--rel-tol must be positive, got {rel_tol}").into());
-            }
             let convention = match convention {
                 ConventionArg::UnitNorm => EdgeConvention::UnitNorm,
                 ConventionArg::UnitNormal => EdgeConvention::UnitNormal,

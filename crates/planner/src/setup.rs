@@ -233,7 +233,13 @@ impl Setup {
         let start = Instant::now();
         check_positive("mu", options.mu)?;
         check_positive("scale", options.scale)?;
-        check_positive("rel_tol", options.rel_tol)?;
+        if !(options.rel_tol > 0.0 && options.rel_tol < 1.0) {
+            return Err(Error::Option {
+                what: "rel_tol",
+                value: options.rel_tol.to_string(),
+                need: "a number in (0, 1)",
+            });
+        }
         if !(options.edge_distance.is_finite() && options.edge_distance >= 0.0) {
             return Err(Error::Option {
                 what: "edge distance",

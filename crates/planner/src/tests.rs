@@ -229,6 +229,8 @@ fn bad_input_gets_a_typed_error_naming_it() {
         ("mu", SetupOptions { mu: f64::NAN, ..o() }),
         ("edge distance", SetupOptions { edge_distance: -1.0, ..o() }),
         ("min quality", SetupOptions { min_quality: MinQuality::Value(f64::NAN), ..o() }),
+        ("rel_tol", SetupOptions { rel_tol: 1.5, ..o() }),
+        ("rel_tol", SetupOptions { rel_tol: 0.0, ..o() }),
     ] {
         let e = text(Setup::load(&hands.join("dlr_hand_ii"), &objects.join("cube.obj"), opts));
         assert!(e.contains(what), "{e}");
