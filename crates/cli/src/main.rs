@@ -55,12 +55,12 @@ enum Command {
         /// The GWS model.
         #[arg(long, value_enum, default_value = "exact")]
         method: MethodArg,
-        /// Friction cone edges for l1 and linf.
-        #[arg(long, default_value_t = 8)]
-        edges: usize,
-        /// How linearised cone edges are scaled.
-        #[arg(long, value_enum, default_value = "unit-norm")]
-        convention: ConventionArg,
+        /// Friction cone edges for l1 and linf [default: 8].
+        #[arg(long)]
+        edges: Option<usize>,
+        /// How linearised cone edges are scaled, for l1 and linf [default: unit-norm].
+        #[arg(long, value_enum)]
+        convention: Option<ConventionArg>,
         /// The task wrench space.
         #[arg(long, value_enum, default_value = "sphere")]
         tws: TwsArg,
@@ -370,14 +370,19 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             Ok(())
         }
         Command::Quality { input, method, edges, convention, tws, rel_tol, object, object_options: o, threads } => {
-            let convention = match convention {
-                ConventionArg::UnitNorm => EdgeConvention::UnitNorm,
-                ConventionArg::UnitNormal => EdgeConvention::UnitNormal,
-            };
             let name = match method {
                 MethodArg::Exact => "exact",
                 MethodArg::L1 => "l1",
                 MethodArg::Linf => "linf",
+            };
+            // The exact GWS has no edges: asking for them is a mistake, not a no-op.
+            if name == "exact" && (edges.is_some() || convention.is_some()) {
+                return Err("--edges and --convention apply to --method l1 and linf, not exact".into());
+            }
+            let edges = edges.unwrap_or(8);
+            let convention = match convention.unwrap_or(ConventionArg::UnitNorm) {
+                ConventionArg::UnitNorm => EdgeConvention::UnitNorm,
+                ConventionArg::UnitNormal => EdgeConvention::UnitNormal,
             };
             let options = cli::QualityOptions {
                 method: cli::method(name, edges, convention).expect("known method"),
