@@ -170,20 +170,54 @@ struct PlanArgs {
 #[derive(clap::Args)]
 struct ObjectArgs {
     /// Coordinate scale of the mesh file (0.001 for mm).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = ObjectArgs::SCALE)]
     scale: f64,
     /// OWS surface samples.
-    #[arg(long, default_value_t = 5000)]
+    #[arg(long, default_value_t = ObjectArgs::SAMPLES)]
     samples: usize,
     /// Seed of the OWS samples.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = ObjectArgs::SEED)]
     seed: u64,
     /// Density for the gravity term, in kg/m³.
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, default_value_t = ObjectArgs::DENSITY)]
     density: f64,
     /// Weight c of gravity against a unit disturbance (eq. 6.5), in 1/N.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = ObjectArgs::GRAVITY_WEIGHT)]
     gravity_weight: f64,
+}
+
+impl ObjectArgs {
+    const SCALE: f64 = 1.0;
+    const SAMPLES: usize = 5000;
+    const SEED: u64 = 1;
+    const DENSITY: f64 = 1000.0;
+    const GRAVITY_WEIGHT: f64 = 1.0;
+
+    /// The options set away from their defaults, among the mesh's own (`all`) or only
+    /// the gravity term's.
+    fn changed(&self, all: bool) -> Vec<&'static str> {
+        let mut out = Vec::new();
+        if all {
+            for (name, changed) in [
+                ("--scale", self.scale != Self::SCALE),
+                ("--samples", self.samples != Self::SAMPLES),
+                ("--seed", self.seed != Self::SEED),
+            ] {
+                if changed {
+                    out.push(name);
+                }
+            }
+        }
+        for (name, changed) in [
+            ("--density", self.density != Self::DENSITY),
+            ("--gravity-weight", self.gravity_weight != Self::GRAVITY_WEIGHT),
+        ] {
+            if changed {
+                out.push(name);
+            }
+        }
+        out
+    }
 }
 
 #[derive(Subcommand)]
@@ -360,6 +394,10 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             Ok(())
         }
         Command::Object { command: ObjectCommand::Info { file, object_options: o, json } } => {
+            let idle = o.changed(false);
+            if !idle.is_empty() {
+                return Err(format!("{} set, but object info has no gravity term", idle.join(", ")).into());
+            }
             let ctx = cli::ObjectContext::load(&file, &object_options(&o, false, None))?;
             let info = cli::ObjectInfo::new(&file, &ctx);
             if json {
@@ -396,6 +434,24 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                 config: QualityConfig { rel_tol, ..QualityConfig::default() },
                 threads,
             };
+            // Options that would change nothing are a mistake, not a no-op.
+            let idle = match (&object, tws) {
+                (None, _) => o.changed(true),
+                (Some(_), TwsArg::OwsGravity) => Vec::new(),
+                (Some(_), _) => o.changed(false),
+            };
+            if !idle.is_empty() {
+                return Err(format!(
+                    "{} set, but {}",
+                    idle.join(", "),
+                    if object.is_none() {
+                        "there is no --object"
+                    } else {
+                        "only --tws ows+gravity uses the gravity options"
+                    }
+                )
+                .into());
+            }
             let file = cli::QualityInput::read(&input)?;
             let ctx = match &object {
                 Some(path) => {

@@ -13,7 +13,8 @@ fn example() -> String {
     root.join("objects/sphere_r50mm.grasps.json").display().to_string()
 }
 
-/// Options that cannot apply end the run with exit code 2 and a message naming them.
+/// Options that cannot apply (they would change nothing) end the run with exit code 2
+/// and a message naming them.
 #[test]
 fn options_that_cannot_apply_exit_with_a_message() {
     for (args, words) in [
@@ -26,6 +27,22 @@ fn options_that_cannot_apply_exit_with_a_message() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(words), "{args:?}: {err}");
         assert!(out.stdout.is_empty(), "{args:?}");
+    }
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let cube = root.join("objects/cube.obj").display().to_string();
+    let cube_grasps = root.join("objects/cube.grasps.json").display().to_string();
+    for (args, words) in [
+        (vec!["quality", "--input", &example(), "--samples", "100"], "--samples set, but there is no --object"),
+        (
+            vec!["quality", "--input", &cube_grasps, "--object", &cube, "--density", "500"],
+            "--density set, but only --tws ows+gravity uses the gravity options",
+        ),
+        (vec!["object", "info", &cube, "--gravity-weight", "2"], "--gravity-weight set, but object info"),
+    ] {
+        let out = grasp().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(words), "{args:?}: {err}");
     }
     let out = grasp().args(["quality", "--input", &example(), "--method", "l1", "--edges", "16"]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
