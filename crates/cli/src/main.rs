@@ -196,27 +196,17 @@ impl ObjectArgs {
     /// The options set away from their defaults, among the mesh's own (`all`) or only
     /// the gravity term's.
     fn changed(&self, all: bool) -> Vec<&'static str> {
-        let mut out = Vec::new();
-        if all {
-            for (name, changed) in [
-                ("--scale", self.scale != Self::SCALE),
-                ("--samples", self.samples != Self::SAMPLES),
-                ("--seed", self.seed != Self::SEED),
-            ] {
-                if changed {
-                    out.push(name);
-                }
-            }
-        }
-        for (name, changed) in [
-            ("--density", self.density != Self::DENSITY),
-            ("--gravity-weight", self.gravity_weight != Self::GRAVITY_WEIGHT),
-        ] {
-            if changed {
-                out.push(name);
-            }
-        }
-        out
+        [
+            ("--scale", self.scale != Self::SCALE, false),
+            ("--samples", self.samples != Self::SAMPLES, false),
+            ("--seed", self.seed != Self::SEED, false),
+            ("--density", self.density != Self::DENSITY, true),
+            ("--gravity-weight", self.gravity_weight != Self::GRAVITY_WEIGHT, true),
+        ]
+        .into_iter()
+        .filter(|&(_, changed, gravity)| changed && (all || gravity))
+        .map(|(name, ..)| name)
+        .collect()
     }
 }
 
