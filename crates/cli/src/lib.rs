@@ -709,7 +709,7 @@ fn evaluate_one(
 
 /// A polytope has finitely many vertices: refine to the hull's own tolerance.
 fn polytope(config: QualityConfig) -> QualityConfig {
-    QualityConfig { rel_tol: 1e-12, abs_tol: 1e-12, ..config }
+    QualityConfig { rel_tol: wrench::POLYTOPE_REL_TOL, abs_tol: 1e-12, ..config }
 }
 
 /// Parses a method name and edge count as the command line gives them.

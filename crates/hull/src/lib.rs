@@ -205,6 +205,10 @@ pub struct ConvexHull<const D: usize> {
     /// A bound on the rounding of one dot product with a point, in the points' unit:
     /// proportional to the largest coordinate of any point given so far.
     rounding: f64,
+    /// The largest `error` of any facet written so far, live or dead.
+    max_error: f64,
+    /// The largest absolute coordinate of any point given so far.
+    largest: f64,
     epoch: u32,
     link_epoch: u32,
     /// Per point: the insertion (`link_epoch`) that last numbered it locally, and its
@@ -277,6 +281,8 @@ impl<const D: usize> ConvexHull<D> {
             scores: Vec::new(),
             center: None,
             rounding: rounding_per_unit::<D>() * scale,
+            max_error: 0.0,
+            largest: scale,
             epoch: 0,
             link_epoch: 0,
             local_stamp: Vec::new(),
@@ -402,6 +408,7 @@ impl<const D: usize> ConvexHull<D> {
             o.clear();
         }
         self.n_alive += 1;
+        self.max_error = self.max_error.max(error);
         self.offsets[id] = offset;
         if let Some(c) = &self.center {
             self.scores[id] = offset / (1.0 + dot(&normal, c));
@@ -848,7 +855,8 @@ impl<const D: usize> ConvexHull<D> {
             return Ok(Insertion::Inside);
         };
         let largest = point.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        self.rounding = self.rounding.max(rounding_per_unit::<D>() * largest);
+        self.largest = self.largest.max(largest);
+        self.rounding = rounding_per_unit::<D>() * self.largest;
         self.points.push(point);
         match self.insert(index, start) {
             Ok(()) => Ok(Insertion::Added { new_facets: self.scratch.new_ids.len() }),
@@ -867,6 +875,30 @@ impl<const D: usize> ConvexHull<D> {
     /// The absolute tolerance in the points' unit.
     pub fn tolerance(&self) -> f64 {
         self.tolerance
+    }
+
+    /// The largest absolute coordinate of any point given so far, in the points' unit.
+    pub fn largest_coordinate(&self) -> f64 {
+        self.largest
+    }
+
+    /// A bound, in the points' unit, on how far the offset `b` of any live facet may
+    /// exceed `min_v n·v / ‖n‖` over the facet's vertices `v` in exact arithmetic: the
+    /// rounding of the facets' hyperplanes and of their normals' unit length.
+    ///
+    /// Every point `x` of a facet's simplex is a convex combination of its vertices, so
+    /// `n·x ≥ b − offset_slack()` and, by Cauchy–Schwarz, `‖x‖ ≥ b − offset_slack()`
+    /// (for `b` above the slack). For a hull around the origin every ray from the origin
+    /// leaves through some facet's simplex, so each ray meets the hull's boundary no
+    /// nearer than `nearest_facet().offset − offset_slack()`: a lower bound on the radius
+    /// of the largest ball about the origin in the convex hull of the points, with
+    /// rounding accounted for.
+    pub fn offset_slack(&self) -> f64 {
+        // `error` bounds |n·v − b| over a facet's vertices (measured ones without the
+        // rounding of the measurement, hence one `rounding`); the other covers `‖n‖ ≠ 1`:
+        // a unit normal to rounding changes `b ≤ √D · max|x|` by about `D·ε` of it,
+        // well below `8·D·ε · max|x|`.
+        self.max_error + 2.0 * self.rounding
     }
 
     /// The alive facets.

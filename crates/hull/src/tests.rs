@@ -340,3 +340,64 @@ fn the_visit_marks_survive_their_counter_wrapping() {
     }
     hull.validate(true).unwrap();
 }
+
+/// `a·b` as an unevaluated sum `hi + lo`, exact to about `ε²` of `Σ|a_k b_k|`
+/// (Ogita, Rump and Oishi's Dot2): error-free products by a fused multiply-add and
+/// error-free sums.
+fn dot2<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
+    let (mut hi, mut lo) = (0.0f64, 0.0f64);
+    for k in 0..D {
+        let p = a[k] * b[k];
+        let pe = a[k].mul_add(b[k], -p);
+        let s = hi + p;
+        let z = s - hi;
+        let se = (hi - (s - z)) + (p - z);
+        hi = s;
+        lo += pe + se;
+    }
+    hi + lo
+}
+
+#[test]
+fn the_offset_slack_bounds_every_facets_rounding() {
+    // Points on an elongated 6-D ellipsoid, added one at a time as the quality algorithm
+    // adds support points, so that most facets come from the pencil of their parents.
+    // At every scale, no facet's offset minus the slack exceeds the smallest exact
+    // `n·v / ‖n‖` over its vertices; without the slack some offsets do, by more than
+    // the reference's own rounding.
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut raw_exceeds = false;
+    let axes = [1.0, 0.5, 0.2, 3.0, 0.05, 1.5];
+    for scale in [1e-6, 1.0, 1e6] {
+        let point = |rng: &mut ChaCha8Rng| -> [f64; 6] {
+            let v: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+            let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            std::array::from_fn(|k| scale * axes[k] * v[k] / n)
+        };
+        let start: Vec<[f64; 6]> = (0..16).map(|_| point(&mut rng)).collect();
+        let mut hull = ConvexHull::<6>::new(&start, HullConfig::default()).unwrap();
+        for _ in 0..300 {
+            hull.add_point(point(&mut rng)).unwrap();
+        }
+        let slack = hull.offset_slack();
+        let largest = hull.points().iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+        let (mut worst_raw, mut worst) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for f in hull.facets() {
+            let norm = dot2(f.normal, f.normal).sqrt();
+            let exact =
+                f.vertices.iter().map(|&v| dot2(f.normal, &hull.points()[v as usize])).fold(f64::INFINITY, f64::min)
+                    / norm;
+            // The reference is itself rounded, by a few ε of the value.
+            let own = 4.0 * f64::EPSILON * exact.abs();
+            worst_raw = worst_raw.max(f.offset - exact - own);
+            worst = worst.max(f.offset - slack - exact - own);
+        }
+        assert!(
+            worst <= 0.0,
+            "scale {scale:e}: an offset minus the slack {slack:e} exceeds the exact value by {worst:e}"
+        );
+        raw_exceeds |= worst_raw > 0.0;
+        assert!(slack <= 1e-11 * largest, "scale {scale:e}: slack {slack:e} for coordinates up to {largest:e}");
+    }
+    assert!(raw_exceeds, "no offset exceeds its exact value at any scale, so the test shows nothing");
+}

@@ -203,8 +203,13 @@ fn affine_nearest(gram: &[[f64; 7]; 7], n: usize) -> Option<[f64; 7]> {
 
 /// The proof of force closure from a simplex that contains the origin: with seven
 /// affinely independent points, the barycentric coordinates `λ(w) = A⁻¹ [w; 1]` give each
-/// facet `λ_i = 0` as `n_i·w ≤ b_i` with `n_i = −g_i / ‖g_i‖` and `b_i = λ_i(0) / ‖g_i‖`
-/// (`g_i` the gradient of `λ_i`); the ball measure is at least `min b_i / (1 + n_i·c)`.
+/// facet `λ_i = 0` its outward normal `n_i = −g_i / ‖g_i‖` (`g_i` the gradient of `λ_i`),
+/// and the origin is inside when every `λ_i(0) > 0`.
+///
+/// Each facet's offset is taken as `b_i = min_{j ≠ i} n_i·p_j` less the rounding
+/// ([`crate::quality::POINT_ROUNDING`] of the largest coordinate), not as `λ_i(0)/‖g_i‖`:
+/// every point of the facet then has `n_i·x ≥ b_i` whatever the error in `n_i`, which for
+/// a flat simplex can be large; the ball measure is at least `min b_i / (1 + n_i·c)`.
 fn enclosing(simplex: &[Wrench], center: &Wrench, upper: f64, zero_support: f64, step: usize) -> Option<QualityReport> {
     if simplex.len() != 7 {
         return None;
@@ -217,6 +222,7 @@ fn enclosing(simplex: &[Wrench], center: &Wrench, upper: f64, zero_support: f64,
         a[(6, j)] = 1.0;
     }
     let inverse = a.try_inverse()?;
+    let rounding = crate::quality::POINT_ROUNDING * simplex.iter().map(|p| p.amax()).fold(0.0, f64::max);
     let mut lower = f64::INFINITY;
     for i in 0..7 {
         let at_origin = inverse[(i, 6)];
@@ -226,7 +232,8 @@ fn enclosing(simplex: &[Wrench], center: &Wrench, upper: f64, zero_support: f64,
             return None;
         }
         let normal = -g / length;
-        let offset = at_origin / length;
+        let offset =
+            (0..7).filter(|&j| j != i).map(|j| normal.dot(&simplex[j])).fold(f64::INFINITY, f64::min) - rounding;
         lower = lower.min(offset / (1.0 + normal.dot(center)));
     }
     (lower > zero_support && lower <= upper).then_some(QualityReport {

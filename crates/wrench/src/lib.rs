@@ -32,8 +32,8 @@ pub use gws::{
     minkowski_points, union_points,
 };
 pub use quality::{
-    Goal, QualityConfig, Step, TaskQuality, ball_quality, ball_quality_traced, full_hull_quality, sphere_quality,
-    task_quality,
+    Goal, POINT_ROUNDING, POLYTOPE_REL_TOL, QualityConfig, Step, TaskQuality, ball_quality, ball_quality_traced,
+    full_hull_quality, sphere_quality, task_quality,
 };
 
 use grasp::{Bounds, Friction, Grasp, Quality, QualityEvaluator, QualityReport, TorqueReference, Wrench};
@@ -149,7 +149,7 @@ impl SphereEvaluator {
                 let lin = LinearizedGws::new(&gws, edges, convention)?;
                 let initial = gws.edge_wrenches(edges, convention);
                 // A polytope has finitely many vertices: refine to the hull tolerance.
-                let config = QualityConfig { rel_tol: 1e-12, abs_tol: 1e-12, ..self.config };
+                let config = QualityConfig { rel_tol: POLYTOPE_REL_TOL, abs_tol: 1e-12, ..self.config };
                 sphere_quality(&lin, initial, &config)
             }
         }

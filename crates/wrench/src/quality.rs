@@ -18,6 +18,20 @@ pub const DEFAULT_MAX_ITERATIONS: usize = 2000;
 pub const DEFAULT_ZERO_SUPPORT: f64 = 1e-12;
 /// Default [`QualityConfig::rank_tol`].
 pub const DEFAULT_RANK_TOL: f64 = 1e-12;
+/// The rounding of a support point or support value, and of a dot product of a unit
+/// vector with a point, per unit of the largest coordinate of the points involved:
+/// `256·ε` (dimensionless, about 5.7·10⁻¹⁴).
+///
+/// Certified bounds allow for it: a lower bound subtracts it (with the hull's
+/// [`ConvexHull::offset_slack`]) and an upper bound adds it. A 6-term dot product of a
+/// unit vector rounds by at most `6√6·ε` of the largest coordinate, and an exact GWS
+/// support point of `k` contacts (one unit force per cone, its wrench, and their sum) by
+/// a few tens of `ε` of the set's radius.
+pub const POINT_ROUNDING: f64 = 256.0 * f64::EPSILON;
+/// The relative tolerance to which a polytope's measure (the L∞ baseline) is refined:
+/// its vertices are finitely many, so the bounds meet, up to the rounding that certified
+/// bounds allow for (about 10⁻¹² of the largest coordinate, [`ConvexHull::offset_slack`]).
+pub const POLYTOPE_REL_TOL: f64 = 1e-9;
 
 /// Tolerances and budgets of the incremental algorithm (§6.3.3, step 5).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -294,11 +308,17 @@ pub fn ball_quality_traced<S: Support>(
     let mut lower = 0.0f64;
     let mut inside = false;
     let mut created = hull.n_facets();
+    // A facet admits `k ≤ (b − s) / (1 + n·c)` with `s` the rounding of its offset and of
+    // its vertices (`1 + n·c ≥ 1 − ‖c‖`), and a support value is below the true one by at
+    // most the rounding of the points.
+    let shrink = 1.0 / (1.0 - center.norm());
     for iteration in 0..=config.max_iterations {
+        let rounding = POINT_ROUNDING * hull.largest_coordinate();
+        let slack = (hull.offset_slack() + rounding) * shrink;
         // A facet through the origin to rounding (offset ≤ zero_support) does not prove
         // the origin inside: it may lie on the boundary, as for contacts on one face.
         // Once it is inside it stays so: the hull only grows.
-        inside = inside || hull.nearest_facet().offset > config.zero_support;
+        inside = inside || hull.nearest_facet().offset - slack > config.zero_support;
         // Once the origin is inside, refine the facet that limits k most.
         let (b, id, normal) = if inside {
             let (f, b) = hull.limiting_facet();
@@ -312,9 +332,9 @@ pub fn ball_quality_traced<S: Support>(
         if h <= config.zero_support {
             return Ok(report(Quality::NotForceClosure(Witness { direction: u, support: h }), iteration, Some(&hull)));
         }
-        upper = upper.min(h / (1.0 + u.dot(center)));
+        upper = upper.min((h + rounding) / (u.norm() + u.dot(center)));
         if inside {
-            lower = lower.max(b);
+            lower = lower.max(b - slack);
         }
         observe(&Step { iteration, lower, upper, n_facets: hull.n_facets(), created });
         if inside && config.settled(lower, upper) {
@@ -429,28 +449,31 @@ pub fn task_quality<S: Support>(
             // died, the ray leaves through a facet created since, so only those are
             // searched.
             let t = to_array(&tasks[j]);
+            let slack = hull.offset_slack() + POINT_ROUNDING * hull.largest_coordinate();
             let mut exit = None;
             if exit_of[j].is_some() {
-                exit = ray_exit(born[seen[j] as usize - 1..].iter().flatten().filter_map(|&id| hull.facet(id)), &t);
+                let born = born[seen[j] as usize - 1..].iter().flatten().filter_map(|&id| hull.facet(id));
+                exit = ray_exit(born, &t, slack);
             }
             if exit.is_none() {
-                exit = ray_exit(hull.facets(), &t);
+                exit = ray_exit(hull.facets(), &t, slack);
             }
-            let Some((s_exit, normal, id)) = exit else {
+            let Some(exit) = exit else {
                 return Err(Error::NoRayExit { task: j });
             };
-            let exit = Some((normal, id));
-            exit_of[j] = exit;
+            exit_of[j] = Some((exit.normal, exit.id));
             seen[j] = version;
             let b = &mut per_task[j];
-            b.lower = b.lower.max(s_exit);
+            b.lower = b.lower.max(exit.certified);
             continue;
         }
         let (normal, exit_id) = exit_of[j].expect("set when seen");
         let u = from_array(&normal);
         let (h, w) = space.support(&u);
         let b = &mut per_task[j];
-        b.upper = b.upper.min(h / u.dot(&tasks[j]));
+        // `s·(u·t) ≤ h(u)`, with the rounding of the support value.
+        let rounding = POINT_ROUNDING * hull.largest_coordinate();
+        b.upper = b.upper.min((h + rounding) / u.dot(&tasks[j]));
         if b.upper < b.lower {
             // Rounding: the exit facet is as far out as the set reaches.
             b.lower = b.upper;
@@ -472,19 +495,33 @@ pub fn task_quality<S: Support>(
     Ok(finish_task(per_task, iteration, Some(&hull)))
 }
 
-/// The first facet the ray `s·t` (s ≥ 0) crosses among `facets`: `(s, normal, id)`.
-fn ray_exit<'a>(facets: impl Iterator<Item = hull::FacetRef<'a, 6>>, t: &[f64; 6]) -> Option<(f64, [f64; 6], usize)> {
+/// Where the ray `s·t` (s ≥ 0) leaves the hull, from [`ray_exit`].
+struct RayExit {
+    /// The facet it crosses first among those scanned, by its stored hyperplane.
+    normal: [f64; 6],
+    id: usize,
+    /// A certified lower bound on the ray's exit `s`: the smallest `(b − slack)/(n·t)`
+    /// over the facets scanned that face the ray. The ray leaves through one of them,
+    /// at a point `x` of its simplex with `n·x ≥ b − slack`.
+    certified: f64,
+}
+
+/// The first facet the ray `s·t` (s ≥ 0) crosses among `facets`, whose offsets may be
+/// off by up to `slack`.
+fn ray_exit<'a>(facets: impl Iterator<Item = hull::FacetRef<'a, 6>>, t: &[f64; 6], slack: f64) -> Option<RayExit> {
     let mut best: Option<(f64, [f64; 6], usize)> = None;
+    let mut certified = f64::INFINITY;
     for f in facets {
         let nt: f64 = (0..6).map(|k| f.normal[k] * t[k]).sum();
         if nt > 0.0 {
             let s = f.offset.max(0.0) / nt;
+            certified = certified.min((f.offset - slack).max(0.0) / nt);
             if best.is_none_or(|b| s < b.0) {
                 best = Some((s, *f.normal, f.id));
             }
         }
     }
-    best
+    best.map(|(_, normal, id)| RayExit { normal, id, certified })
 }
 
 fn finish_task(per_task: Vec<Bounds>, iterations: usize, hull: Option<&ConvexHull<6>>) -> TaskQuality {
@@ -535,11 +572,20 @@ pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<Qu
         }
         Err(e) => return Err(Error::Hull(e)),
     };
+    // ε is at least the nearest offset less its rounding, and at most the points' own
+    // support along that facet's normal (which every point is inside of only to the
+    // hull's tolerance).
     let facet = hull.nearest_facet();
-    let q = if facet.offset > config.zero_support {
-        Quality::ForceClosure(Bounds { lower: facet.offset, upper: facet.offset })
+    let rounding = POINT_ROUNDING * hull.largest_coordinate();
+    let lower = facet.offset - hull.offset_slack() - rounding;
+    let direction = from_array(facet.normal);
+    let upper = points.iter().map(|w| direction.dot(w)).fold(f64::NEG_INFINITY, f64::max) / direction.norm() + rounding;
+    let q = if lower > config.zero_support {
+        Quality::ForceClosure(Bounds { lower, upper })
+    } else if upper <= config.zero_support {
+        Quality::NotForceClosure(Witness { direction, support: upper })
     } else {
-        Quality::NotForceClosure(Witness { direction: from_array(facet.normal), support: facet.offset })
+        Quality::Undecided(Bounds { lower: lower.max(0.0), upper })
     };
     Ok(report(q, 0, Some(&hull)))
 }
