@@ -52,7 +52,7 @@ fn output_line_has_the_documented_fields() {
 #[test]
 fn converged_says_whether_the_tolerance_was_met() {
     let lines = evaluate(&example(), &QualityOptions::default()).unwrap();
-    assert!(lines.iter().all(|l| l.converged == (l.verdict != "undecided")), "{lines:?}");
+    assert!(lines.iter().all(|l| l.converged == (l.verdict != cli::Verdict::Undecided)), "{lines:?}");
     let config = wrench::QualityConfig { max_iterations: 1, ..wrench::QualityConfig::default() };
     let short = evaluate(&example(), &QualityOptions { config, ..QualityOptions::default() }).unwrap();
     let mut open = 0;

@@ -431,7 +431,7 @@ pub struct QualityLine {
     /// resisted at a positive scale (task TWS).
     pub force_closure: bool,
     /// `force_closure`, `not_force_closure` or `undecided`.
-    pub verdict: String,
+    pub verdict: Verdict,
     /// Certified lower bound on Q (N for the sphere; dimensionless for task wrenches).
     pub lower: f64,
     /// Certified upper bound on Q.
@@ -453,6 +453,31 @@ pub struct QualityLine {
     pub worst_task: Option<usize>,
     /// Wall time of the evaluation, in µs.
     pub micros: f64,
+}
+
+/// What a `grasp quality` line proves about its grasp, written in snake case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// Force closure is proved (`lower > 0`); for task wrenches, every one of them can
+    /// be resisted at a positive scale.
+    ForceClosure,
+    /// Not force closure, proved by a direction the grasp cannot push along (or, for task
+    /// wrenches, `upper ≤ 0`).
+    NotForceClosure,
+    /// Neither could be proved within the iteration budget.
+    Undecided,
+}
+
+impl Verdict {
+    /// The name written in a line, e.g. `not_force_closure`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::ForceClosure => "force_closure",
+            Verdict::NotForceClosure => "not_force_closure",
+            Verdict::Undecided => "undecided",
+        }
+    }
 }
 
 /// Evaluates every grasp of `input`.
@@ -572,11 +597,11 @@ fn tip_text(tip: &hand_kinematics::Tip) -> String {
     }
 }
 
-fn verdict_of(q: &Quality) -> &'static str {
+fn verdict_of(q: &Quality) -> Verdict {
     match q {
-        Quality::ForceClosure(_) => "force_closure",
-        Quality::NotForceClosure(_) => "not_force_closure",
-        Quality::Undecided(_) => "undecided",
+        Quality::ForceClosure(_) => Verdict::ForceClosure,
+        Quality::NotForceClosure(_) => Verdict::NotForceClosure,
+        Quality::Undecided(_) => Verdict::Undecided,
     }
 }
 
@@ -603,11 +628,11 @@ fn evaluate_ows(
 }
 
 /// Whether a line's bounds meet `config`'s tolerance: see [`QualityLine::converged`].
-fn converged(verdict: &str, lower: f64, upper: f64, config: &QualityConfig) -> bool {
+fn converged(verdict: Verdict, lower: f64, upper: f64, config: &QualityConfig) -> bool {
     match verdict {
-        "not_force_closure" => true,
-        "force_closure" => config.converged(lower, upper),
-        _ => false,
+        Verdict::NotForceClosure => true,
+        Verdict::ForceClosure => config.converged(lower, upper),
+        Verdict::Undecided => false,
     }
 }
 
@@ -617,7 +642,7 @@ fn report_line(index: usize, r: &grasp::QualityReport, config: &QualityConfig) -
     QualityLine {
         index,
         force_closure: r.quality.is_force_closure(),
-        verdict: verdict.into(),
+        verdict,
         lower: b.lower,
         upper: b.upper,
         converged: converged(verdict, b.lower, b.upper, config),
@@ -632,16 +657,16 @@ fn report_line(index: usize, r: &grasp::QualityReport, config: &QualityConfig) -
 fn task_line(index: usize, t: &wrench::TaskQuality, config: &QualityConfig) -> QualityLine {
     let resists = t.bounds.lower > 0.0;
     let verdict = if resists {
-        "force_closure"
+        Verdict::ForceClosure
     } else if t.bounds.upper <= 0.0 {
-        "not_force_closure"
+        Verdict::NotForceClosure
     } else {
-        "undecided"
+        Verdict::Undecided
     };
     QualityLine {
         index,
         force_closure: resists,
-        verdict: verdict.into(),
+        verdict,
         lower: t.bounds.lower,
         upper: t.bounds.upper,
         converged: converged(verdict, t.bounds.lower, t.bounds.upper, config),
