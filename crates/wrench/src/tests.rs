@@ -838,3 +838,76 @@ proptest! {
         prop_assert_eq!(&fine[..coarse.len()], &coarse[..]);
     }
 }
+
+#[test]
+fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
+    // Whatever finite numbers a caller gives (grasps of one to six contacts at scales
+    // from 10⁻³⁰⁰ to 10³⁰⁰ m, contacts spread over up to 10⁴ or over 10⁶⁰⁰ of that,
+    // normals with components of wildly different size, μ from 10⁻⁶ to 10⁶, λ within
+    // 10⁻⁸ to 10⁸ of the scale, exact and linearised methods), the measure returns and
+    // never panics, and what it returns is consistent: a typed error, or bounds with
+    // `0 ≤ lower ≤ upper` (`lower` above `zero_support` for force closure), or a witness
+    // of no force closure, a unit direction whose support is at most `zero_support`. A
+    // NaN or infinity inside the computation would break one of these.
+    let mut rng = ChaCha8Rng::seed_from_u64(2026);
+    let mut wide = |rng: &mut ChaCha8Rng, spread: i32| -> f64 {
+        match rng.random_range(0..8) {
+            0 => 0.0,
+            _ => rng.random_range(-1.0..1.0) * 10f64.powi(rng.random_range(-spread..=spread)),
+        }
+    };
+    let (mut errors, mut nfc, mut fc, mut undecided, mut refused) = (0, 0, 0, 0, 0);
+    for case in 0..3000 {
+        let scale = 10f64.powi(rng.random_range(-300..=300));
+        let spread = if rng.random_bool(0.9) { rng.random_range(0..=4) } else { 300 };
+        let k = rng.random_range(1..=6);
+        let contacts: Result<Vec<Contact>, _> = (0..k)
+            .map(|_| {
+                let point: [f64; 3] = std::array::from_fn(|_| (wide(&mut rng, spread) * scale).clamp(-1e300, 1e300));
+                let normal: [f64; 3] = std::array::from_fn(|_| wide(&mut rng, if spread > 4 { 300 } else { 1 }));
+                Contact::new(point, normal)
+            })
+            .collect();
+        // A normal that cannot be normalised is refused by the type, with a typed error.
+        let Ok(contacts) = contacts else {
+            refused += 1;
+            continue;
+        };
+        let grasp = Grasp::new(contacts).unwrap();
+        let lambda = (scale * 10f64.powi(rng.random_range(-8..=8))).clamp(1e-300, 1e300);
+        let reference = TorqueReference::new([0.0; 3], lambda).unwrap();
+        let method = match rng.random_range(0..4) {
+            0 => Method::L1 { edges: 4, convention: EdgeConvention::UnitNorm },
+            1 => Method::Linf { edges: 4, convention: EdgeConvention::UnitNorm },
+            _ => Method::Exact,
+        };
+        let friction = mu(10f64.powf(rng.random_range(-6.0..6.0)));
+        let eval = SphereEvaluator::new(friction, reference, method).unwrap();
+        let what = format!("case {case}: {grasp:?}, λ {lambda:e}, {friction:?}, {method:?}");
+        match eval.try_quality(&grasp) {
+            Err(e) => {
+                assert!(!e.to_string().is_empty(), "{what}");
+                errors += 1;
+            }
+            Ok(r) => match r.quality {
+                Quality::NotForceClosure(w) => {
+                    assert!(w.support <= quality::DEFAULT_ZERO_SUPPORT, "{what}: {r:?}");
+                    assert!((w.direction.norm() - 1.0).abs() < 1e-9, "{what}: {r:?}");
+                    nfc += 1;
+                }
+                Quality::ForceClosure(b) | Quality::Undecided(b) => {
+                    assert!(b.lower.is_finite() && b.lower >= 0.0 && b.lower <= b.upper, "{what}: {r:?}");
+                    if r.quality.is_force_closure() {
+                        assert!(b.lower > quality::DEFAULT_ZERO_SUPPORT, "{what}: {r:?}");
+                        fc += 1;
+                    } else {
+                        undecided += 1;
+                    }
+                }
+            },
+        }
+    }
+    println!("{errors} errors, {nfc} not force closure, {fc} force closure, {undecided} undecided, {refused} refused");
+    // Every kind of answer was met, so the checks above were exercised.
+    assert!(errors >= 50 && nfc >= 50 && fc >= 50 && refused >= 10, "{errors} {nfc} {fc} {refused}");
+}
