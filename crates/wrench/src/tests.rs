@@ -850,7 +850,7 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
     // of no force closure, a unit direction whose support is at most `zero_support`. A
     // NaN or infinity inside the computation would break one of these.
     let mut rng = ChaCha8Rng::seed_from_u64(2026);
-    let mut wide = |rng: &mut ChaCha8Rng, spread: i32| -> f64 {
+    let wide = |rng: &mut ChaCha8Rng, spread: i32| -> f64 {
         match rng.random_range(0..8) {
             0 => 0.0,
             _ => rng.random_range(-1.0..1.0) * 10f64.powi(rng.random_range(-spread..=spread)),
