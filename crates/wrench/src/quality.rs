@@ -413,47 +413,85 @@ pub fn task_quality<S: Support>(
         return Ok(finish_task(per_task, 0, None));
     }
     let mut points = initial;
+    let origin = points.len() as u32;
     points.push(Wrench::zeros());
     let mut hull = initial_hull(space, points, config)?;
+    // The live facets through the origin, where a ray that cannot go out at all leaves.
+    let mut at_origin: Vec<([f64; 6], usize)> =
+        hull.facets().filter(|f| f.vertices.contains(&origin)).map(|f| (*f.normal, f.id)).collect();
+    // `done`: the task's bounds have converged; `stuck`: its exit facet is as far out as
+    // the set reaches, to rounding.
     let mut done = vec![false; n];
+    let mut stuck = vec![false; n];
     // A task's lower bound is refreshed lazily: only when it is the smallest and the hull
     // has grown since it was computed. `version` counts insertions.
     let mut version = 1u64;
     let mut seen = vec![0u64; n];
-    let mut exit_of: Vec<Option<([f64; 6], usize)>> = vec![None; n];
+    // Per task: the exit facet's normal and id, and whether the exit may be at the
+    // origin (its certified `s` is 0).
+    let mut exit_of: Vec<Option<([f64; 6], usize, bool)>> = vec![None; n];
     // The facets each insertion created: `born[v - 2]` for version `v` (the first
     // insertion makes version 2).
     let mut born: Vec<Vec<usize>> = Vec::new();
+    // The version at which every task's lower bound was last taken from a scan of all
+    // facets (0: never).
+    let mut certified_at = 0u64;
     let mut iteration = 0;
-    while iteration < config.max_iterations {
+    loop {
         let lower = per_task.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
         let upper = per_task.iter().map(|b| b.upper).fold(f64::INFINITY, f64::min);
-        if upper.is_finite() && config.converged(lower, upper) {
-            break;
-        }
+        let settled = upper.is_finite() && config.converged(lower, upper);
         // Work on the task wrench with the smallest lower bound that can still improve.
-        let Some(j) = (0..n).filter(|&j| !done[j]).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower))
-        else {
-            break;
+        let next = (iteration < config.max_iterations && !settled)
+            .then(|| (0..n).filter(|&j| !done[j]).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower)))
+            .flatten();
+        let Some(j) = next else {
+            // Before stopping, every task's lower bound is taken again from all the
+            // facets: the searches among new facets below choose which task to refine,
+            // but the bounds returned rest on full scans alone. On ordinary grasps the
+            // two agree; where rounding leaves the hull not quite convex (wrench
+            // coordinates 10⁴ times apart and more) a search among the new facets can
+            // miss an old one that the ray still crosses first.
+            if certified_at == version {
+                break;
+            }
+            let slack = hull.offset_slack() + POINT_ROUNDING * hull.largest_coordinate();
+            let rays: Vec<[f64; 6]> = tasks.iter().map(to_array).collect();
+            for (k, exit) in ray_exits(hull.facets(), &rays, slack).into_iter().enumerate() {
+                let Some(exit) = exit else {
+                    return Err(Error::NoRayExit { task: k });
+                };
+                exit_of[k] = Some((exit.normal, exit.id, exit.certified <= 0.0));
+                seen[k] = version;
+                per_task[k].lower = exit.certified;
+                done[k] = stuck[k] || config.converged(per_task[k].lower, per_task[k].upper);
+            }
+            certified_at = version;
+            continue;
         };
         if seen[j] != version {
             // The hull only grows, so while the exit facet is still on it the ray still
             // leaves through it at the same point.
-            if let Some((normal, id)) = exit_of[j]
+            if let Some((normal, id, _)) = exit_of[j]
                 && hull.facet(id).is_some_and(|f| *f.normal == normal)
             {
                 seen[j] = version;
                 continue;
             }
             // Ray exit: the facet that the ray s·t crosses first. Once the exit facet has
-            // died, the ray leaves through a facet created since, so only those are
-            // searched.
+            // died, its point is inside the hull and the ray leaves farther out, through
+            // a facet created since, so only those are searched. An exit at the origin
+            // is at a vertex that many facets share: when one of them dies, another old
+            // one may still face the ray (searching the new facets alone once found
+            // s = 0.12 for a task the grasp cannot resist at all), so the facets through
+            // the origin are searched too.
             let t = to_array(&tasks[j]);
             let slack = hull.offset_slack() + POINT_ROUNDING * hull.largest_coordinate();
             let mut exit = None;
-            if exit_of[j].is_some() {
+            if let Some((_, _, from_origin)) = exit_of[j] {
                 let born = born[seen[j] as usize - 1..].iter().flatten().filter_map(|&id| hull.facet(id));
-                exit = ray_exit(born, &t, slack);
+                let old = at_origin.iter().filter(|_| from_origin).filter_map(|&(_, id)| hull.facet(id));
+                exit = ray_exit(born.chain(old), &t, slack);
             }
             if exit.is_none() {
                 exit = ray_exit(hull.facets(), &t, slack);
@@ -461,13 +499,13 @@ pub fn task_quality<S: Support>(
             let Some(exit) = exit else {
                 return Err(Error::NoRayExit { task: j });
             };
-            exit_of[j] = Some((exit.normal, exit.id));
+            exit_of[j] = Some((exit.normal, exit.id, exit.certified <= 0.0));
             seen[j] = version;
             let b = &mut per_task[j];
             b.lower = b.lower.max(exit.certified);
             continue;
         }
-        let (normal, exit_id) = exit_of[j].expect("set when seen");
+        let (normal, exit_id, _) = exit_of[j].expect("set when seen");
         let u = from_array(&normal);
         let (h, w) = space.support(&u);
         let b = &mut per_task[j];
@@ -486,9 +524,20 @@ pub fn task_quality<S: Support>(
         match hull.add_point_near(to_array(&w), Some(exit_id)) {
             Ok(Insertion::Added { .. }) => {
                 version += 1;
-                born.push(hull.last_new_facets().to_vec());
+                let new = hull.last_new_facets().to_vec();
+                at_origin.retain(|&(normal, id)| hull.facet(id).is_some_and(|f| *f.normal == normal));
+                at_origin.extend(
+                    new.iter()
+                        .filter_map(|&id| hull.facet(id))
+                        .filter(|f| f.vertices.contains(&origin))
+                        .map(|f| (*f.normal, f.id)),
+                );
+                born.push(new);
             }
-            Ok(Insertion::Inside) | Err(HullError::Degenerate { .. }) => done[j] = true,
+            Ok(Insertion::Inside) | Err(HullError::Degenerate { .. }) => {
+                done[j] = true;
+                stuck[j] = true;
+            }
             Err(e) => return Err(Error::Hull(e)),
         }
     }
@@ -522,6 +571,33 @@ fn ray_exit<'a>(facets: impl Iterator<Item = hull::FacetRef<'a, 6>>, t: &[f64; 6
         }
     }
     best.map(|(_, normal, id)| RayExit { normal, id, certified })
+}
+
+/// [`ray_exit`] for many rays in one pass over the facets.
+fn ray_exits<'a>(
+    facets: impl Iterator<Item = hull::FacetRef<'a, 6>>,
+    rays: &[[f64; 6]],
+    slack: f64,
+) -> Vec<Option<RayExit>> {
+    let mut best: Vec<Option<(f64, [f64; 6], usize)>> = vec![None; rays.len()];
+    let mut certified = vec![f64::INFINITY; rays.len()];
+    for f in facets {
+        let (b, cb) = (f.offset.max(0.0), (f.offset - slack).max(0.0));
+        for ((t, best), certified) in rays.iter().zip(&mut best).zip(&mut certified) {
+            let nt: f64 = (0..6).map(|k| f.normal[k] * t[k]).sum();
+            if nt > 0.0 {
+                let s = b / nt;
+                *certified = certified.min(cb / nt);
+                if best.is_none_or(|x| s < x.0) {
+                    *best = Some((s, *f.normal, f.id));
+                }
+            }
+        }
+    }
+    best.into_iter()
+        .zip(certified)
+        .map(|(b, certified)| b.map(|(_, normal, id)| RayExit { normal, id, certified }))
+        .collect()
 }
 
 fn finish_task(per_task: Vec<Bounds>, iterations: usize, hull: Option<&ConvexHull<6>>) -> TaskQuality {

@@ -856,7 +856,7 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
             _ => rng.random_range(-1.0..1.0) * 10f64.powi(rng.random_range(-spread..=spread)),
         }
     };
-    let (mut errors, mut nfc, mut fc, mut undecided, mut refused) = (0, 0, 0, 0, 0);
+    let (mut errors, mut nfc, mut fc, mut undecided, mut refused, mut tasks_checked) = (0, 0, 0, 0, 0, 0);
     for case in 0..3000 {
         let scale = 10f64.powi(rng.random_range(-300..=300));
         let spread = if rng.random_bool(0.9) { rng.random_range(0..=4) } else { 300 };
@@ -884,6 +884,25 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
         let friction = mu(10f64.powf(rng.random_range(-6.0..6.0)));
         let eval = SphereEvaluator::new(friction, reference, method).unwrap();
         let what = format!("case {case}: {grasp:?}, λ {lambda:e}, {friction:?}, {method:?}");
+        if method == Method::Exact && rng.random_bool(0.3) {
+            // The task measure on the same grasp, as `grasp quality --tws wrenches` runs it.
+            let tasks: Vec<Wrench> =
+                (0..rng.random_range(1..=3)).map(|_| Wrench::from_fn(|_, _| wide(&mut rng, spread))).collect();
+            let gws = GraspWrenchSpace::new(&grasp, friction, &reference);
+            let result = gws.check_scale().and_then(|()| {
+                let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
+                task_quality(&gws, initial, &tasks, &QualityConfig::default())
+            });
+            match result {
+                Err(e) => assert!(!e.to_string().is_empty(), "{what}, tasks {tasks:?}"),
+                Ok(t) => {
+                    for b in t.per_task.iter().chain([&t.bounds]) {
+                        assert!(b.lower.is_finite() && b.lower >= 0.0 && b.lower <= b.upper, "{what}: {t:?}");
+                    }
+                    tasks_checked += 1;
+                }
+            }
+        }
         match eval.try_quality(&grasp) {
             Err(e) => {
                 assert!(!e.to_string().is_empty(), "{what}");
@@ -907,7 +926,52 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
             },
         }
     }
-    println!("{errors} errors, {nfc} not force closure, {fc} force closure, {undecided} undecided, {refused} refused");
+    println!(
+        "{errors} errors, {nfc} not force closure, {fc} force closure, {undecided} undecided, {refused} refused; \
+         {tasks_checked} task measures"
+    );
     // Every kind of answer was met, so the checks above were exercised.
-    assert!(errors >= 50 && nfc >= 50 && fc >= 50 && refused >= 10, "{errors} {nfc} {fc} {refused}");
+    assert!(
+        errors >= 50 && nfc >= 50 && fc >= 50 && refused >= 10 && tasks_checked >= 50,
+        "{errors} {nfc} {fc} {refused}"
+    );
+}
+
+#[test]
+fn task_bounds_are_consistent_at_every_lever_ratio() {
+    // Random grasps of 3 to 5 contacts on the unit sphere (half of them with normals
+    // pointing anywhere, so many are not force closure), μ from 0.03 to 3, and three
+    // random task wrenches each, at lever ratios 1 and 10⁵: every task's bounds must
+    // hold together, `lower ≤ upper`. Two bugs broke this: a search among the new facets
+    // for a ray that leaves at the origin (case 481 at ratio 1, a lower bound of 0.18 for
+    // a task the grasp cannot resist), and the same search where rounding
+    // leaves the hull not quite convex (7 in 400 at 10⁵, lower bounds up to 50 % high).
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    for (d, cases) in [(0, 500), (5, 400)] {
+        let mut checked = 0;
+        for case in 0..cases {
+            let k = rng.random_range(3..=5);
+            let contacts: Vec<Contact> = (0..k)
+                .map(|_| {
+                    let (v, n) = (unit(&mut rng), unit(&mut rng));
+                    Contact::new(v, if rng.random_bool(0.5) { v } else { n }).unwrap()
+                })
+                .collect();
+            let grasp = Grasp::new(contacts).unwrap();
+            let reference = TorqueReference::new([0.0; 3], 10f64.powi(-d)).unwrap();
+            let friction = mu(10f64.powf(rng.random_range(-1.5..0.5)));
+            let gws = GraspWrenchSpace::new(&grasp, friction, &reference);
+            let tasks: Vec<Wrench> = (0..3).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect();
+            let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
+            let t = task_quality(&gws, initial, &tasks, &QualityConfig::default()).unwrap();
+            for (j, b) in t.per_task.iter().enumerate() {
+                assert!(
+                    b.lower <= b.upper * (1.0 + 1e-9),
+                    "lever 1e{d}, case {case}, task {j}: {b:?} ({grasp:?}, {friction:?})"
+                );
+            }
+            checked += 1;
+        }
+        assert_eq!(checked, cases);
+    }
 }
