@@ -202,6 +202,13 @@ fn initial_hull<S: Support>(
     })
 }
 
+/// How far, in the points' unit, a facet offset of `hull` may stand off its true
+/// distance through rounding: the hull's own [`ConvexHull::offset_slack`] and the
+/// rounding of the support points that are its vertices.
+fn certification_slack(hull: &ConvexHull<6>) -> f64 {
+    hull.offset_slack() + POINT_ROUNDING * hull.largest_coordinate()
+}
+
 fn report(quality: Quality, iterations: usize, hull: Option<&ConvexHull<6>>) -> QualityReport {
     QualityReport {
         quality,
@@ -314,7 +321,7 @@ pub fn ball_quality_traced<S: Support>(
     let shrink = 1.0 / (1.0 - center.norm());
     for iteration in 0..=config.max_iterations {
         let rounding = POINT_ROUNDING * hull.largest_coordinate();
-        let slack = (hull.offset_slack() + rounding) * shrink;
+        let slack = certification_slack(&hull) * shrink;
         // A facet through the origin to rounding (offset ≤ zero_support) does not prove
         // the origin inside: it may lie on the boundary, as for contacts on one face.
         // Once it is inside it stays so: the hull only grows.
@@ -455,7 +462,7 @@ pub fn task_quality<S: Support>(
             if certified_at == version {
                 break;
             }
-            let slack = hull.offset_slack() + POINT_ROUNDING * hull.largest_coordinate();
+            let slack = certification_slack(&hull);
             let rays: Vec<[f64; 6]> = tasks.iter().map(to_array).collect();
             for (k, exit) in ray_exits(hull.facets(), &rays, slack).into_iter().enumerate() {
                 let Some(exit) = exit else {
@@ -486,7 +493,7 @@ pub fn task_quality<S: Support>(
             // s = 0.12 for a task the grasp cannot resist at all), so the facets through
             // the origin are searched too.
             let t = to_array(&tasks[j]);
-            let slack = hull.offset_slack() + POINT_ROUNDING * hull.largest_coordinate();
+            let slack = certification_slack(&hull);
             let mut exit = None;
             if let Some((_, _, from_origin)) = exit_of[j] {
                 let born = born[seen[j] as usize - 1..].iter().flatten().filter_map(|&id| hull.facet(id));
@@ -558,19 +565,7 @@ struct RayExit {
 /// The first facet the ray `s·t` (s ≥ 0) crosses among `facets`, whose offsets may be
 /// off by up to `slack`.
 fn ray_exit<'a>(facets: impl Iterator<Item = hull::FacetRef<'a, 6>>, t: &[f64; 6], slack: f64) -> Option<RayExit> {
-    let mut best: Option<(f64, [f64; 6], usize)> = None;
-    let mut certified = f64::INFINITY;
-    for f in facets {
-        let nt: f64 = (0..6).map(|k| f.normal[k] * t[k]).sum();
-        if nt > 0.0 {
-            let s = f.offset.max(0.0) / nt;
-            certified = certified.min((f.offset - slack).max(0.0) / nt);
-            if best.is_none_or(|b| s < b.0) {
-                best = Some((s, *f.normal, f.id));
-            }
-        }
-    }
-    best.map(|(_, normal, id)| RayExit { normal, id, certified })
+    ray_exits(facets, std::slice::from_ref(t), slack).pop().flatten()
 }
 
 /// [`ray_exit`] for many rays in one pass over the facets.
@@ -653,7 +648,7 @@ pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<Qu
     // hull's tolerance).
     let facet = hull.nearest_facet();
     let rounding = POINT_ROUNDING * hull.largest_coordinate();
-    let lower = facet.offset - hull.offset_slack() - rounding;
+    let lower = facet.offset - certification_slack(&hull);
     let direction = from_array(facet.normal);
     let upper = points.iter().map(|w| direction.dot(w)).fold(f64::NEG_INFINITY, f64::max) / direction.norm() + rounding;
     let q = if lower > config.zero_support {
