@@ -54,12 +54,7 @@ fn real_hands_against_real_objects() {
         println!("skipped: {} is absent", data.display());
         return;
     }
-    let mut objects: Vec<_> = std::fs::read_dir(data.join("objects"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "obj"))
-        .collect();
-    objects.sort();
+    let objects = tests::obj_files(&data.join("objects"));
     let far = Grasp::new(vec![Contact::new([9.0, 9.0, 9.0], [0.0, 0.0, 1.0]).unwrap()]).unwrap();
     for &(folder, file, tip) in HANDS {
         let hand = hand(&data.join("hands"), folder, file, tip);

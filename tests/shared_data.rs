@@ -3,25 +3,10 @@
 
 use std::path::PathBuf;
 
-fn shared_objects() -> Option<PathBuf> {
-    let dir = tests::workspace_root().join("../shared/data/objects");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        println!("skipped: {} is absent", dir.display());
-        None
-    }
-}
-
 #[test]
 fn real_meshes_load_validate_and_give_an_ows() {
-    let Some(dir) = shared_objects() else { return };
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "obj"))
-        .collect();
-    files.sort();
+    let Some(dir) = tests::shared_data("objects") else { return };
+    let files = tests::obj_files(&dir);
     assert!(!files.is_empty());
     for f in files {
         let name = f.file_name().unwrap().to_string_lossy().to_string();
