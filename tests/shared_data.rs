@@ -1,8 +1,6 @@
 //! Suites over real third-party meshes in `../shared/data` (see its MANIFEST.md). They
 //! skip, saying why, when that folder is absent.
 
-use std::path::PathBuf;
-
 #[test]
 fn real_meshes_load_validate_and_give_an_ows() {
     let Some(dir) = tests::shared_data("objects") else { return };
