@@ -99,6 +99,10 @@ fn unit_ball_map(force_radius: f64, torque: &Ellipsoid3) -> Matrix6<f64> {
 /// Q_BF against the OWS ellipsoid (§6.4): the largest `k` with `k · E ⊆ GWS`, computed by
 /// mapping the GWS with `L` and measuring the ball centred at `L w₀` (eq. 6.6 with the
 /// ellipsoid for the OWS). The grasp's torques are taken about the ellipsoid's reference.
+///
+/// A grasp whose lever arms are far out of scale with the ellipsoid's torque length
+/// (outside [`wrench::MIN_LEVER_RATIO`]..=[`wrench::MAX_LEVER_RATIO`] of it) is refused
+/// with [`wrench::Error::LeverRatio`], as [`wrench::SphereEvaluator`] refuses it.
 pub fn ows_quality(
     grasp: &Grasp,
     friction: Friction,
@@ -106,6 +110,7 @@ pub fn ows_quality(
     config: &QualityConfig,
 ) -> Result<QualityReport, Error> {
     let gws = GraspWrenchSpace::new(grasp, friction, ellipsoid.reference());
+    gws.check_scale()?;
     let l = ellipsoid.map();
     let initial: Vec<Wrench> =
         gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm).iter().map(|w| l * w).collect();
@@ -152,9 +157,11 @@ impl SampledOws {
         &self.tasks
     }
 
-    /// Q_BF of `grasp` against the sampled OWS; torques about the OWS's reference.
+    /// Q_BF of `grasp` against the sampled OWS; torques about the OWS's reference. A
+    /// grasp out of scale with its torque length is refused as in [`ows_quality`].
     pub fn quality(&self, grasp: &Grasp, friction: Friction, config: &QualityConfig) -> Result<TaskQuality, Error> {
         let gws = GraspWrenchSpace::new(grasp, friction, &self.reference);
+        gws.check_scale()?;
         Ok(wrench::task_quality(
             &gws,
             gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm),

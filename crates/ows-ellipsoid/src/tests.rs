@@ -209,3 +209,36 @@ fn bad_mass_parameters() {
         Err(Error::NoSamples)
     ));
 }
+
+#[test]
+fn a_grasp_out_of_scale_with_the_torque_length_is_refused() {
+    // The OWS of the bundled sphere with λ = 0.1 m; the same grasp moved 10⁶ m away has
+    // lever arms of 10⁷ torque lengths, beyond `MAX_LEVER_RATIO`: both OWS measures
+    // refuse it with the typed error that names the ratio, instead of a number the hull
+    // cannot resolve. The grasp in place is measured.
+    let (mesh, ows) = ows_of("sphere", 300, None, 3);
+    let mut rng = ChaCha8Rng::seed_from_u64(4);
+    let grasp = random_grasp(&mesh, 4, &mut rng);
+    let far = Grasp::new(
+        grasp
+            .contacts()
+            .iter()
+            .map(|c| {
+                let p = c.point();
+                let n = c.normal();
+                Contact::new([p.x + 1e6, p.y, p.z], [n.x, n.y, n.z]).unwrap()
+            })
+            .collect(),
+    )
+    .unwrap();
+    let cfg = QualityConfig::default();
+    let e = OwsEllipsoid::new(&ows, None).unwrap();
+    let sampled = SampledOws::new(&ows).unwrap();
+    assert!(ows_quality(&grasp, mu(), &e, &cfg).is_ok());
+    assert!(sampled.quality(&grasp, mu(), &cfg).is_ok());
+    for err in [ows_quality(&far, mu(), &e, &cfg).unwrap_err(), sampled.quality(&far, mu(), &cfg).unwrap_err()] {
+        let Error::Wrench(wrench::Error::LeverRatio { ratio, .. }) = err else { panic!("{err:?}") };
+        assert!(ratio > wrench::MAX_LEVER_RATIO, "{ratio}");
+        assert!(err.to_string().contains("torque lengths"), "{err}");
+    }
+}
