@@ -199,9 +199,10 @@ pub struct ConvexHull<const D: usize> {
     tolerance: f64,
     /// Per facet slot: the offset, `+∞` for a dead slot (scanned by `nearest_facet`).
     offsets: Vec<f64>,
-    /// Per facet slot when a ball centre is set: `offset / (1 + n·c)`, `+∞` when dead.
+    /// Per facet slot when a ball or ellipsoid is set: its [`Ball::score`], `+∞` when
+    /// dead.
     scores: Vec<f64>,
-    center: Option<[f64; D]>,
+    ball: Option<Ball<D>>,
     /// A bound on the rounding of one dot product with a point, in the points' unit:
     /// proportional to the largest coordinate of any point given so far.
     rounding: f64,
@@ -219,6 +220,26 @@ pub struct ConvexHull<const D: usize> {
     /// identity.
     numbered_locally: bool,
     scratch: Scratch<D>,
+}
+
+/// The set that [`ConvexHull::limiting_facet`] scales: the ellipsoid `c + diag(a)·B` (`B`
+/// the unit ball), or the ball `c + B` when the semi-axes `a` are not given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ball<const D: usize> {
+    center: [f64; D],
+    axes: Option<[f64; D]>,
+}
+
+impl<const D: usize> Ball<D> {
+    /// The largest `k` with `k·(c + diag(a)·B)` inside the halfspace `n·x ≤ b`:
+    /// `b / (‖diag(a)·n‖ + n·c)`, with `‖n‖` taken as 1 for the ball.
+    fn score(&self, normal: &[f64; D], offset: f64) -> f64 {
+        let width = match &self.axes {
+            None => 1.0,
+            Some(a) => (0..D).map(|i| (a[i] * normal[i]).powi(2)).sum::<f64>().sqrt(),
+        };
+        offset / (width + dot(normal, &self.center))
+    }
 }
 
 /// Summed in two interleaved halves, which lets the products pair up in SIMD lanes; the
@@ -279,7 +300,7 @@ impl<const D: usize> ConvexHull<D> {
             tolerance,
             offsets: Vec::with_capacity(8 * D),
             scores: Vec::new(),
-            center: None,
+            ball: None,
             rounding: rounding_per_unit::<D>() * scale,
             max_error: 0.0,
             largest: scale,
@@ -385,7 +406,7 @@ impl<const D: usize> ConvexHull<D> {
         }
         self.horizon.push([Ix::MAX; D]);
         self.offsets.push(f64::INFINITY);
-        if self.center.is_some() {
+        if self.ball.is_some() {
             self.scores.push(f64::INFINITY);
         }
         self.facets.len() - 1
@@ -410,15 +431,15 @@ impl<const D: usize> ConvexHull<D> {
         self.n_alive += 1;
         self.max_error = self.max_error.max(error);
         self.offsets[id] = offset;
-        if let Some(c) = &self.center {
-            self.scores[id] = offset / (1.0 + dot(&normal, c));
+        if let Some(ball) = &self.ball {
+            self.scores[id] = ball.score(&normal, offset);
         }
     }
 
     fn kill_facet(&mut self, f: FacetId) {
         self.facets[f].alive = false;
         self.offsets[f] = f64::INFINITY;
-        if self.center.is_some() {
+        if self.ball.is_some() {
             self.scores[f] = f64::INFINITY;
         }
         self.n_alive -= 1;
@@ -933,20 +954,31 @@ impl<const D: usize> ConvexHull<D> {
     /// [`limiting_facet`](Self::limiting_facet) scales; facets created from now on keep
     /// their score `b / (1 + n·c)` up to date, existing ones are rescored now.
     pub fn set_ball_center(&mut self, center: [f64; D]) {
-        self.center = Some(center);
-        self.scores = self
-            .facets
-            .iter()
-            .map(|f| if f.alive { f.offset / (1.0 + dot(&f.normal, &center)) } else { f64::INFINITY })
-            .collect();
+        self.set_ball(Ball { center, axes: None });
+    }
+
+    /// Sets the axis-aligned ellipsoid `c + diag(a)·B` (`B` the unit ball, semi-axes
+    /// `a > 0`, the origin inside: `‖c / a‖ < 1` componentwise) that
+    /// [`limiting_facet`](Self::limiting_facet) scales: a facet `n·x ≤ b` then scores
+    /// `b / (‖diag(a)·n‖ + n·c)`. This is the ball measure of a set mapped by
+    /// `diag(a)`, scored in the mapped set's own coordinates.
+    pub fn set_ellipsoid(&mut self, center: [f64; D], axes: [f64; D]) {
+        self.set_ball(Ball { center, axes: Some(axes) });
+    }
+
+    fn set_ball(&mut self, ball: Ball<D>) {
+        self.ball = Some(ball);
+        self.scores =
+            self.facets.iter().map(|f| if f.alive { ball.score(&f.normal, f.offset) } else { f64::INFINITY }).collect();
     }
 
     /// For the ball centre `c` set by [`set_ball_center`](Self::set_ball_center) (the
     /// origin when none is set), the facet `n·x ≤ b` with the smallest `b / (1 + n·c)`
     /// and that value: the largest `k` with `k · (c + B)` inside the hull, `B` the unit
-    /// ball, for a hull that contains the origin.
+    /// ball, for a hull that contains the origin. For an ellipsoid set by
+    /// [`set_ellipsoid`](Self::set_ellipsoid), the same with its score.
     pub fn limiting_facet(&self) -> (FacetRef<'_, D>, f64) {
-        match self.center {
+        match self.ball {
             None => {
                 let f = self.nearest_facet();
                 let b = f.offset;

@@ -190,6 +190,39 @@ fn limiting_facet_scales_the_ball_about_its_centre() {
 }
 
 #[test]
+fn limiting_facet_scales_an_ellipsoid() {
+    // An ellipsoid c + diag(a)·B with semi-axes 10⁻³ to 10³ apart: the limiting value
+    // k is the brute-force minimum of b / (‖a∘n‖ + n·c), and, independently of that
+    // formula, every sampled point of k·E is inside the hull while the point of 1.001·k·E
+    // that touches the limiting facet is outside.
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let points = random_points::<6>(&mut rng, 40);
+    let mut hull = ConvexHull::<6>::new(&points, HullConfig::default()).unwrap();
+    let a = [1.0, 1e-3, 0.5, 1e3, 2.0, 1e-2];
+    let c = [0.1e0, -0.2e-3, 0.05, 0.3e3, 0.0, -0.4e-2];
+    hull.set_ellipsoid(c, a);
+    let width = |n: &[f64; 6]| (0..6).map(|i| (a[i] * n[i]).powi(2)).sum::<f64>().sqrt();
+    let score = |f: &FacetRef<'_, 6>| f.offset / (width(f.normal) + (0..6).map(|i| f.normal[i] * c[i]).sum::<f64>());
+    for step in 0..20 {
+        let brute = hull.facets().map(|f| score(&f)).min_by(|x, y| x.total_cmp(y)).unwrap();
+        let (f, k) = hull.limiting_facet();
+        assert!((k - brute).abs() <= 1e-12 * brute.abs(), "step {step}: {k} against {brute}");
+        let point = |s: f64, z: &[f64; 6]| -> [f64; 6] { std::array::from_fn(|i| s * (c[i] + a[i] * z[i])) };
+        for _ in 0..200 {
+            let z: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+            let norm = z.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let x = point(k, &z.map(|x| x / norm));
+            assert!(hull.max_violation(&x) <= 1e-12, "step {step}: {:e}", hull.max_violation(&x));
+        }
+        let w = width(f.normal);
+        let touch: [f64; 6] = std::array::from_fn(|i| a[i] * f.normal[i] / w);
+        assert!(hull.max_violation(&point(1.001 * k, &touch)) > 0.0, "step {step}");
+        let p: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.5..1.5));
+        hull.add_point(p).unwrap();
+    }
+}
+
+#[test]
 fn a_horizon_of_many_vertices_is_linked_by_walking() {
     // A point far above a dense sphere sees more than 64 horizon vertices: the hash
     // linking hands over to the walk, and the hull stays valid.

@@ -3,7 +3,7 @@
 //! Ferrari–Canny baselines.
 
 use crate::Error;
-use crate::gws::Support;
+use crate::gws::{Mapped, Support};
 use grasp::{Bounds, Quality, QualityReport, Witness, Wrench};
 use hull::{ConvexHull, HullConfig, HullError, Insertion, affine_hull};
 use nalgebra::{Matrix6, SymmetricEigen};
@@ -18,6 +18,9 @@ pub const DEFAULT_MAX_ITERATIONS: usize = 2000;
 pub const DEFAULT_ZERO_SUPPORT: f64 = 1e-12;
 /// Default [`QualityConfig::rank_tol`].
 pub const DEFAULT_RANK_TOL: f64 = 1e-12;
+/// Default [`QualityConfig::balance_limit`]: forces and torques/λ 100 times apart in
+/// scale, as at lever ratios `‖c − r‖/λ` beyond about 100 or below 0.01.
+pub const DEFAULT_BALANCE_LIMIT: f64 = 100.0;
 /// The rounding of a support point or support value, and of a dot product of a unit
 /// vector with a point, per unit of the largest coordinate of the points involved:
 /// `256·ε` (dimensionless, about 5.7·10⁻¹⁴).
@@ -48,6 +51,10 @@ pub struct QualityConfig {
     /// The wrench span counts as rank deficient when the smallest eigenvalue of
     /// `Σ w wᵀ` over the initial wrenches is below this times the largest (dimensionless).
     pub rank_tol: f64,
+    /// How far apart in scale the force and torque blocks of the starting points may be
+    /// (the ratio of their root-mean-square sizes, dimensionless) before the hull is
+    /// built on balanced coordinates (see [`ball_quality`]); `∞` never balances.
+    pub balance_limit: f64,
     /// The hull's own tolerance.
     pub hull: HullConfig,
     /// What the caller needs to know; the loop stops as soon as it is known.
@@ -88,6 +95,7 @@ impl Default for QualityConfig {
             max_iterations: DEFAULT_MAX_ITERATIONS,
             zero_support: DEFAULT_ZERO_SUPPORT,
             rank_tol: DEFAULT_RANK_TOL,
+            balance_limit: DEFAULT_BALANCE_LIMIT,
             hull: HullConfig::default(),
             goal: Goal::Value,
         }
@@ -139,8 +147,7 @@ pub(crate) fn null_direction(points: &[Wrench], rank_tol: f64) -> Option<Wrench>
     for w in points {
         gram += w * w.transpose();
     }
-    let (force, torque) = ((0..3).map(|i| gram[(i, i)]).sum::<f64>(), (3..6).map(|i| gram[(i, i)]).sum::<f64>());
-    let beta = if force > 0.0 && torque > 0.0 && (force / torque).is_finite() { (force / torque).sqrt() } else { 1.0 };
+    let beta = torque_weight(&gram);
     let scale = Wrench::from_fn(|i, _| if i < 3 { 1.0 } else { beta });
     // D G D with D = diag(1, 1, 1, β, β, β).
     let gram = Matrix6::from_fn(|i, j| gram[(i, j)] * scale[i] * scale[j]);
@@ -168,6 +175,30 @@ pub(crate) fn null_direction(points: &[Wrench], rank_tol: f64) -> Option<Wrench>
     let max = eig.eigenvalues.max();
     // v ⊥ D w for every w means D v ⊥ w.
     (min <= rank_tol * max).then(|| eig.eigenvectors.column(imin).component_mul(&scale).normalize())
+}
+
+/// The factor `β` that makes the torque block of the Gram matrix `Σ w wᵀ` weigh as much
+/// as its force block (equal traces), or 1 when either block is zero.
+fn torque_weight(gram: &Matrix6<f64>) -> f64 {
+    let (force, torque) = ((0..3).map(|i| gram[(i, i)]).sum::<f64>(), (3..6).map(|i| gram[(i, i)]).sum::<f64>());
+    if force > 0.0 && torque > 0.0 && (force / torque).is_finite() { (force / torque).sqrt() } else { 1.0 }
+}
+
+/// The semi-axes `diag(1, 1, 1, β, β, β)` that balance the blocks of `points`, when
+/// they are more than `limit` apart in scale ([`QualityConfig::balance_limit`]).
+///
+/// The hull's tolerance is relative to its largest coordinate: where torques/λ are
+/// 10⁵ times the forces (or 10⁻⁵ times), the small block is resolved only to about
+/// 10⁻⁷ of itself and the refinement stalls short of its tolerance (6 grasps in 762 at
+/// lever ratio 10⁵, with gaps up to 0.4 %). A linear map leaves the measure as it is
+/// when the TWS is mapped with it, so the hull is built on the mapped points instead.
+fn balance(points: &[Wrench], limit: f64) -> Option<[f64; 6]> {
+    let mut gram = Matrix6::zeros();
+    for w in points {
+        gram += w * w.transpose();
+    }
+    let beta = torque_weight(&gram);
+    (beta > limit || beta * limit < 1.0).then_some([1.0, 1.0, 1.0, beta, beta, beta])
 }
 
 /// Builds a full-dimensional hull of `points`; where they lie in a hyperplane, adds the
@@ -240,6 +271,17 @@ pub fn sphere_quality<S: Support>(
 /// the unit ball (§6.4): `c` is the image of the ellipsoid's centre. A facet `n·w ≤ b`
 /// of the inner hull admits `k ≤ b / (1 + n·c)`, and a support value `h(u)` bounds `k`
 /// by `h(u) / (1 + u·c)`; with `c = 0` this is [`sphere_quality`].
+///
+/// Where the force and torque blocks of `initial` are more than
+/// [`QualityConfig::balance_limit`] apart in scale, the hull is built on the set mapped
+/// by `D = diag(1, 1, 1, β, β, β)`, which balances them, and the ball becomes the
+/// ellipsoid `D (c + B)`: a mapped facet `n·x ≤ b` admits `k ≤ b / (‖D n‖ + n·D c)`,
+/// and a support value along `n` is one along `D n` before the map. The hull's
+/// combinatorics do not change under a linear map, so in exact arithmetic this is the
+/// same computation; in floating point it keeps the small block resolved, where the
+/// hull's tolerance (relative to its largest coordinate) would otherwise stall the
+/// refinement short of `rel_tol` (at lever ratio 10⁵, 6 grasps in 762 stopped with
+/// gaps up to 0.4 %; none does now).
 pub fn ball_quality<S: Support>(
     space: &S,
     initial: Vec<Wrench>,
@@ -285,7 +327,6 @@ pub fn ball_quality_traced<S: Support>(
     if center.norm() >= 1.0 {
         return Err(Error::CenterOutside { norm: center.norm() });
     }
-    let centred = center.norm() == 0.0;
     if let Some(u) = null_direction(&initial, config.rank_tol) {
         // The set lies in the hyperplane u·w = 0 (it contains the origin), so no wrench
         // along ±u can be resisted: said only when the set's own support confirms it.
@@ -307,25 +348,56 @@ pub fn ball_quality_traced<S: Support>(
     if closure_only && let Some(decided) = crate::closure::force_closure(space, &initial, center, config.zero_support) {
         return Ok(decided);
     }
-    let mut hull = initial_hull(space, initial, config)?;
-    if !centred {
-        hull.set_ball_center(to_array(center));
+    let reach = 1.0 - center.norm();
+    match balance(&initial, config.balance_limit) {
+        None => refine(space, initial, center, None, reach, config, observe),
+        Some(axes) => {
+            let map = Matrix6::from_diagonal(&Wrench::from(axes));
+            let initial = initial.iter().map(|w| map * w).collect();
+            refine(&Mapped::new(space, map), initial, &(map * center), Some(axes), reach, config, observe)
+        }
     }
+}
+
+/// The refinement loop of [`ball_quality_traced`] on `space`, for the ball `c + B` or,
+/// with `axes`, for the ellipsoid `c + diag(axes)·B` of a space mapped by `diag(axes)`
+/// (bounds and witnesses are given for the unmapped space). `reach` is `1 − ‖c‖` of the
+/// ball before the map.
+fn refine<S: Support>(
+    space: &S,
+    initial: Vec<Wrench>,
+    center: &Wrench,
+    axes: Option<[f64; 6]>,
+    reach: f64,
+    config: &QualityConfig,
+    observe: &mut dyn FnMut(&Step),
+) -> Result<QualityReport, Error> {
+    let mut hull = initial_hull(space, initial, config)?;
+    match axes {
+        Some(axes) => hull.set_ellipsoid(to_array(center), axes),
+        None if center.norm() > 0.0 => hull.set_ball_center(to_array(center)),
+        None => {}
+    }
+    let (least, most) = axes.map_or((1.0, 1.0), |a| {
+        (a.iter().copied().fold(f64::INFINITY, f64::min), a.iter().copied().fold(0.0, f64::max))
+    });
     let mut upper = f64::INFINITY;
     let mut lower = 0.0f64;
     let mut inside = false;
     let mut created = hull.n_facets();
-    // A facet admits `k ≤ (b − s) / (1 + n·c)` with `s` the rounding of its offset and of
-    // its vertices (`1 + n·c ≥ 1 − ‖c‖`), and a support value is below the true one by at
-    // most the rounding of the points.
-    let shrink = 1.0 / (1.0 - center.norm());
+    // A facet admits `k ≤ (b − s) / (‖D n‖ + n·D c)` with `s` the rounding of its offset
+    // and of its vertices (`‖D n‖ + n·D c ≥ ‖D n‖ (1 − ‖c‖)` and `‖D n‖ ≥ min D`, with
+    // D = I for the ball), and a support value is below the true one by at most the
+    // rounding of the points.
+    let shrink = 1.0 / (least * reach);
     for iteration in 0..=config.max_iterations {
         let rounding = POINT_ROUNDING * hull.largest_coordinate();
         let slack = certification_slack(&hull) * shrink;
         // A facet through the origin to rounding (offset ≤ zero_support) does not prove
         // the origin inside: it may lie on the boundary, as for contacts on one face.
-        // Once it is inside it stays so: the hull only grows.
-        inside = inside || hull.nearest_facet().offset - slack > config.zero_support;
+        // Once it is inside it stays so: the hull only grows. (A mapped facet's distance
+        // before the map is at least its offset over `max D`.)
+        inside = inside || (hull.nearest_facet().offset - slack) / most > config.zero_support;
         // Once the origin is inside, refine the facet that limits k most.
         let (b, id, normal) = if inside {
             let (f, b) = hull.limiting_facet();
@@ -336,10 +408,19 @@ pub fn ball_quality_traced<S: Support>(
         };
         let u = from_array(&normal);
         let (h, w) = space.support(&u);
-        if h <= config.zero_support {
-            return Ok(report(Quality::NotForceClosure(Witness { direction: u, support: h }), iteration, Some(&hull)));
+        // The direction before the map, `D u`, and its length.
+        let (direction, width) = match axes {
+            None => (u, u.norm()),
+            Some(a) => {
+                let d = u.component_mul(&Wrench::from(a));
+                (d / d.norm(), d.norm())
+            }
+        };
+        let support = if axes.is_some() { h / width } else { h };
+        if support <= config.zero_support {
+            return Ok(report(Quality::NotForceClosure(Witness { direction, support }), iteration, Some(&hull)));
         }
-        upper = upper.min((h + rounding) / (u.norm() + u.dot(center)));
+        upper = upper.min((h + rounding) / (width + u.dot(center)));
         if inside {
             lower = lower.max(b - slack);
         }
@@ -387,7 +468,9 @@ pub struct TaskQuality {
 
 /// Computes [`TaskQuality`] by ray shooting against the inner hull, refining the ray of
 /// the currently weakest task wrench. The origin belongs to the GWS (every finger may
-/// push with zero force), so it is added to the inner hull.
+/// push with zero force), so it is added to the inner hull. Blocks far apart in scale
+/// are balanced as in [`ball_quality`], the task wrenches mapped with the set (a scale
+/// `s` with `s·t` in the set is the same after a linear map of both).
 pub fn task_quality<S: Support>(
     space: &S,
     initial: Vec<Wrench>,
@@ -419,6 +502,29 @@ pub fn task_quality<S: Support>(
         }
         return Ok(finish_task(per_task, 0, None));
     }
+    // The scale `s` of a task wrench is the same for the set and task mapped by one
+    // linear map: where the blocks are far apart in scale, the hull is built on balanced
+    // coordinates (see `balance`).
+    match balance(&initial, config.balance_limit) {
+        None => shoot(space, initial, tasks, per_task, config),
+        Some(axes) => {
+            let map = Matrix6::from_diagonal(&Wrench::from(axes));
+            let initial = initial.iter().map(|w| map * w).collect();
+            let tasks: Vec<Wrench> = tasks.iter().map(|t| map * t).collect();
+            shoot(&Mapped::new(space, map), initial, &tasks, per_task, config)
+        }
+    }
+}
+
+/// The ray-shooting loop of [`task_quality`], from the trivial bounds `per_task`.
+fn shoot<S: Support>(
+    space: &S,
+    initial: Vec<Wrench>,
+    tasks: &[Wrench],
+    mut per_task: Vec<Bounds>,
+    config: &QualityConfig,
+) -> Result<TaskQuality, Error> {
+    let n = tasks.len();
     let mut points = initial;
     let origin = points.len() as u32;
     points.push(Wrench::zeros());

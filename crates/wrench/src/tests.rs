@@ -975,3 +975,75 @@ fn task_bounds_are_consistent_at_every_lever_ratio() {
         assert_eq!(checked, cases);
     }
 }
+
+#[test]
+fn balanced_coordinates_keep_the_measure_converging_at_every_lever_ratio() {
+    // 4-contact grasps on the unit sphere, μ = 0.5, at lever ratios 10⁵ and 300, where
+    // torques/λ are that much larger than the forces, and 10⁻⁶, where they are smaller.
+    // On the hull built from the unbalanced wrenches (`balance_limit` = ∞, the old
+    // behaviour) the refinement stalled short of its tolerance for 6 in 762 force-closure
+    // grasps at 10⁵. Balanced, every force-closure value must meet the tolerance, every
+    // certified interval must overlap the unbalanced one, and every not-force-closure
+    // witness must be a unit direction whose support, evaluated again, is zero. The
+    // task measure is balanced the same way: its intervals must overlap too.
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let plain = QualityConfig { balance_limit: f64::INFINITY, ..QualityConfig::default() };
+    let balanced = QualityConfig::default();
+    let friction = mu(0.5);
+    let mut stalled = 0;
+    for (ratio, cases) in [(1e5, 400), (300.0, 100), (1e-6, 100)] {
+        let reference = TorqueReference::new([0.0; 3], 1.0 / ratio).unwrap();
+        let mut fc = 0;
+        for case in 0..cases {
+            let contacts: Vec<Contact> = (0..4)
+                .map(|_| {
+                    let v = unit(&mut rng);
+                    Contact::new(v, v).unwrap()
+                })
+                .collect();
+            let grasp = Grasp::new(contacts).unwrap();
+            let gws = GraspWrenchSpace::new(&grasp, friction, &reference);
+            let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
+            if case < 100 {
+                // The task measure, balanced and not, on three random task wrenches.
+                let tasks: Vec<Wrench> = (0..3).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect();
+                let a = task_quality(&gws, initial.clone(), &tasks, &balanced).unwrap();
+                let b = task_quality(&gws, initial.clone(), &tasks, &plain).unwrap();
+                for (j, (a, b)) in a.per_task.iter().zip(&b.per_task).enumerate() {
+                    let what = format!("ratio {ratio:e}, case {case}, task {j}: {a:?} {b:?}");
+                    assert!(a.lower <= b.upper * (1.0 + 1e-12) && b.lower <= a.upper * (1.0 + 1e-12), "{what}");
+                }
+                assert!(a.bounds.upper == 0.0 || balanced.converged(a.bounds.lower, a.bounds.upper), "{a:?}");
+            }
+            let c = Wrench::new(0.3, 0.0, 0.0, 0.0, -0.2, 0.0);
+            for center in [Wrench::zeros(), c] {
+                let what = format!("ratio {ratio:e}, case {case}, centre {:?}", center.as_slice());
+                let a = ball_quality(&gws, initial.clone(), &center, &balanced).unwrap().quality;
+                let b = ball_quality(&gws, initial.clone(), &center, &plain).unwrap().quality;
+                match (a, b) {
+                    (Quality::ForceClosure(a), Quality::ForceClosure(b)) => {
+                        assert!(balanced.converged(a.lower, a.upper), "{what}: {a:?}");
+                        assert!(
+                            a.lower <= b.upper * (1.0 + 1e-12) && b.lower <= a.upper * (1.0 + 1e-12),
+                            "{what}: {a:?} {b:?}"
+                        );
+                        stalled += usize::from(!plain.converged(b.lower, b.upper));
+                        fc += 1;
+                    }
+                    (Quality::NotForceClosure(w), Quality::NotForceClosure(_)) => {
+                        assert!((w.direction.norm() - 1.0).abs() < 1e-12, "{what}: {w:?}");
+                        let again = gws.support(&w.direction).0;
+                        assert!(again <= quality::DEFAULT_ZERO_SUPPORT, "{what}: {w:?}, support {again:e}");
+                    }
+                    (a, b) => assert!(
+                        // A verdict the plain hull left undecided may be decided.
+                        matches!(b, Quality::Undecided(_)) && !matches!(a, Quality::Undecided(_)),
+                        "{what}: {a:?} against {b:?}"
+                    ),
+                }
+            }
+        }
+        assert!(fc >= cases, "ratio {ratio:e}: only {fc} force-closure values");
+    }
+    println!("{stalled} unbalanced runs stalled short of the tolerance");
+}
