@@ -73,6 +73,10 @@ pub enum HullError {
     /// The tolerance must be positive and finite.
     #[error("relative tolerance must be positive and finite, got {value}")]
     BadTolerance { value: f64 },
+    /// A ball or ellipsoid for [`ConvexHull::limiting_facet`] must be finite, with
+    /// positive semi-axes, and hold the origin in its interior.
+    #[error("the ball to scale is invalid: {what} is {value}")]
+    BadBall { what: &'static str, value: f64 },
 }
 
 /// Identifies a facet of a hull while it is alive.
@@ -952,24 +956,42 @@ impl<const D: usize> ConvexHull<D> {
 
     /// Sets the centre `c` (`‖c‖ < 1`) of the unit ball that
     /// [`limiting_facet`](Self::limiting_facet) scales; facets created from now on keep
-    /// their score `b / (1 + n·c)` up to date, existing ones are rescored now.
-    pub fn set_ball_center(&mut self, center: [f64; D]) {
-        self.set_ball(Ball { center, axes: None });
+    /// their score `b / (1 + n·c)` up to date, existing ones are rescored now. A centre
+    /// that is not finite or not inside the unit ball is refused with
+    /// [`HullError::BadBall`], and the hull is left as it was.
+    pub fn set_ball_center(&mut self, center: [f64; D]) -> Result<(), HullError> {
+        self.set_ball(Ball { center, axes: None })
     }
 
     /// Sets the axis-aligned ellipsoid `c + diag(a)·B` (`B` the unit ball, semi-axes
     /// `a > 0`, the origin inside: `‖c / a‖ < 1` componentwise) that
     /// [`limiting_facet`](Self::limiting_facet) scales: a facet `n·x ≤ b` then scores
     /// `b / (‖diag(a)·n‖ + n·c)`. This is the ball measure of a set mapped by
-    /// `diag(a)`, scored in the mapped set's own coordinates.
-    pub fn set_ellipsoid(&mut self, center: [f64; D], axes: [f64; D]) {
-        self.set_ball(Ball { center, axes: Some(axes) });
+    /// `diag(a)`, scored in the mapped set's own coordinates. Values that break those
+    /// conditions are refused with [`HullError::BadBall`], and the hull is left as it
+    /// was.
+    pub fn set_ellipsoid(&mut self, center: [f64; D], axes: [f64; D]) -> Result<(), HullError> {
+        self.set_ball(Ball { center, axes: Some(axes) })
     }
 
-    fn set_ball(&mut self, ball: Ball<D>) {
+    fn set_ball(&mut self, ball: Ball<D>) -> Result<(), HullError> {
+        let bad = |what, value| Err(HullError::BadBall { what, value });
+        if let Some(&value) = ball.center.iter().find(|x| !x.is_finite()) {
+            return bad("a coordinate of the centre", value);
+        }
+        let axes = ball.axes.unwrap_or([1.0; D]);
+        if let Some(&value) = axes.iter().find(|a| !(a.is_finite() && **a > 0.0)) {
+            return bad("a semi-axis", value);
+        }
+        // `‖c / a‖ < 1`: the origin inside, so that every score's denominator is positive.
+        let reach = (0..D).map(|i| (ball.center[i] / axes[i]).powi(2)).sum::<f64>().sqrt();
+        if reach >= 1.0 {
+            return bad("the centre's distance in semi-axes (it must be below 1)", reach);
+        }
         self.ball = Some(ball);
         self.scores =
             self.facets.iter().map(|f| if f.alive { ball.score(&f.normal, f.offset) } else { f64::INFINITY }).collect();
+        Ok(())
     }
 
     /// For the ball centre `c` set by [`set_ball_center`](Self::set_ball_center) (the

@@ -172,7 +172,7 @@ fn limiting_facet_scales_the_ball_about_its_centre() {
     let points = random_points::<6>(&mut rng, 40);
     let mut hull = ConvexHull::<6>::new(&points, HullConfig::default()).unwrap();
     let c = [0.3, -0.2, 0.1, 0.0, 0.25, -0.1];
-    hull.set_ball_center(c);
+    hull.set_ball_center(c).unwrap();
     let score = |f: &FacetRef<'_, 6>| f.offset / (1.0 + f.normal.iter().zip(&c).map(|(a, b)| a * b).sum::<f64>());
     for _ in 0..30 {
         let brute = hull.facets().map(|f| score(&f)).min_by(|a, b| a.total_cmp(b)).unwrap();
@@ -200,7 +200,7 @@ fn limiting_facet_scales_an_ellipsoid() {
     let mut hull = ConvexHull::<6>::new(&points, HullConfig::default()).unwrap();
     let a = [1.0, 1e-3, 0.5, 1e3, 2.0, 1e-2];
     let c = [0.1e0, -0.2e-3, 0.05, 0.3e3, 0.0, -0.4e-2];
-    hull.set_ellipsoid(c, a);
+    hull.set_ellipsoid(c, a).unwrap();
     let width = |n: &[f64; 6]| (0..6).map(|i| (a[i] * n[i]).powi(2)).sum::<f64>().sqrt();
     let score = |f: &FacetRef<'_, 6>| f.offset / (width(f.normal) + (0..6).map(|i| f.normal[i] * c[i]).sum::<f64>());
     for step in 0..20 {
@@ -220,6 +220,34 @@ fn limiting_facet_scales_an_ellipsoid() {
         let p: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.5..1.5));
         hull.add_point(p).unwrap();
     }
+}
+
+#[test]
+fn a_bad_ball_is_a_typed_error_and_changes_nothing() {
+    // Non-finite centres, semi-axes that are not positive and finite, and centres that
+    // leave the origin outside are refused with the value named; the scale in force
+    // before (here an off-centre ball) stays in force.
+    let mut rng = ChaCha8Rng::seed_from_u64(10);
+    let points = random_points::<6>(&mut rng, 30);
+    let mut hull = ConvexHull::<6>::new(&points, HullConfig::default()).unwrap();
+    hull.set_ball_center([0.2, 0.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
+    let before = hull.limiting_facet().1;
+    let mut c = [0.0; 6];
+    c[2] = f64::NAN;
+    let results = [
+        (hull.set_ball_center(c), f64::NAN),
+        (hull.set_ball_center([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]), 1.0),
+        (hull.set_ellipsoid([0.0; 6], [1.0, 1.0, 0.0, 1.0, 1.0, 1.0]), 0.0),
+        (hull.set_ellipsoid([0.0; 6], [1.0, 1.0, 1.0, -2.0, 1.0, 1.0]), -2.0),
+        (hull.set_ellipsoid([0.0; 6], [1.0, f64::INFINITY, 1.0, 1.0, 1.0, 1.0]), f64::INFINITY),
+        (hull.set_ellipsoid([0.0, 0.0, 0.0, 3.0, 0.0, 0.0], [1.0, 1.0, 1.0, 2.0, 1.0, 1.0]), 1.5),
+    ];
+    for (i, (r, value)) in results.into_iter().enumerate() {
+        let Err(HullError::BadBall { value: got, .. }) = r else { panic!("case {i}: {r:?}") };
+        assert!(got == value || (got.is_nan() && value.is_nan()), "case {i}: {got} against {value}");
+        assert!(!r.unwrap_err().to_string().is_empty());
+    }
+    assert_eq!(hull.limiting_facet().1, before);
 }
 
 #[test]

@@ -374,8 +374,8 @@ fn refine<S: Support>(
 ) -> Result<QualityReport, Error> {
     let mut hull = initial_hull(space, initial, config)?;
     match axes {
-        Some(axes) => hull.set_ellipsoid(to_array(center), axes),
-        None if center.norm() > 0.0 => hull.set_ball_center(to_array(center)),
+        Some(axes) => hull.set_ellipsoid(to_array(center), axes)?,
+        None if center.norm() > 0.0 => hull.set_ball_center(to_array(center))?,
         None => {}
     }
     let (least, most) = axes.map_or((1.0, 1.0), |a| {
