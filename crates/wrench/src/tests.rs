@@ -800,6 +800,36 @@ proptest! {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, rng_seed: proptest::test_runner::RngSeed::Fixed(25), ..ProptestConfig::default() })]
+
+    /// Balancing changes the hull's coordinates, not the measure: with every grasp's hull
+    /// built on balanced coordinates (`balance_limit` = 1) and with none balanced (∞),
+    /// over lever ratios 10⁻⁴ to 10⁴ and off-centre balls, the verdicts agree and the
+    /// certified intervals overlap.
+    #[test]
+    fn balancing_does_not_change_the_measure(
+        seed in any::<u64>(), k in 3usize..6, e in -4.0f64..4.0, cf in -0.4f64..0.4, ct in -0.4f64..0.4,
+    ) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, k);
+        let reference = TorqueReference::new([0.0; 3], RADIUS * 10f64.powf(-e)).unwrap();
+        let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference);
+        let center = Wrench::new(cf, 0.0, 0.0, 0.0, 0.0, ct);
+        let run = |limit: f64| {
+            let config = QualityConfig { balance_limit: limit, ..QualityConfig::default() };
+            ball_quality(&gws, gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm), &center, &config).unwrap().quality
+        };
+        let (a, b) = (run(1.0), run(f64::INFINITY));
+        prop_assert_eq!(a.is_force_closure(), b.is_force_closure(), "{:?} against {:?}", a, b);
+        prop_assert_eq!(matches!(a, Quality::NotForceClosure(_)), matches!(b, Quality::NotForceClosure(_)));
+        if let (Quality::ForceClosure(a), Quality::ForceClosure(b)) = (a, b) {
+            prop_assert!(a.lower <= b.upper * (1.0 + 1e-12) && b.lower <= a.upper * (1.0 + 1e-12), "{:?} {:?}", a, b);
+            prop_assert!(QualityConfig::default().converged(a.lower, a.upper), "{:?}", a);
+        }
+    }
+}
+
+proptest! {
     #![proptest_config(ProptestConfig { cases: 24, rng_seed: proptest::test_runner::RngSeed::Fixed(24), ..ProptestConfig::default() })]
 
     /// The trace of a run: one step per iteration, bounds that only tighten, the report's
