@@ -19,7 +19,9 @@ pub const DEFAULT_ZERO_SUPPORT: f64 = 1e-12;
 /// Default [`QualityConfig::rank_tol`].
 pub const DEFAULT_RANK_TOL: f64 = 1e-12;
 /// Default [`QualityConfig::balance_limit`]: forces and torques/λ 100 times apart in
-/// scale, as at lever ratios `‖c − r‖/λ` beyond about 100 or below 0.01.
+/// scale. For contacts on a sphere about `r` with outward normals and μ = 0.5, whose
+/// edge wrenches have `‖τ/λ‖ ≈ 0.45 ρ ‖f‖`, that is lever ratios `ρ = ‖c − r‖/λ`
+/// above about 200 or below about 0.02.
 pub const DEFAULT_BALANCE_LIMIT: f64 = 100.0;
 /// The rounding of a support point or support value, and of a dot product of a unit
 /// vector with a point, per unit of the largest coordinate of the points involved:
