@@ -242,3 +242,82 @@ fn a_grasp_out_of_scale_with_the_torque_length_is_refused() {
         assert!(err.to_string().contains("torque lengths"), "{err}");
     }
 }
+
+#[test]
+fn any_finite_grasp_gets_a_consistent_ows_answer_or_a_typed_error() {
+    // The OWS of the bundled cylinder (λ = 0.1 m) against 600 random grasps of 1 to 6
+    // contacts: positions from 10⁻³⁰⁰ to 10³⁰⁰ m about the object (most near its size),
+    // normals with components of wildly different sizes, μ from 10⁻⁶ to 10⁶, goals of
+    // every kind. Each must give a typed error, consistent certified bounds, or a unit
+    // witness with a zero support, from the ellipsoid measure; a typed error or
+    // consistent bounds from the sampled OWS measure (every fourth case).
+    let (_, ows) = ows_of("cylinder", 300, None, 5);
+    let e = OwsEllipsoid::new(&ows, None).unwrap();
+    let sampled = SampledOws::new(&ows).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(77);
+    let wide = |rng: &mut ChaCha8Rng, spread: i32| -> f64 {
+        match rng.random_range(0..8) {
+            0 => 0.0,
+            _ => rng.random_range(-1.0..1.0) * 10f64.powi(rng.random_range(-spread..=spread)),
+        }
+    };
+    let (mut errors, mut nfc, mut fc, mut refused) = (0, 0, 0, 0);
+    for case in 0..600 {
+        let (scale, spread) =
+            if rng.random_bool(0.8) { (0.05, 0) } else { (10f64.powi(rng.random_range(-300..=300)), 4) };
+        let k = rng.random_range(1..=6);
+        let contacts: Result<Vec<Contact>, _> = (0..k)
+            .map(|_| {
+                let point: [f64; 3] = std::array::from_fn(|_| (wide(&mut rng, spread) * scale).clamp(-1e300, 1e300));
+                let normal: [f64; 3] = std::array::from_fn(|_| wide(&mut rng, if spread > 0 { 300 } else { 1 }));
+                Contact::new(point, normal)
+            })
+            .collect();
+        let Ok(contacts) = contacts else {
+            refused += 1;
+            continue;
+        };
+        let grasp = Grasp::new(contacts).unwrap();
+        let friction = Friction::new(10f64.powf(rng.random_range(-6.0..6.0))).unwrap();
+        let goal = match rng.random_range(0..3) {
+            0 => wrench::Goal::Value,
+            1 => wrench::Goal::ForceClosure,
+            _ => wrench::Goal::Histogram { bin_width: 0.005, threshold: 0.05 },
+        };
+        let config = QualityConfig { goal, ..QualityConfig::default() };
+        let what = format!("case {case}: {grasp:?}, {friction:?}, {goal:?}");
+        match ows_quality(&grasp, friction, &e, &config) {
+            Err(err) => {
+                assert!(!err.to_string().is_empty(), "{what}");
+                errors += 1;
+            }
+            Ok(r) => match r.quality {
+                Quality::NotForceClosure(w) => {
+                    assert!((w.direction.norm() - 1.0).abs() < 1e-9, "{what}: {w:?}");
+                    assert!(w.support <= wrench::quality::DEFAULT_ZERO_SUPPORT, "{what}: {w:?}");
+                    nfc += 1;
+                }
+                q => {
+                    let b = q.bounds();
+                    assert!(b.lower.is_finite() && b.lower >= 0.0 && b.lower <= b.upper, "{what}: {q:?}");
+                    fc += usize::from(q.is_force_closure());
+                }
+            },
+        }
+        if case % 4 == 0 {
+            match sampled.quality(&grasp, friction, &QualityConfig::default()) {
+                Err(err) => assert!(!err.to_string().is_empty(), "{what}"),
+                Ok(t) => {
+                    for b in t.per_task.iter().chain([&t.bounds]) {
+                        assert!(
+                            b.lower.is_finite() && b.lower >= 0.0 && b.lower <= b.upper * (1.0 + 1e-9),
+                            "{what}: {t:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+    println!("{errors} errors, {nfc} not force closure, {fc} force closure, {refused} refused");
+    assert!(errors >= 20 && nfc >= 50 && fc >= 50 && refused >= 5, "{errors} {nfc} {fc} {refused}");
+}
