@@ -21,7 +21,7 @@ mod ik;
 mod model;
 mod sidecar;
 
-pub use ik::{IkConfig, IkSolver, SPAN_SAMPLES};
+pub use ik::{IkConfig, IkSolver, NEAR_SPREAD, SPAN_SAMPLES};
 pub use model::{Geometry, HandModel, Joint, JointKind, Link, Mimic, Shape, resolve_mesh_path};
 pub use sidecar::{Constraints, Finger, FingerSpec, Hand, Sidecar, Tip};
 

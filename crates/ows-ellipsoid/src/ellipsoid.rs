@@ -171,7 +171,7 @@ impl SampledOws {
     }
 }
 
-/// Q_BF against an OWS ellipsoid as a [`QualityEvaluator`], for the planner's quality
+/// Q_BF against an OWS ellipsoid as a [`grasp::QualityEvaluator`], for the planner's quality
 /// stage: [`ows_quality`] with fixed friction and tolerances.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OwsEvaluator {

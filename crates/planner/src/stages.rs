@@ -643,7 +643,7 @@ impl GraspFilter for GripperConstraints {
 pub const COLLINEAR_TOLERANCE: f64 = 1e-6;
 
 /// Stage 3: a fast *necessary* test for force closure, in the spirit of the chapter's
-/// [40]. A grasp fails it only with a proof that it is not force closure:
+/// \[40\]. A grasp fails it only with a proof that it is not force closure:
 ///
 /// - all contact points on one line: no contact force has a torque about that line;
 /// - a direction `u` with `n_i · u ≥ sin(atan μ)` for every outward normal: every force
