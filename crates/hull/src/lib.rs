@@ -964,7 +964,7 @@ impl<const D: usize> ConvexHull<D> {
     }
 
     /// Sets the axis-aligned ellipsoid `c + diag(a)·B` (`B` the unit ball, semi-axes
-    /// `a > 0`, the origin inside: `‖c / a‖ < 1` componentwise) that
+    /// `a > 0`, the origin inside: `‖c / a‖ < 1`, dividing componentwise) that
     /// [`limiting_facet`](Self::limiting_facet) scales: a facet `n·x ≤ b` then scores
     /// `b / (‖diag(a)·n‖ + n·c)`. This is the ball measure of a set mapped by
     /// `diag(a)`, scored in the mapped set's own coordinates. Values that break those
