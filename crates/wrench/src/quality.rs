@@ -149,7 +149,7 @@ pub(crate) fn null_direction(points: &[Wrench], rank_tol: f64) -> Option<Wrench>
     for w in points {
         gram += w * w.transpose();
     }
-    let beta = torque_weight(&gram);
+    let beta = torque_weight((0..3).map(|i| gram[(i, i)]).sum(), (3..6).map(|i| gram[(i, i)]).sum());
     let scale = Wrench::from_fn(|i, _| if i < 3 { 1.0 } else { beta });
     // D G D with D = diag(1, 1, 1, β, β, β).
     let gram = Matrix6::from_fn(|i, j| gram[(i, j)] * scale[i] * scale[j]);
@@ -180,9 +180,8 @@ pub(crate) fn null_direction(points: &[Wrench], rank_tol: f64) -> Option<Wrench>
 }
 
 /// The factor `β` that makes the torque block of the Gram matrix `Σ w wᵀ` weigh as much
-/// as its force block (equal traces), or 1 when either block is zero.
-fn torque_weight(gram: &Matrix6<f64>) -> f64 {
-    let (force, torque) = ((0..3).map(|i| gram[(i, i)]).sum::<f64>(), (3..6).map(|i| gram[(i, i)]).sum::<f64>());
+/// as its force block, given their traces `Σ ‖f‖²` and `Σ ‖τ/λ‖²`; 1 when either is zero.
+fn torque_weight(force: f64, torque: f64) -> f64 {
     if force > 0.0 && torque > 0.0 && (force / torque).is_finite() { (force / torque).sqrt() } else { 1.0 }
 }
 
@@ -195,11 +194,8 @@ fn torque_weight(gram: &Matrix6<f64>) -> f64 {
 /// lever ratio 10⁵, with gaps up to 0.4 %). A linear map leaves the measure as it is
 /// when the TWS is mapped with it, so the hull is built on the mapped points instead.
 fn balance(points: &[Wrench], limit: f64) -> Option<[f64; 6]> {
-    let mut gram = Matrix6::zeros();
-    for w in points {
-        gram += w * w.transpose();
-    }
-    let beta = torque_weight(&gram);
+    let block = |w: &Wrench, from: usize| (from..from + 3).map(|i| w[i] * w[i]).sum::<f64>();
+    let beta = torque_weight(points.iter().map(|w| block(w, 0)).sum(), points.iter().map(|w| block(w, 3)).sum());
     (beta > limit || beta * limit < 1.0).then_some([1.0, 1.0, 1.0, beta, beta, beta])
 }
 
