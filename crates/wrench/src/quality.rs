@@ -716,7 +716,11 @@ fn finish_task(per_task: Vec<Bounds>, iterations: usize, hull: Option<&ConvexHul
 /// Ferrari–Canny ε of a polytope given by its points: the smallest facet distance of
 /// the full hull when it holds the origin in its interior.
 ///
-/// `zero_support` plays the role it has in [`QualityConfig`].
+/// `zero_support` plays the role it has in [`QualityConfig`]. Points whose force and
+/// torque blocks are far apart in scale are balanced as in [`ball_quality`]; then the
+/// lower bound is the smallest `(b − s)/‖D n‖` over the mapped facets, and the upper
+/// bound's rounding is taken per point along the direction, not from the largest
+/// coordinate.
 pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<QualityReport, Error> {
     if let Some(u) = null_direction(points, config.rank_tol) {
         let support = points.iter().map(|w| u.dot(w)).fold(f64::NEG_INFINITY, f64::max);
@@ -727,8 +731,17 @@ pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<Qu
             return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
         }
     }
-    let arrays: Vec<[f64; 6]> = points.iter().map(to_array).collect();
-    let hull = match ConvexHull::<6>::new(&arrays, config.hull) {
+    // Blocks far apart in scale are balanced as in `ball_quality`: the hull is built on
+    // `D·w`, a mapped direction `n` is `D n / ‖D n‖` before the map, and the ball is
+    // the ellipsoid `D B`.
+    let axes = balance(points, config.balance_limit);
+    let scale_of = |w: &Wrench| axes.map_or(*w, |a| w.component_mul(&Wrench::from(a)));
+    let unmap = |n: &[f64; 6]| match axes {
+        None => from_array(n),
+        Some(_) => scale_of(&from_array(n)).normalize(),
+    };
+    let arrays: Vec<[f64; 6]> = points.iter().map(|w| to_array(&scale_of(w))).collect();
+    let mut hull = match ConvexHull::<6>::new(&arrays, config.hull) {
         Ok(h) => h,
         Err(e @ HullError::LowerDimensional { affine_dim, dim }) => {
             // Flat affinely to the hull's tolerance: the points lie in a hyperplane
@@ -737,7 +750,7 @@ pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<Qu
             // the origin to rounding, with points on both sides, proves nothing.
             let scale = arrays.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
             let normal = affine_hull(&arrays, config.hull.relative_tolerance * scale).normals()[0];
-            let u = from_array(&normal);
+            let u = unmap(&normal);
             let direction = if u.dot(&points[0]) <= 0.0 { u } else { -u };
             let support = points.iter().map(|w| direction.dot(w)).fold(f64::NEG_INFINITY, f64::max);
             if support <= config.zero_support {
@@ -750,10 +763,29 @@ pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<Qu
     // ε is at least the nearest offset less its rounding, and at most the points' own
     // support along that facet's normal (which every point is inside of only to the
     // hull's tolerance).
-    let facet = hull.nearest_facet();
-    let rounding = POINT_ROUNDING * hull.largest_coordinate();
-    let lower = facet.offset - certification_slack(&hull);
-    let direction = from_array(facet.normal);
+    let (lower, direction, rounding) = match axes {
+        None => {
+            let facet = hull.nearest_facet();
+            (
+                facet.offset - certification_slack(&hull),
+                from_array(facet.normal),
+                POINT_ROUNDING * hull.largest_coordinate(),
+            )
+        }
+        Some(a) => {
+            // A mapped facet `n·x ≤ b` admits the ball of radius `(b − s)/‖D n‖`: the
+            // smallest over the facets, in one pass. The support along the unmapped
+            // direction `u` rounds by at most `POINT_ROUNDING · Σ|u_i w_i|` per point, which
+            // is far below the largest coordinate when `u` lies in the small block.
+            hull.set_ellipsoid([0.0; 6], a)?;
+            let slack = certification_slack(&hull);
+            let width = |n: &[f64; 6]| (0..6).map(|i| (a[i] * n[i]).powi(2)).sum::<f64>().sqrt();
+            let lower = hull.facets().map(|f| (f.offset - slack) / width(f.normal)).fold(f64::INFINITY, f64::min);
+            let u = unmap(hull.limiting_facet().0.normal);
+            let size = points.iter().map(|w| u.abs().dot(&w.abs())).fold(0.0f64, f64::max);
+            (lower, u, POINT_ROUNDING * size)
+        }
+    };
     let upper = points.iter().map(|w| direction.dot(w)).fold(f64::NEG_INFINITY, f64::max) / direction.norm() + rounding;
     let q = if lower > config.zero_support {
         Quality::ForceClosure(Bounds { lower, upper })

@@ -1077,3 +1077,39 @@ fn balanced_coordinates_keep_the_measure_converging_at_every_lever_ratio() {
     }
     println!("{stalled} unbalanced runs stalled short of the tolerance");
 }
+
+#[test]
+fn the_l1_baseline_is_tight_at_every_lever_ratio() {
+    // The L1 baseline is one full hull of the 4k edge wrenches (m = 8): a polytope, so its
+    // certified bounds should meet to the rounding allowance. Unbalanced, that allowance
+    // is relative to the largest coordinate, and at lever ratio 10⁻⁶ (torques/λ a
+    // millionth of the forces, Q about 10⁻⁹ N) the bounds were up to 0.4 % apart; on
+    // balanced coordinates, with each facet's own `‖D n‖` and the rounding of the
+    // support along the small block, they must meet to 10⁻⁸ at every ratio, and overlap
+    // the unbalanced interval.
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    let method = Method::L1 { edges: 8, convention: EdgeConvention::UnitNorm };
+    for ratio in [1e-6, 1e-3, 1e3, 1e5] {
+        let reference = TorqueReference::new([0.0; 3], 1.0 / ratio).unwrap();
+        let mut fc = 0;
+        for case in 0..60 {
+            let contacts: Vec<Contact> = (0..4)
+                .map(|_| {
+                    let v = unit(&mut rng);
+                    Contact::new(v, v).unwrap()
+                })
+                .collect();
+            let grasp = Grasp::new(contacts).unwrap();
+            let eval = SphereEvaluator::new(mu(0.5), reference, method).unwrap();
+            let plain = eval.with_config(QualityConfig { balance_limit: f64::INFINITY, ..QualityConfig::default() });
+            let (a, b) = (eval.try_quality(&grasp).unwrap().quality, plain.try_quality(&grasp).unwrap().quality);
+            assert_eq!(a.is_force_closure(), b.is_force_closure(), "ratio {ratio:e}, case {case}: {a:?} {b:?}");
+            if let (Quality::ForceClosure(a), Quality::ForceClosure(b)) = (a, b) {
+                assert!(a.gap() <= 1e-8 * a.upper, "ratio {ratio:e}, case {case}: {a:?}");
+                assert!(a.lower <= b.upper * (1.0 + 1e-12) && b.lower <= a.upper * (1.0 + 1e-12), "{a:?} {b:?}");
+                fc += 1;
+            }
+        }
+        assert!(fc >= 30, "ratio {ratio:e}: {fc}");
+    }
+}
