@@ -76,3 +76,20 @@ fn ows_measures_on_the_cube_grasps() {
         evaluate_with_object(&input, &QualityOptions { tws: Tws::Ows, ..QualityOptions::default() }, None).unwrap_err();
     assert!(e.to_string().contains("--object"));
 }
+
+#[test]
+fn an_ows_measure_that_fails_names_the_grasp() {
+    // A grasp 10⁹ m from the cube is out of scale with the OWS's torque length: the
+    // error of every OWS measure names the grasp by its index and the ratio, after the
+    // grasp before it was measured.
+    let ok = r#"{"contacts":[{"point":[0.03,0,0.03],"normal":[1,0,0]},{"point":[-0.03,0,0.03],"normal":[-1,0,0]},{"point":[0,0.03,0.03],"normal":[0,1,0]}]}"#;
+    let far = r#"{"contacts":[{"point":[1e9,0,0.03],"normal":[1,0,0]},{"point":[-0.03,0,0.03],"normal":[-1,0,0]},{"point":[0,0.03,0.03],"normal":[0,1,0]}]}"#;
+    let input = QualityInput::parse(&format!(r#"{{"mu":0.5,"grasps":[{ok},{far}]}}"#)).unwrap();
+    let ctx = ObjectContext::load(&path("cube.obj"), &small()).unwrap();
+    for tws in [Tws::Ows, Tws::OwsExact] {
+        let e = evaluate_with_object(&input, &QualityOptions { tws, ..QualityOptions::default() }, Some(&ctx))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("grasp 1: contact 0 is") && e.contains("torque lengths"), "{tws:?}: {e}");
+    }
+}

@@ -43,6 +43,10 @@ pub enum Error {
     /// The evaluation failed.
     #[error("grasp {grasp}: {source}")]
     Wrench { grasp: usize, source: wrench::Error },
+    /// The evaluation against the object's wrench space failed (e.g. a grasp out of
+    /// scale with the object's torque length).
+    #[error("grasp {grasp}: {source}")]
+    OwsGrasp { grasp: usize, source: ows_ellipsoid::Error },
     /// The object could not be loaded.
     #[error(transparent)]
     Object(#[from] object::Error),
@@ -613,14 +617,16 @@ fn evaluate_ows(
     exact: Option<&ows_ellipsoid::SampledOws>,
 ) -> Result<QualityLine, Error> {
     let p = prepare(input, index)?;
+    let ows_err = |source| Error::OwsGrasp { grasp: index, source };
     let start = Instant::now();
     let line = match exact {
         None => {
-            let r = ows_ellipsoid::ows_quality(&p.grasp, p.friction, &object.ellipsoid, &options.config)?;
+            let r = ows_ellipsoid::ows_quality(&p.grasp, p.friction, &object.ellipsoid, &options.config)
+                .map_err(ows_err)?;
             report_line(index, &r, &options.config)
         }
         Some(exact) => {
-            let t = exact.quality(&p.grasp, p.friction, &options.config)?;
+            let t = exact.quality(&p.grasp, p.friction, &options.config).map_err(ows_err)?;
             task_line(index, &t, &options.config)
         }
     };
