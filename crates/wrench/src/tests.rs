@@ -1008,7 +1008,7 @@ fn task_bounds_are_consistent_at_every_lever_ratio() {
 
 #[test]
 fn balanced_coordinates_keep_the_measure_converging_at_every_lever_ratio() {
-    // 4-contact grasps on the unit sphere, μ = 0.5, at lever ratios 10⁵ and 300, where
+    // 4-contact grasps on a sphere about r, μ = 0.5, at lever ratios 10⁵ and 300, where
     // torques/λ are that much larger than the forces, and 10⁻⁶, where they are smaller.
     // On the hull built from the unbalanced wrenches (`balance_limit` = ∞, the old
     // behaviour) the refinement stalled short of its tolerance for 6 in 762 force-closure
@@ -1022,16 +1022,10 @@ fn balanced_coordinates_keep_the_measure_converging_at_every_lever_ratio() {
     let friction = mu(0.5);
     let mut stalled = 0;
     for (ratio, cases) in [(1e5, 400), (300.0, 100), (1e-6, 100)] {
-        let reference = TorqueReference::new([0.0; 3], 1.0 / ratio).unwrap();
+        let reference = TorqueReference::new([0.0; 3], RADIUS / ratio).unwrap();
         let mut fc = 0;
         for case in 0..cases {
-            let contacts: Vec<Contact> = (0..4)
-                .map(|_| {
-                    let v = unit(&mut rng);
-                    Contact::new(v, v).unwrap()
-                })
-                .collect();
-            let grasp = Grasp::new(contacts).unwrap();
+            let grasp = sphere_grasp(&mut rng, 4);
             let gws = GraspWrenchSpace::new(&grasp, friction, &reference);
             let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
             if case < 100 {
@@ -1090,16 +1084,10 @@ fn the_l1_baseline_is_tight_at_every_lever_ratio() {
     let mut rng = ChaCha8Rng::seed_from_u64(6);
     let method = Method::L1 { edges: 8, convention: EdgeConvention::UnitNorm };
     for ratio in [1e-6, 1e-3, 1e3, 1e5] {
-        let reference = TorqueReference::new([0.0; 3], 1.0 / ratio).unwrap();
+        let reference = TorqueReference::new([0.0; 3], RADIUS / ratio).unwrap();
         let mut fc = 0;
         for case in 0..60 {
-            let contacts: Vec<Contact> = (0..4)
-                .map(|_| {
-                    let v = unit(&mut rng);
-                    Contact::new(v, v).unwrap()
-                })
-                .collect();
-            let grasp = Grasp::new(contacts).unwrap();
+            let grasp = sphere_grasp(&mut rng, 4);
             let eval = SphereEvaluator::new(mu(0.5), reference, method).unwrap();
             let plain = eval.with_config(QualityConfig { balance_limit: f64::INFINITY, ..QualityConfig::default() });
             let (a, b) = (eval.try_quality(&grasp).unwrap().quality, plain.try_quality(&grasp).unwrap().quality);
