@@ -708,8 +708,7 @@ fn evaluate_one(
                 .iter()
                 .map(|t| Wrench::new(t[0], t[1], t[2], t[3] / lambda, t[4] / lambda, t[5] / lambda))
                 .collect();
-            let gws = GraspWrenchSpace::new(&p.grasp, p.friction, &p.reference);
-            gws.check_scale().map_err(wrench_err)?;
+            let gws = GraspWrenchSpace::checked(&p.grasp, p.friction, &p.reference).map_err(wrench_err)?;
             let tq = match options.method {
                 Method::Exact => wrench::task_quality(
                     &gws,

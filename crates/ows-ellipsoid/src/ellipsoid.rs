@@ -109,8 +109,7 @@ pub fn ows_quality(
     ellipsoid: &OwsEllipsoid,
     config: &QualityConfig,
 ) -> Result<QualityReport, Error> {
-    let gws = GraspWrenchSpace::new(grasp, friction, ellipsoid.reference());
-    gws.check_scale()?;
+    let gws = GraspWrenchSpace::checked(grasp, friction, ellipsoid.reference())?;
     let l = ellipsoid.map();
     let initial: Vec<Wrench> =
         gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm).iter().map(|w| l * w).collect();
@@ -160,8 +159,7 @@ impl SampledOws {
     /// Q_BF of `grasp` against the sampled OWS; torques about the OWS's reference. A
     /// grasp out of scale with its torque length is refused as in [`ows_quality`].
     pub fn quality(&self, grasp: &Grasp, friction: Friction, config: &QualityConfig) -> Result<TaskQuality, Error> {
-        let gws = GraspWrenchSpace::new(grasp, friction, &self.reference);
-        gws.check_scale()?;
+        let gws = GraspWrenchSpace::checked(grasp, friction, &self.reference)?;
         Ok(wrench::task_quality(
             &gws,
             gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm),

@@ -37,6 +37,15 @@ impl GraspWrenchSpace {
         Self { cones: grasp.contacts().iter().map(|c| ContactCone::new(c, friction, reference)).collect() }
     }
 
+    /// [`new`](Self::new), refused with [`Error::LeverRatio`] when the grasp is out of
+    /// scale with the torque length ([`check_scale`](Self::check_scale)): what every
+    /// measure of a grasp given by a caller starts from.
+    pub fn checked(grasp: &Grasp, friction: Friction, reference: &TorqueReference) -> Result<Self, Error> {
+        let gws = Self::new(grasp, friction, reference);
+        gws.check_scale()?;
+        Ok(gws)
+    }
+
     /// The contacts' cones.
     pub fn cones(&self) -> &[ContactCone] {
         &self.cones
@@ -46,9 +55,9 @@ impl GraspWrenchSpace {
     /// ratio `‖c − r‖/λ` over the contacts must lie in
     /// [[`MIN_LEVER_RATIO`], [`MAX_LEVER_RATIO`]], or be 0 (every contact at `r`, with
     /// torques exactly zero). Outside, one block of the wrenches is more than 10⁶ times
-    /// the other, and the hull's tolerance, relative to the largest coordinate, comes
-    /// within 20 to 50 of stopping the sphere measure short of its tolerance. The OWS measures rescale the
-    /// wrenches themselves and do not need this.
+    /// the other. The measures build their hulls on balanced coordinates, but beyond
+    /// about 10⁷ to 10¹⁰ the support sums themselves lose the small block's digits
+    /// (`docs/quality.md`). The sphere, task and OWS measures all check this.
     pub fn check_scale(&self) -> Result<(), Error> {
         let (contact, ratio) = self
             .cones

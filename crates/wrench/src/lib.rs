@@ -135,8 +135,7 @@ impl SphereEvaluator {
 
     /// Evaluates one grasp; an error means the hull numerics failed.
     pub fn try_quality(&self, grasp: &Grasp) -> Result<QualityReport, Error> {
-        let gws = GraspWrenchSpace::new(grasp, self.friction, &self.reference);
-        gws.check_scale()?;
+        let gws = GraspWrenchSpace::checked(grasp, self.friction, &self.reference)?;
         match self.method {
             Method::Exact => {
                 let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
