@@ -29,13 +29,16 @@ impl Bounds {
 /// Evidence that a grasp is not force closure: a unit direction `u` in wrench space
 /// along which no wrench of the grasp reaches further than `support`.
 ///
-/// Every wrench `w` the grasp can apply has `u·w ≤ support`, and `support` is at most
-/// the evaluator's zero tolerance, so the grasp cannot resist a disturbance `−u`.
+/// Every wrench `w` the grasp can apply has `u·w ≤ support`, and the support value
+/// computed on the set the measure ran on was at most the evaluator's zero tolerance, so
+/// the grasp cannot resist a disturbance `−u`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Witness {
     /// The unit direction in wrench space.
     pub direction: Wrench,
-    /// The support value `max u·w` over the grasp wrench space, in N.
+    /// A certified upper bound on the support value `max u·w` over the grasp wrench
+    /// space, in N: the computed value plus its rounding allowance (about 10⁻¹³ of the
+    /// set's largest coordinate), so it may exceed the zero tolerance by that much.
     pub support: f64,
 }
 

@@ -19,6 +19,7 @@
 //! out of [`MAX_STEPS`], the caller falls back on the hull.
 
 use crate::gws::Support;
+use crate::quality::POINT_ROUNDING;
 use grasp::{Bounds, Quality, QualityReport, Witness, Wrench};
 use nalgebra::SMatrix;
 
@@ -46,6 +47,8 @@ pub fn force_closure<S: Support>(
     simplex.push(start, 1.0);
     let mut x = start;
     let mut upper = f64::INFINITY;
+    // The largest coordinate of the points met so far, for the support values' rounding.
+    let mut largest = initial.iter().map(|w| w.amax()).fold(0.0, f64::max);
     for step in 0..MAX_STEPS {
         let norm = x.norm();
         if norm <= 1e-12 * scale {
@@ -54,16 +57,20 @@ pub fn force_closure<S: Support>(
         }
         let u = -x / norm;
         let (h, w) = space.support(&u);
+        // The support value is the true one to rounding (as in the hull algorithm's
+        // bounds): the witness and the upper bound allow for it.
+        largest = largest.max(w.amax());
+        let rounding = POINT_ROUNDING * largest;
         if h <= zero_support {
             let report = QualityReport {
-                quality: Quality::NotForceClosure(Witness { direction: u, support: h }),
+                quality: Quality::NotForceClosure(Witness { direction: u, support: h + rounding }),
                 iterations: step,
                 n_vertices: simplex.len,
                 n_facets: 0,
             };
             return Some(report);
         }
-        upper = upper.min(h / (1.0 + u.dot(center)));
+        upper = upper.min((h + rounding) / (1.0 + u.dot(center)));
         // A full simplex whose nearest point is not the origin means rounding went wrong
         // in the minor cycle (seven affinely independent points span R⁶): leave it to the
         // hull. Cycling is bounded by `MAX_STEPS`.
@@ -207,7 +214,7 @@ fn affine_nearest(gram: &[[f64; 7]; 7], n: usize) -> Option<[f64; 7]> {
 /// and the origin is inside when every `λ_i(0) > 0`.
 ///
 /// Each facet's offset is taken as `b_i = min_{j ≠ i} n_i·p_j` less the rounding
-/// ([`crate::quality::POINT_ROUNDING`] of the largest coordinate), not as `λ_i(0)/‖g_i‖`:
+/// ([`POINT_ROUNDING`] of the largest coordinate), not as `λ_i(0)/‖g_i‖`:
 /// every point of the facet then has `n_i·x ≥ b_i` whatever the error in `n_i`, which for
 /// a flat simplex can be large; the ball measure is at least `min b_i / (1 + n_i·c)`.
 fn enclosing(simplex: &[Wrench], center: &Wrench, upper: f64, zero_support: f64, step: usize) -> Option<QualityReport> {
@@ -222,7 +229,7 @@ fn enclosing(simplex: &[Wrench], center: &Wrench, upper: f64, zero_support: f64,
         a[(6, j)] = 1.0;
     }
     let inverse = a.try_inverse()?;
-    let rounding = crate::quality::POINT_ROUNDING * simplex.iter().map(|p| p.amax()).fold(0.0, f64::max);
+    let rounding = POINT_ROUNDING * simplex.iter().map(|p| p.amax()).fold(0.0, f64::max);
     let mut lower = f64::INFINITY;
     for i in 0..7 {
         let at_origin = inverse[(i, 6)];

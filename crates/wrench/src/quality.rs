@@ -238,6 +238,20 @@ fn certification_slack(hull: &ConvexHull<6>) -> f64 {
     hull.offset_slack() + POINT_ROUNDING * hull.largest_coordinate()
 }
 
+/// The evidence of a computed support value `support ≤ zero_support` along `direction`,
+/// with the value made a certified bound: plus its rounding, [`POINT_ROUNDING`] of
+/// `scale` (the largest coordinate of the points involved, or `Σ|u_i w_i|` along the
+/// direction where it is known per point).
+fn witness(direction: Wrench, support: f64, scale: f64) -> Witness {
+    Witness { direction, support: support + POINT_ROUNDING * scale }
+}
+
+/// The largest `Σ|u_i w_i|` over `points`: what a dot product with `u` rounds by, per
+/// unit of [`POINT_ROUNDING`].
+fn magnitude_along(u: &Wrench, points: &[Wrench]) -> f64 {
+    points.iter().map(|w| u.abs().dot(&w.abs())).fold(0.0f64, f64::max)
+}
+
 fn report(quality: Quality, iterations: usize, hull: Option<&ConvexHull<6>>) -> QualityReport {
     QualityReport {
         quality,
@@ -329,11 +343,12 @@ pub fn ball_quality_traced<S: Support>(
         // The set lies in the hyperplane u·w = 0 (it contains the origin), so no wrench
         // along ±u can be resisted: said only when the set's own support confirms it.
         // A set that is thin along u but reaches out both ways goes to the hull.
-        let (hp, _) = space.support(&u);
-        let (hm, _) = space.support(&-u);
+        let (hp, wp) = space.support(&u);
+        let (hm, wm) = space.support(&-u);
         let (direction, support) = if hp <= hm { (u, hp) } else { (-u, hm) };
         if support <= config.zero_support {
-            return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+            let scale = initial.iter().chain([&wp, &wm]).map(|w| w.amax()).fold(0.0, f64::max);
+            return Ok(report(Quality::NotForceClosure(witness(direction, support, scale)), 0, None));
         }
     }
     // Force closure alone: Wolfe's minimum-norm-point iteration usually decides it with
@@ -416,7 +431,8 @@ fn refine<S: Support>(
         };
         let support = if axes.is_some() { h / width } else { h };
         if support <= config.zero_support {
-            return Ok(report(Quality::NotForceClosure(Witness { direction, support }), iteration, Some(&hull)));
+            let witness = Witness { direction, support: (h + rounding) / width };
+            return Ok(report(Quality::NotForceClosure(witness), iteration, Some(&hull)));
         }
         upper = upper.min((h + rounding) / (width + u.dot(center)));
         if inside {
@@ -728,7 +744,8 @@ pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<Qu
         let (direction, support) = if support <= minus { (u, support) } else { (-u, minus) };
         // As in `ball_quality`: only a support that confirms it proves the verdict.
         if support <= config.zero_support {
-            return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+            let scale = magnitude_along(&direction, points);
+            return Ok(report(Quality::NotForceClosure(witness(direction, support, scale)), 0, None));
         }
     }
     // Blocks far apart in scale are balanced as in `ball_quality`: the hull is built on
@@ -754,7 +771,8 @@ pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<Qu
             let direction = if u.dot(&points[0]) <= 0.0 { u } else { -u };
             let support = points.iter().map(|w| direction.dot(w)).fold(f64::NEG_INFINITY, f64::max);
             if support <= config.zero_support {
-                return Ok(report(Quality::NotForceClosure(Witness { direction, support }), 0, None));
+                let scale = magnitude_along(&direction, points);
+                return Ok(report(Quality::NotForceClosure(witness(direction, support, scale)), 0, None));
             }
             return Err(Error::Thin { missing: dim - affine_dim.min(dim), source: e });
         }
@@ -782,8 +800,7 @@ pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<Qu
             let width = |n: &[f64; 6]| (0..6).map(|i| (a[i] * n[i]).powi(2)).sum::<f64>().sqrt();
             let lower = hull.facets().map(|f| (f.offset - slack) / width(f.normal)).fold(f64::INFINITY, f64::min);
             let u = unmap(hull.limiting_facet().0.normal);
-            let size = points.iter().map(|w| u.abs().dot(&w.abs())).fold(0.0f64, f64::max);
-            (lower, u, POINT_ROUNDING * size)
+            (lower, u, POINT_ROUNDING * magnitude_along(&u, points))
         }
     };
     let upper = points.iter().map(|w| direction.dot(w)).fold(f64::NEG_INFINITY, f64::max) / direction.norm() + rounding;

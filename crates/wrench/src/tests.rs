@@ -877,7 +877,8 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
     // 10⁻⁸ to 10⁸ of the scale, exact and linearised methods), the measure returns and
     // never panics, and what it returns is consistent: a typed error, or bounds with
     // `0 ≤ lower ≤ upper` (`lower` above `zero_support` for force closure), or a witness
-    // of no force closure, a unit direction whose support is at most `zero_support`. A
+    // of no force closure, a unit direction whose support is at most `zero_support` and
+    // its rounding allowance. A
     // NaN or infinity inside the computation would break one of these.
     let mut rng = ChaCha8Rng::seed_from_u64(2026);
     let wide = |rng: &mut ChaCha8Rng, spread: i32| -> f64 {
@@ -940,7 +941,13 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
             }
             Ok(r) => match r.quality {
                 Quality::NotForceClosure(w) => {
-                    assert!(w.support <= quality::DEFAULT_ZERO_SUPPORT, "{what}: {r:?}");
+                    // At most `zero_support` plus the rounding allowance, a multiple of
+                    // the set's radius (unit forces at lever arms `‖p‖/λ ≤ 3 max|p_i|/λ`,
+                    // which does not underflow).
+                    let radius: f64 =
+                        grasp.contacts().iter().map(|c| 1.0 + 3.0 * c.point().coords.amax() / lambda).sum();
+                    let allowance = quality::POINT_ROUNDING * radius;
+                    assert!(w.support <= quality::DEFAULT_ZERO_SUPPORT + allowance, "{what}: {r:?}");
                     assert!((w.direction.norm() - 1.0).abs() < 1e-9, "{what}: {r:?}");
                     nfc += 1;
                 }
@@ -1100,4 +1107,67 @@ fn the_l1_baseline_is_tight_at_every_lever_ratio() {
         }
         assert!(fc >= 30, "ratio {ratio:e}: {fc}");
     }
+}
+
+/// `u·w` to within `ε²` of its size: each product split exactly by a fused multiply-add
+/// and the sum compensated (Ogita, Rump and Oishi's Dot2).
+fn dot_exactly(u: &Wrench, w: &Wrench) -> f64 {
+    let (mut sum, mut carry) = (0.0f64, 0.0f64);
+    for i in 0..6 {
+        let p = u[i] * w[i];
+        let product_error = u[i].mul_add(w[i], -p);
+        let s = sum + p;
+        let back = s - sum;
+        carry += (sum - (s - back)) + (p - back) + product_error;
+        sum = s;
+    }
+    sum + carry
+}
+
+/// A witness's support is a bound on the true support along its direction, not only
+/// the computed one: the sets lie on a hyperplane through the origin (the rank test's
+/// witness, and the full-hull baseline's) or on one side of it with the origin on their
+/// boundary (the hull loop's witness), so their support along the computed direction is
+/// zero up to rounding and of either sign. (Wolfe's test, which adds the same allowance,
+/// starts at the origin here and hands these sets to the hull: its witnesses are those
+/// of sets that miss the origin, whose support is not zero.)
+#[test]
+fn a_witness_support_bounds_the_support_computed_exactly() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut witnesses = 0;
+    let mut check = |w: Witness, points: &[Wrench], what: &str| {
+        let exact = points.iter().map(|p| dot_exactly(&w.direction, p)).fold(f64::NEG_INFINITY, f64::max);
+        assert!(w.support >= exact, "{what}: support {:e} below the exact {exact:e}", w.support);
+        // The computed value is at most `zero_support` (1e-12 N); the allowance is small.
+        assert!(w.support <= 1e-12 + POINT_ROUNDING * 10.0, "{what}: {w:?}");
+        witnesses += 1;
+    };
+    for trial in 0..200 {
+        let a = Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
+        let on_plane = |rng: &mut ChaCha8Rng| {
+            let p = Wrench::from_fn(|_, _| rng.random_range(-3.0..3.0));
+            p - a * a.dot(&p)
+        };
+        // Flat: 14 points on the plane.
+        let flat: Vec<Wrench> = (0..14).map(|_| on_plane(&mut rng)).collect();
+        let q = sphere_quality(&Points(flat.clone()), flat.clone(), &QualityConfig::default()).unwrap().quality;
+        let Quality::NotForceClosure(w) = q else { panic!("trial {trial}, flat: {q:?}") };
+        check(w, &flat, "rank test");
+        let q = full_hull_quality(&flat, &QualityConfig::default()).unwrap().quality;
+        let Quality::NotForceClosure(w) = q else { panic!("trial {trial}, flat, full hull: {q:?}") };
+        check(w, &flat, "full hull, rank test");
+        // One-sided: the plane's points and the origin, and points on the side of a.
+        let mut sided = flat.clone();
+        sided.push(Wrench::zeros());
+        sided.extend((0..6).map(|_| on_plane(&mut rng) + a * rng.random_range(0.5..2.0)));
+        for goal in [Goal::Value, Goal::ForceClosure] {
+            let config = QualityConfig { goal, ..QualityConfig::default() };
+            match sphere_quality(&Points(sided.clone()), sided.clone(), &config).map(|r| r.quality) {
+                Ok(Quality::NotForceClosure(w)) => check(w, &sided, &format!("one-sided, {goal:?}")),
+                Ok(Quality::Undecided(b)) if b.lower <= 0.0 => {}
+                other => panic!("trial {trial}, one-sided, {goal:?}: {other:?}"),
+            }
+        }
+    }
+    assert!(witnesses >= 600, "{witnesses} witnesses");
 }
