@@ -100,6 +100,9 @@ fn unit_ball_map(force_radius: f64, torque: &Ellipsoid3) -> Matrix6<f64> {
 /// mapping the GWS with `L` and measuring the ball centred at `L w₀` (eq. 6.6 with the
 /// ellipsoid for the OWS). The grasp's torques are taken about the ellipsoid's reference.
 ///
+/// A witness of no force closure is given in the grasp's own wrench space (torques
+/// about the ellipsoid's reference, over its torque length), not in the mapped one.
+///
 /// A grasp whose lever arms are far out of scale with the ellipsoid's torque length
 /// (outside [`wrench::MIN_LEVER_RATIO`]..=[`wrench::MAX_LEVER_RATIO`] of it) is refused
 /// with [`wrench::Error::LeverRatio`], as [`wrench::SphereEvaluator`] refuses it.
@@ -114,7 +117,17 @@ pub fn ows_quality(
     let initial: Vec<Wrench> =
         gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm).iter().map(|w| l * w).collect();
     let center = l * ellipsoid.center();
-    Ok(wrench::ball_quality(&Mapped::new(&gws, l), initial, &center, config)?)
+    let mut report = wrench::ball_quality(&Mapped::new(&gws, l), initial, &center, config)?;
+    if let grasp::Quality::NotForceClosure(w) = &mut report.quality {
+        // A direction `u` of the mapped set with `u·L w ≤ s` over the GWS is the
+        // direction `Lᵀu` of the GWS itself, with its support scaled alike.
+        let back = l.transpose() * w.direction;
+        let length = back.norm();
+        if length > 0.0 && length.is_finite() {
+            *w = grasp::Witness { direction: back / length, support: w.support / length };
+        }
+    }
+    Ok(report)
 }
 
 /// The exact Q_BF over a sampled OWS (eq. 6.6 with the convex hull of the samples as the

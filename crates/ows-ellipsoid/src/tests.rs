@@ -249,7 +249,8 @@ fn any_finite_grasp_gets_a_consistent_ows_answer_or_a_typed_error() {
     // contacts: positions from 10⁻³⁰⁰ to 10³⁰⁰ m about the object (most near its size),
     // normals with components of wildly different sizes, μ from 10⁻⁶ to 10⁶, goals of
     // every kind. Each must give a typed error, consistent certified bounds, or a unit
-    // witness with a zero support, from the ellipsoid measure; a typed error or
+    // witness of the grasp's own wrench space with a zero support, from the ellipsoid
+    // measure; a typed error or
     // consistent bounds from the sampled OWS measure (every fourth case).
     let (_, ows) = ows_of("cylinder", 300, None, 5);
     let e = OwsEllipsoid::new(&ows, None).unwrap();
@@ -293,8 +294,17 @@ fn any_finite_grasp_gets_a_consistent_ows_answer_or_a_typed_error() {
             }
             Ok(r) => match r.quality {
                 Quality::NotForceClosure(w) => {
+                    // The witness is one of the grasp's own wrench space, which reaches
+                    // no further along it than its support, to rounding.
                     assert!((w.direction.norm() - 1.0).abs() < 1e-9, "{what}: {w:?}");
-                    assert!(w.support <= wrench::quality::DEFAULT_ZERO_SUPPORT, "{what}: {w:?}");
+                    let reference = e.reference();
+                    let gws = wrench::GraspWrenchSpace::new(&grasp, friction, reference);
+                    let radius: f64 =
+                        grasp.contacts().iter().map(|c| 1.0 + 3.0 * reference.lever(&c.point()).amax()).sum();
+                    let slack = 1e3 * wrench::POINT_ROUNDING * radius;
+                    assert!(w.support <= slack, "{what}: {w:?}");
+                    let (h, _) = wrench::Support::support(&gws, &w.direction);
+                    assert!(h <= w.support + slack, "{what}: {w:?}, support {h:e} along it");
                     nfc += 1;
                 }
                 q => {
