@@ -1189,5 +1189,23 @@ fn null_vector<const D: usize>(m: &mut [[f64; D]; D], min_pivot: f64) -> Option<
     Some(normal)
 }
 
+/// `a·b` in about twice the working precision: exact to about `ε²` of `Σ|a_k b_k|`
+/// (Ogita, Rump and Oishi's Dot2: error-free products by a fused multiply-add, and
+/// error-free sums). For checking certified bounds against the rounding of plain dot
+/// products; about five times their cost.
+pub fn dot2<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
+    let (mut hi, mut lo) = (0.0f64, 0.0f64);
+    for k in 0..D {
+        let p = a[k] * b[k];
+        let pe = a[k].mul_add(b[k], -p);
+        let s = hi + p;
+        let z = s - hi;
+        let se = (hi - (s - z)) + (p - z);
+        hi = s;
+        lo += pe + se;
+    }
+    hi + lo
+}
+
 #[cfg(test)]
 mod tests;

@@ -402,23 +402,6 @@ fn the_visit_marks_survive_their_counter_wrapping() {
     hull.validate(true).unwrap();
 }
 
-/// `a·b` as an unevaluated sum `hi + lo`, exact to about `ε²` of `Σ|a_k b_k|`
-/// (Ogita, Rump and Oishi's Dot2): error-free products by a fused multiply-add and
-/// error-free sums.
-fn dot2<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
-    let (mut hi, mut lo) = (0.0f64, 0.0f64);
-    for k in 0..D {
-        let p = a[k] * b[k];
-        let pe = a[k].mul_add(b[k], -p);
-        let s = hi + p;
-        let z = s - hi;
-        let se = (hi - (s - z)) + (p - z);
-        hi = s;
-        lo += pe + se;
-    }
-    hi + lo
-}
-
 #[test]
 fn the_offset_slack_bounds_every_facets_rounding() {
     // Points on an elongated 6-D ellipsoid, added one at a time as the quality algorithm

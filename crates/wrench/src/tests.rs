@@ -1109,19 +1109,9 @@ fn the_l1_baseline_is_tight_at_every_lever_ratio() {
     }
 }
 
-/// `u·w` to within `ε²` of its size: each product split exactly by a fused multiply-add
-/// and the sum compensated (Ogita, Rump and Oishi's Dot2).
+/// `u·w` to within `ε²` of its size ([`hull::dot2`]).
 fn dot_exactly(u: &Wrench, w: &Wrench) -> f64 {
-    let (mut sum, mut carry) = (0.0f64, 0.0f64);
-    for i in 0..6 {
-        let p = u[i] * w[i];
-        let product_error = u[i].mul_add(w[i], -p);
-        let s = sum + p;
-        let back = s - sum;
-        carry += (sum - (s - back)) + (p - back) + product_error;
-        sum = s;
-    }
-    sum + carry
+    hull::dot2(&(*u).into(), &(*w).into())
 }
 
 /// A witness's support is a bound on the true support along its direction, not only
