@@ -250,8 +250,8 @@ fn any_finite_grasp_gets_a_consistent_ows_answer_or_a_typed_error() {
     // normals with components of wildly different sizes, μ from 10⁻⁶ to 10⁶, goals of
     // every kind. Each must give a typed error, consistent certified bounds, or a unit
     // witness of the grasp's own wrench space with a zero support, from the ellipsoid
-    // measure; a typed error or
-    // consistent bounds from the sampled OWS measure (every fourth case).
+    // measure; a typed error or consistent bounds from the sampled OWS measure (every
+    // fourth case).
     let (_, ows) = ows_of("cylinder", 300, None, 5);
     let e = OwsEllipsoid::new(&ows, None).unwrap();
     let sampled = SampledOws::new(&ows).unwrap();

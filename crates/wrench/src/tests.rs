@@ -878,8 +878,8 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
     // never panics, and what it returns is consistent: a typed error, or bounds with
     // `0 ≤ lower ≤ upper` (`lower` above `zero_support` for force closure), or a witness
     // of no force closure, a unit direction whose support is at most `zero_support` and
-    // its rounding allowance. A
-    // NaN or infinity inside the computation would break one of these.
+    // its rounding allowance. A NaN or infinity inside the computation would break one
+    // of these.
     let mut rng = ChaCha8Rng::seed_from_u64(2026);
     let wide = |rng: &mut ChaCha8Rng, spread: i32| -> f64 {
         match rng.random_range(0..8) {
@@ -1109,11 +1109,6 @@ fn the_l1_baseline_is_tight_at_every_lever_ratio() {
     }
 }
 
-/// `u·w` to within `ε²` of its size ([`hull::dot2`]).
-fn dot_exactly(u: &Wrench, w: &Wrench) -> f64 {
-    hull::dot2(&(*u).into(), &(*w).into())
-}
-
 /// A witness's support is a bound on the true support along its direction, not only
 /// the computed one: the sets lie on a hyperplane through the origin (the rank test's
 /// witness, and the full-hull baseline's) or on one side of it with the origin on their
@@ -1126,7 +1121,9 @@ fn a_witness_support_bounds_the_support_computed_exactly() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let mut witnesses = 0;
     let mut check = |w: Witness, points: &[Wrench], what: &str| {
-        let exact = points.iter().map(|p| dot_exactly(&w.direction, p)).fold(f64::NEG_INFINITY, f64::max);
+        // In twice the working precision, exact to about ε² of its size.
+        let exact =
+            points.iter().map(|p| hull::dot2(&w.direction.into(), &(*p).into())).fold(f64::NEG_INFINITY, f64::max);
         assert!(w.support >= exact, "{what}: support {:e} below the exact {exact:e}", w.support);
         // The computed value is at most `zero_support` (1e-12 N); the allowance is small.
         assert!(w.support <= 1e-12 + POINT_ROUNDING * 10.0, "{what}: {w:?}");
