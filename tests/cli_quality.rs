@@ -37,6 +37,34 @@ fn bundled_example_verdicts() {
     assert!(lines[1].upper <= 3.0 / 5f64.sqrt() + 1e-9, "{:?}", lines[1]);
 }
 
+/// A not-force-closure line carries its proof: a unit direction along which the grasp's
+/// own wrench space (the file's μ, reference and λ) reaches no further than `upper`;
+/// other lines carry none, and the JSON writes the field only where there is one.
+#[test]
+fn a_not_force_closure_line_carries_its_witness() {
+    use wrench::Support;
+    let input = example();
+    let lines = evaluate(&input, &QualityOptions::default()).unwrap();
+    for l in &lines {
+        let json = serde_json::to_value(l).unwrap();
+        match l.verdict {
+            cli::Verdict::NotForceClosure => {
+                let u = grasp::Wrench::from(l.witness.expect("a witness"));
+                assert!((u.norm() - 1.0).abs() < 1e-9, "{l:?}");
+                let p = cli::prepare(&input, l.index).unwrap();
+                let gws = wrench::GraspWrenchSpace::new(&p.grasp, p.friction, &p.reference);
+                let (h, _) = gws.support(&u);
+                assert!(h <= l.upper && l.upper <= 1e-12, "{l:?}: support {h:e} along the witness");
+                assert_eq!(json["witness"].as_array().map(|a| a.len()), Some(6), "{json}");
+            }
+            _ => {
+                assert!(l.witness.is_none() && json.get("witness").is_none(), "{json}");
+            }
+        }
+    }
+    assert_eq!(lines.iter().filter(|l| l.witness.is_some()).count(), 2);
+}
+
 #[test]
 fn output_line_has_the_documented_fields() {
     let lines = evaluate(&example(), &QualityOptions::default()).unwrap();

@@ -455,6 +455,14 @@ pub struct QualityLine {
     /// For a task TWS: the index of the weakest task wrench.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub worst_task: Option<usize>,
+    /// For `not_force_closure` from the sphere or OWS ellipsoid measures: the proof, a
+    /// unit direction `u = (u_f, u_τ)` in the space of `(f, τ/λ)` along which no wrench
+    /// of the grasp reaches beyond `upper`; torques are about the measure's reference
+    /// point and over its torque length λ (the file's for the sphere TWS, the object's
+    /// for the OWS). The grasp cannot resist the disturbance of force `−u_f` and torque
+    /// `−λ u_τ`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub witness: Option<[f64; 6]>,
     /// Wall time of the evaluation, in µs.
     pub micros: f64,
 }
@@ -656,6 +664,10 @@ fn report_line(index: usize, r: &grasp::QualityReport, config: &QualityConfig) -
         vertices: r.n_vertices,
         facets: r.n_facets,
         worst_task: None,
+        witness: match r.quality {
+            Quality::NotForceClosure(w) => Some(w.direction.into()),
+            _ => None,
+        },
         micros: 0.0,
     }
 }
@@ -680,6 +692,7 @@ fn task_line(index: usize, t: &wrench::TaskQuality, config: &QualityConfig) -> Q
         vertices: t.n_vertices,
         facets: t.n_facets,
         worst_task: Some(t.worst),
+        witness: None,
         micros: 0.0,
     }
 }
