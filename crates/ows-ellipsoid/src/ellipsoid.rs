@@ -117,15 +117,10 @@ pub fn ows_quality(
     let initial: Vec<Wrench> =
         gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm).iter().map(|w| l * w).collect();
     let center = l * ellipsoid.center();
-    let mut report = wrench::ball_quality(&Mapped::new(&gws, l), initial, &center, config)?;
+    let mapped = Mapped::new(&gws, l);
+    let mut report = wrench::ball_quality(&mapped, initial, &center, config)?;
     if let grasp::Quality::NotForceClosure(w) = &mut report.quality {
-        // A direction `u` of the mapped set with `u·L w ≤ s` over the GWS is the
-        // direction `Lᵀu` of the GWS itself, with its support scaled alike.
-        let back = l.transpose() * w.direction;
-        let length = back.norm();
-        if length > 0.0 && length.is_finite() {
-            *w = grasp::Witness { direction: back / length, support: w.support / length };
-        }
+        *w = mapped.unmap_witness(w);
     }
     Ok(report)
 }

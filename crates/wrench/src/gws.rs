@@ -3,7 +3,7 @@
 
 use crate::Error;
 use crate::cone::{ContactCone, EdgeConvention};
-use grasp::{Friction, Grasp, TorqueReference, Wrench};
+use grasp::{Friction, Grasp, TorqueReference, Witness, Wrench};
 
 /// A convex set in wrench space, known through its support function.
 pub trait Support {
@@ -186,6 +186,20 @@ impl<S: Support> Mapped<S> {
     /// The map `L`.
     pub fn map(&self) -> &nalgebra::Matrix6<f64> {
         &self.map
+    }
+
+    /// A witness of `L·inner` as one of `inner`: `u·L w ≤ s` over `inner` is
+    /// `(Lᵀu)·w ≤ s`, so the direction is `Lᵀu / ‖Lᵀu‖` with support `s / ‖Lᵀu‖`.
+    /// (`Lᵀu` is not zero for an invertible `L`; a witness it cannot map, for a map that
+    /// is not finite, is returned as it is.)
+    pub fn unmap_witness(&self, witness: &Witness) -> Witness {
+        let back = self.map.transpose() * witness.direction;
+        let length = back.norm();
+        if length > 0.0 && length.is_finite() {
+            Witness { direction: back / length, support: witness.support / length }
+        } else {
+            *witness
+        }
     }
 }
 

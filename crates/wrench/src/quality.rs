@@ -431,7 +431,7 @@ fn refine<S: Support>(
         };
         let support = if axes.is_some() { h / width } else { h };
         if support <= config.zero_support {
-            let witness = Witness { direction, support: (h + rounding) / width };
+            let witness = witness(direction, h / width, hull.largest_coordinate() / width);
             return Ok(report(Quality::NotForceClosure(witness), iteration, Some(&hull)));
         }
         upper = upper.min((h + rounding) / (width + u.dot(center)));
