@@ -105,12 +105,39 @@ fn baselines_are_ordered() {
     }
 }
 
+/// With the file's task wrenches, the verdicts are the sphere measure's: grasps 2 and 4
+/// cannot resist one of them, and say which, with a witness along which the grasp's own
+/// wrench space reaches no further than 10⁻¹² N (plus rounding) while that task wrench
+/// (its torque over λ) has a positive component, so its scale is at most `upper`.
+/// (Grasp 4, whose wrench space is six-dimensional with the origin on its boundary,
+/// was once left `undecided` with bounds [0, 2.4·10⁻¹³].)
 #[test]
 fn task_wrenches() {
-    let lines = evaluate(&example(), &QualityOptions { tws: Tws::Wrenches, ..QualityOptions::default() }).unwrap();
-    assert!(lines.iter().all(|l| l.worst_task.is_some()));
-    assert!(!lines[2].force_closure && !lines[4].force_closure);
-    assert!(lines[0].force_closure);
+    use wrench::Support;
+    let input = example();
+    let lines = evaluate(&input, &QualityOptions { tws: Tws::Wrenches, ..QualityOptions::default() }).unwrap();
+    let sphere = evaluate(&input, &QualityOptions::default()).unwrap();
+    let verdicts = |ls: &[cli::QualityLine]| ls.iter().map(|l| l.verdict).collect::<Vec<_>>();
+    assert_eq!(verdicts(&lines), verdicts(&sphere));
+    let tasks = input.task_wrenches.as_ref().expect("the example has task wrenches");
+    for l in &lines {
+        let worst = l.worst_task.expect("a task line names its weakest task");
+        assert!(l.converged && l.lower <= l.upper, "{l:?}");
+        match l.verdict {
+            cli::Verdict::NotForceClosure => {
+                let u = grasp::Wrench::from(l.witness.expect("a witness"));
+                let p = cli::prepare(&input, l.index).unwrap();
+                let gws = wrench::GraspWrenchSpace::new(&p.grasp, p.friction, &p.reference);
+                let (h, _) = gws.support(&u);
+                let lambda = p.reference.length();
+                let t = tasks[worst];
+                let t = grasp::Wrench::new(t[0], t[1], t[2], t[3] / lambda, t[4] / lambda, t[5] / lambda);
+                assert!((u.norm() - 1.0).abs() < 1e-9 && u.dot(&t) > 0.0, "{l:?}");
+                assert!(h <= 1e-12 && l.upper <= (h + 1e-12) / u.dot(&t), "{l:?}: support {h:e}");
+            }
+            _ => assert!(l.witness.is_none(), "{l:?}"),
+        }
+    }
 }
 
 fn error_of(text: &str) -> String {

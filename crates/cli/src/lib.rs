@@ -452,15 +452,19 @@ pub struct QualityLine {
     pub vertices: usize,
     /// Facets of the final hull.
     pub facets: usize,
-    /// For a task TWS: the index of the weakest task wrench.
+    /// For a task TWS: the index of the weakest task wrench (for `not_force_closure`,
+    /// the one the witness proves unresisted).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub worst_task: Option<usize>,
-    /// For `not_force_closure` from the sphere or OWS ellipsoid measures: the proof, a
-    /// unit direction `u = (u_f, u_τ)` in the space of `(f, τ/λ)` along which no wrench
-    /// of the grasp reaches beyond `upper`; torques are about the measure's reference
-    /// point and over its torque length λ (the file's for the sphere TWS, the object's
-    /// for the OWS). The grasp cannot resist the disturbance of force `−u_f` and torque
-    /// `−λ u_τ`.
+    /// For `not_force_closure`: the proof, a unit direction `u = (u_f, u_τ)` in the
+    /// space of `(f, τ/λ)` along which no wrench of the grasp reaches beyond 10⁻¹² N
+    /// plus its rounding allowance; torques are about the measure's reference point and
+    /// over its torque length λ (the file's for the sphere TWS and task wrenches, the
+    /// object's for the OWS). The grasp cannot resist the disturbance of force `−u_f`
+    /// and torque `−λ u_τ`. For the sphere and OWS ellipsoid measures that bound is
+    /// `upper`; for task wrenches, `u` has `u·t > 0` for the task wrench `worst_task`
+    /// (its torque over λ), which is therefore resisted only at a scale of at most
+    /// `upper`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub witness: Option<[f64; 6]>,
     /// Wall time of the evaluation, in µs.
@@ -474,8 +478,8 @@ pub enum Verdict {
     /// Force closure is proved (`lower > 0`); for task wrenches, every one of them can
     /// be resisted at a positive scale.
     ForceClosure,
-    /// Not force closure, proved by a direction the grasp cannot push along (or, for task
-    /// wrenches, `upper ≤ 0`).
+    /// Not force closure, proved by a direction the grasp cannot push along (for task
+    /// wrenches, one along which a task wrench has a positive component).
     NotForceClosure,
     /// Neither could be proved within the iteration budget.
     Undecided,
@@ -673,17 +677,14 @@ fn report_line(index: usize, r: &grasp::QualityReport, config: &QualityConfig) -
 }
 
 fn task_line(index: usize, t: &wrench::TaskQuality, config: &QualityConfig) -> QualityLine {
-    let resists = t.bounds.lower > 0.0;
-    let verdict = if resists {
-        Verdict::ForceClosure
-    } else if t.bounds.upper <= 0.0 {
-        Verdict::NotForceClosure
-    } else {
-        Verdict::Undecided
+    let verdict = match t.resists() {
+        Some(true) => Verdict::ForceClosure,
+        Some(false) => Verdict::NotForceClosure,
+        None => Verdict::Undecided,
     };
     QualityLine {
         index,
-        force_closure: resists,
+        force_closure: verdict == Verdict::ForceClosure,
         verdict,
         lower: t.bounds.lower,
         upper: t.bounds.upper,
@@ -691,8 +692,8 @@ fn task_line(index: usize, t: &wrench::TaskQuality, config: &QualityConfig) -> Q
         iterations: t.iterations,
         vertices: t.n_vertices,
         facets: t.n_facets,
-        worst_task: Some(t.worst),
-        witness: None,
+        worst_task: Some(t.unresisted.map_or(t.worst, |u| u.task)),
+        witness: t.unresisted.map(|u| u.witness.direction.into()),
         micros: 0.0,
     }
 }

@@ -164,6 +164,12 @@ impl SampledOws {
         &self.tasks
     }
 
+    /// The OWS's reference point and torque length, about which the grasp's torques are
+    /// taken.
+    pub fn reference(&self) -> &TorqueReference {
+        &self.reference
+    }
+
     /// Q_BF of `grasp` against the sampled OWS; torques about the OWS's reference. A
     /// grasp out of scale with its torque length is refused as in [`ows_quality`].
     pub fn quality(&self, grasp: &Grasp, friction: Friction, config: &QualityConfig) -> Result<TaskQuality, Error> {

@@ -262,7 +262,7 @@ fn any_finite_grasp_gets_a_consistent_ows_answer_or_a_typed_error() {
             _ => rng.random_range(-1.0..1.0) * 10f64.powi(rng.random_range(-spread..=spread)),
         }
     };
-    let (mut errors, mut nfc, mut fc, mut refused) = (0, 0, 0, 0);
+    let (mut errors, mut nfc, mut fc, mut refused, mut unresisted) = (0, 0, 0, 0, 0);
     for case in 0..600 {
         let (scale, spread) =
             if rng.random_bool(0.8) { (0.05, 0) } else { (10f64.powi(rng.random_range(-300..=300)), 4) };
@@ -324,10 +324,27 @@ fn any_finite_grasp_gets_a_consistent_ows_answer_or_a_typed_error() {
                             "{what}: {t:?}"
                         );
                     }
+                    if let Some(wrench::Unresisted { task, witness: w }) = t.unresisted {
+                        // A witness of the grasp's own wrench space about the OWS's
+                        // reference, along which the unresisted task wrench points out.
+                        let reference = sampled.reference();
+                        let gws = wrench::GraspWrenchSpace::new(&grasp, friction, reference);
+                        let radius: f64 =
+                            grasp.contacts().iter().map(|c| 1.0 + 3.0 * reference.lever(&c.point()).amax()).sum();
+                        let (h, _) = wrench::Support::support(&gws, &w.direction);
+                        assert!(w.direction.dot(&sampled.tasks()[task]) > 0.0, "{what}: {t:?}");
+                        assert!(h <= w.support + wrench::POINT_ROUNDING * radius, "{what}: {t:?}, support {h:e}");
+                        unresisted += 1;
+                    }
                 }
             }
         }
     }
-    println!("{errors} errors, {nfc} not force closure, {fc} force closure, {refused} refused");
-    assert!(errors >= 20 && nfc >= 50 && fc >= 50 && refused >= 5, "{errors} {nfc} {fc} {refused}");
+    println!(
+        "{errors} errors, {nfc} not force closure, {fc} force closure, {refused} refused, {unresisted} unresisted"
+    );
+    assert!(
+        errors >= 20 && nfc >= 50 && fc >= 50 && refused >= 5 && unresisted >= 10,
+        "{errors} {nfc} {fc} {refused} {unresisted}"
+    );
 }

@@ -32,8 +32,8 @@ pub use gws::{
     minkowski_points, union_points,
 };
 pub use quality::{
-    Goal, POINT_ROUNDING, POLYTOPE_REL_TOL, QualityConfig, Step, TaskQuality, ball_quality, ball_quality_traced,
-    full_hull_quality, sphere_quality, task_quality,
+    Goal, POINT_ROUNDING, POLYTOPE_REL_TOL, QualityConfig, Step, TaskQuality, Unresisted, ball_quality,
+    ball_quality_traced, full_hull_quality, sphere_quality, task_quality,
 };
 
 use grasp::{Bounds, Friction, Grasp, Quality, QualityEvaluator, QualityReport, TorqueReference, Wrench};

@@ -472,12 +472,54 @@ pub struct TaskQuality {
     pub worst: usize,
     /// Per task wrench, certified bounds on its `s_j`.
     pub per_task: Vec<Bounds>,
+    /// The proof that a task wrench cannot be resisted, when one was found.
+    pub unresisted: Option<Unresisted>,
     /// Refinement steps.
     pub iterations: usize,
     /// Vertices of the final inner hull.
     pub n_vertices: usize,
     /// Facets of the final inner hull.
     pub n_facets: usize,
+}
+
+impl TaskQuality {
+    /// Whether the grasp resists every task wrench: `Some(false)` with a proof in
+    /// [`TaskQuality::unresisted`], `Some(true)` when the certified `lower` is positive,
+    /// and `None` (undecided) otherwise.
+    pub fn resists(&self) -> Option<bool> {
+        if self.unresisted.is_some() {
+            Some(false)
+        } else if self.bounds.lower > 0.0 {
+            Some(true)
+        } else {
+            None
+        }
+    }
+}
+
+/// The evidence that task wrench `t_task` cannot be resisted: along
+/// `witness.direction` (a unit `u` with `u·t_task > 0`) the set reaches at most
+/// `witness.support`, a certified bound, so `s_task ≤ witness.support / (u·t_task)`.
+///
+/// It is given where the computed support makes the largest wrench `s·t_task` the grasp
+/// can apply at most [`QualityConfig::zero_support`] in size (N): as for the sphere
+/// measure, such a support counts as zero.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unresisted {
+    /// The index of the task wrench.
+    pub task: usize,
+    /// The direction and its certified support, in the grasp's own wrench space.
+    pub witness: Witness,
+}
+
+/// The certified bound `s ≤ (h + r)/(u·t)` on a task scale from a support value `h`
+/// along `u` (rounding `r`), with `u·t` taken at its least after its own rounding
+/// ([`POINT_ROUNDING`] of `Σ|u_i t_i|`); and
+/// whether the computed values prove the task wrench unresisted (see [`Unresisted`]):
+/// `h ≤ zero_support·(u·t)/‖t‖`. `None` where `u·t` may not be positive.
+fn task_limit(u: &Wrench, h: f64, rounding: f64, t: &Wrench, norm: f64, zero_support: f64) -> Option<(f64, bool)> {
+    let along = u.dot(t) - POINT_ROUNDING * u.abs().dot(&t.abs());
+    (along > 0.0).then(|| ((h + rounding) / along, h * norm <= zero_support * along))
 }
 
 /// Computes [`TaskQuality`] by ray shooting against the inner hull, refining the ray of
@@ -503,38 +545,56 @@ pub fn task_quality<S: Support>(
         }
     }
     let n = tasks.len();
+    let norms: Vec<f64> = tasks.iter().map(|t| t.norm()).collect();
     let mut per_task = vec![Bounds { lower: 0.0, upper: f64::INFINITY }; n];
-    if let Some(u) = null_direction(&initial, config.rank_tol)
-        && space.support(&u).0.max(space.support(&-u).0) <= config.zero_support
-    {
-        // The set lies in the hyperplane u·w = 0: a task wrench off it scales by 0 only.
-        // (A set only thin along u, reaching out both ways, goes to the hull.)
-        for (b, t) in per_task.iter_mut().zip(tasks) {
-            if u.dot(t).abs() > 1e-9 * t.norm() {
-                b.upper = 0.0;
+    if let Some(u) = null_direction(&initial, config.rank_tol) {
+        let ((hp, wp), (hm, wm)) = (space.support(&u), space.support(&-u));
+        if hp.max(hm) <= config.zero_support {
+            // The set lies in the hyperplane u·w = 0, to `zero_support`: a task wrench off
+            // it scales by next to nothing, one in it is left at the trivial bounds. (A
+            // set only thin along u, reaching out both ways, goes to the hull.)
+            let rounding = POINT_ROUNDING * initial.iter().chain([&wp, &wm]).map(|w| w.amax()).fold(0.0, f64::max);
+            let mut unresisted: Option<(f64, Unresisted)> = None;
+            for (j, (b, t)) in per_task.iter_mut().zip(tasks).enumerate() {
+                for (direction, h) in [(u, hp), (-u, hm)] {
+                    if let Some((limit, zero)) = task_limit(&direction, h, rounding, t, norms[j], config.zero_support) {
+                        b.upper = limit;
+                        if zero && unresisted.is_none_or(|(least, _)| limit < least) {
+                            let witness = Witness { direction, support: h + rounding };
+                            unresisted = Some((limit, Unresisted { task: j, witness }));
+                        }
+                    }
+                }
             }
+            return Ok(TaskQuality { unresisted: unresisted.map(|u| u.1), ..finish_task(per_task, 0, None) });
         }
-        return Ok(finish_task(per_task, 0, None));
     }
     // The scale `s` of a task wrench is the same for the set and task mapped by one
     // linear map: where the blocks are far apart in scale, the hull is built on balanced
     // coordinates (see `balance`).
     match balance(&initial, config.balance_limit) {
-        None => shoot(space, initial, tasks, per_task, config),
+        None => shoot(space, initial, tasks, &norms, per_task, config),
         Some(axes) => {
             let map = Matrix6::from_diagonal(&Wrench::from(axes));
             let initial = initial.iter().map(|w| map * w).collect();
             let tasks: Vec<Wrench> = tasks.iter().map(|t| map * t).collect();
-            shoot(&Mapped::new(space, map), initial, &tasks, per_task, config)
+            let mapped = Mapped::new(space, map);
+            let mut q = shoot(&mapped, initial, &tasks, &norms, per_task, config)?;
+            if let Some(u) = &mut q.unresisted {
+                u.witness = mapped.unmap_witness(&u.witness);
+            }
+            Ok(q)
         }
     }
 }
 
-/// The ray-shooting loop of [`task_quality`], from the trivial bounds `per_task`.
+/// The ray-shooting loop of [`task_quality`], from the trivial bounds `per_task`;
+/// `norms` are the task wrenches' lengths before any map.
 fn shoot<S: Support>(
     space: &S,
     initial: Vec<Wrench>,
     tasks: &[Wrench],
+    norms: &[f64],
     mut per_task: Vec<Bounds>,
     config: &QualityConfig,
 ) -> Result<TaskQuality, Error> {
@@ -563,6 +623,8 @@ fn shoot<S: Support>(
     // The version at which every task's lower bound was last taken from a scan of all
     // facets (0: never).
     let mut certified_at = 0u64;
+    // The proof that a task is not resisted with the smallest bound on its scale.
+    let mut unresisted: Option<(f64, Unresisted)> = None;
     let mut iteration = 0;
     loop {
         let lower = per_task.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
@@ -636,12 +698,24 @@ fn shoot<S: Support>(
         let u = from_array(&normal);
         let (h, w) = space.support(&u);
         let b = &mut per_task[j];
-        // `s·(u·t) ≤ h(u)`, with the rounding of the support value.
-        let rounding = POINT_ROUNDING * hull.largest_coordinate();
-        b.upper = b.upper.min((h + rounding) / u.dot(&tasks[j]));
+        // `s·(u·t) ≤ h(u)`, with the rounding of the support value and of `u·t`.
+        let rounding = POINT_ROUNDING * hull.largest_coordinate().max(w.amax());
+        let limit = task_limit(&u, h, rounding, &tasks[j], norms[j], config.zero_support);
+        if let Some((limit, _)) = limit {
+            b.upper = b.upper.min(limit);
+        }
         if b.upper < b.lower {
             // Rounding: the exit facet is as far out as the set reaches.
             b.lower = b.upper;
+        }
+        if let Some((limit, true)) = limit {
+            // The grasp pushes along `u` with next to nothing: the task is not resisted.
+            if unresisted.is_none_or(|(least, _)| limit < least) {
+                unresisted =
+                    Some((limit, Unresisted { task: j, witness: Witness { direction: u, support: h + rounding } }));
+            }
+            done[j] = true;
+            continue;
         }
         if config.converged(b.lower, b.upper) {
             done[j] = true;
@@ -668,7 +742,7 @@ fn shoot<S: Support>(
             Err(e) => return Err(Error::Hull(e)),
         }
     }
-    Ok(finish_task(per_task, iteration, Some(&hull)))
+    Ok(TaskQuality { unresisted: unresisted.map(|u| u.1), ..finish_task(per_task, iteration, Some(&hull)) })
 }
 
 /// Where the ray `s·t` (s ≥ 0) leaves the hull, from [`ray_exit`].
@@ -677,8 +751,9 @@ struct RayExit {
     normal: [f64; 6],
     id: usize,
     /// A certified lower bound on the ray's exit `s`: the smallest `(b − slack)/(n·t)`
-    /// over the facets scanned that face the ray. The ray leaves through one of them,
-    /// at a point `x` of its simplex with `n·x ≥ b − slack`.
+    /// over the facets scanned that face the ray, with `n·t` rounded up by its own
+    /// rounding. The ray leaves through one of them, at a point `x` of its simplex with
+    /// `n·x ≥ b − slack`.
     certified: f64,
 }
 
@@ -696,13 +771,16 @@ fn ray_exits<'a>(
 ) -> Vec<Option<RayExit>> {
     let mut best: Vec<Option<(f64, [f64; 6], usize)>> = vec![None; rays.len()];
     let mut certified = vec![f64::INFINITY; rays.len()];
+    // What `n·t` rounds by, for a unit `n`.
+    let dot_rounding: Vec<f64> =
+        rays.iter().map(|t| POINT_ROUNDING * t.iter().fold(0.0f64, |m, x| m.max(x.abs()))).collect();
     for f in facets {
         let (b, cb) = (f.offset.max(0.0), (f.offset - slack).max(0.0));
-        for ((t, best), certified) in rays.iter().zip(&mut best).zip(&mut certified) {
+        for (((t, best), certified), r) in rays.iter().zip(&mut best).zip(&mut certified).zip(&dot_rounding) {
             let nt: f64 = (0..6).map(|k| f.normal[k] * t[k]).sum();
             if nt > 0.0 {
                 let s = b / nt;
-                *certified = certified.min(cb / nt);
+                *certified = certified.min(cb / (nt + r));
                 if best.is_none_or(|x| s < x.0) {
                     *best = Some((s, *f.normal, f.id));
                 }
@@ -723,6 +801,7 @@ fn finish_task(per_task: Vec<Bounds>, iterations: usize, hull: Option<&ConvexHul
         bounds: Bounds { lower, upper },
         worst,
         per_task,
+        unresisted: None,
         iterations,
         n_vertices: hull.map_or(0, |h| h.n_vertices()),
         n_facets: hull.map_or(0, |h| h.n_facets()),

@@ -888,6 +888,7 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
         }
     };
     let (mut errors, mut nfc, mut fc, mut undecided, mut refused, mut tasks_checked) = (0, 0, 0, 0, 0, 0);
+    let mut unresisted = 0;
     for case in 0..3000 {
         let scale = 10f64.powi(rng.random_range(-300..=300));
         let spread = if rng.random_bool(0.9) { rng.random_range(0..=4) } else { 300 };
@@ -915,6 +916,8 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
         let friction = mu(10f64.powf(rng.random_range(-6.0..6.0)));
         let eval = SphereEvaluator::new(friction, reference, method).unwrap();
         let what = format!("case {case}: {grasp:?}, λ {lambda:e}, {friction:?}, {method:?}");
+        // The task measure's verdict: a grasp proved force closure resists every task.
+        let mut task_verdict = None;
         if method == Method::Exact && rng.random_bool(0.3) {
             // The task measure on the same grasp, as `grasp quality --tws wrenches` runs it.
             let tasks: Vec<Wrench> =
@@ -930,6 +933,21 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
                     for b in t.per_task.iter().chain([&t.bounds]) {
                         assert!(b.lower.is_finite() && b.lower >= 0.0 && b.lower <= b.upper, "{what}: {t:?}");
                     }
+                    if let Some(Unresisted { task, witness: w }) = t.unresisted {
+                        // A witness of the grasp's own wrench space, with `u·t > 0`.
+                        let (u, tt) = (w.direction, tasks[task]);
+                        assert!((u.norm() - 1.0).abs() < 1e-9 && u.dot(&tt) > 0.0, "{what}: {t:?}");
+                        let radius: f64 =
+                            grasp.contacts().iter().map(|c| 1.0 + 3.0 * c.point().coords.amax() / lambda).sum();
+                        let (h, _) = gws.support(&u);
+                        assert!(h <= w.support + quality::POINT_ROUNDING * radius, "{what}: {t:?}, support {h:e}");
+                        assert!(
+                            t.per_task[task].upper <= w.support / u.dot(&tt) * (1.0 + 1e-9),
+                            "{what}: {t:?}, tasks {tasks:?}"
+                        );
+                        unresisted += 1;
+                    }
+                    task_verdict = t.resists();
                     tasks_checked += 1;
                 }
             }
@@ -955,6 +973,7 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
                     assert!(b.lower.is_finite() && b.lower >= 0.0 && b.lower <= b.upper, "{what}: {r:?}");
                     if r.quality.is_force_closure() {
                         assert!(b.lower > quality::DEFAULT_ZERO_SUPPORT, "{what}: {r:?}");
+                        assert_ne!(task_verdict, Some(false), "{what}: {r:?}");
                         fc += 1;
                     } else {
                         undecided += 1;
@@ -965,12 +984,12 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
     }
     println!(
         "{errors} errors, {nfc} not force closure, {fc} force closure, {undecided} undecided, {refused} refused; \
-         {tasks_checked} task measures"
+         {tasks_checked} task measures, {unresisted} with a task proved unresisted"
     );
     // Every kind of answer was met, so the checks above were exercised.
     assert!(
-        errors >= 50 && nfc >= 50 && fc >= 50 && refused >= 10 && tasks_checked >= 50,
-        "{errors} {nfc} {fc} {refused}"
+        errors >= 50 && nfc >= 50 && fc >= 50 && refused >= 10 && tasks_checked >= 50 && unresisted >= 10,
+        "{errors} {nfc} {fc} {refused} {unresisted}"
     );
 }
 
@@ -1157,4 +1176,55 @@ fn a_witness_support_bounds_the_support_computed_exactly() {
         }
     }
     assert!(witnesses >= 600, "{witnesses} witnesses");
+}
+
+/// A task wrench the grasp cannot push along at all is proved unresisted, with a
+/// witness along which the grasp's own GWS (not a mapped one) reaches at most the
+/// witness's support, and a certified bound `s ≤ support/(u·t)` on that task's scale:
+/// for a full-rank GWS with the origin on its boundary (found by the ray loop), for a
+/// GWS in a hyperplane (the rank shortcut), and with balanced coordinates (torque length
+/// 100 m, so the witness is mapped back). A force-closure grasp resists every task.
+#[test]
+fn a_task_the_grasp_cannot_push_along_is_proved_unresisted() {
+    let r = RADIUS;
+    let (s, z) = (30f64.to_radians().sin(), 30f64.to_radians().cos());
+    // Four fingers on the upper cap: every force points down, none can push up.
+    let cap = Grasp::new(
+        (0..4)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::FRAC_PI_2;
+                let n = [s * a.cos(), s * a.sin(), z];
+                c(n.map(|x| x * r), n)
+            })
+            .collect(),
+    )
+    .unwrap();
+    // Two antipodal fingers: no torque about their line.
+    let pinch = Grasp::new(vec![c([r, 0.0, 0.0], [1.0, 0.0, 0.0]), c([-r, 0.0, 0.0], [-1.0, 0.0, 0.0])]).unwrap();
+    let tasks: Vec<Wrench> = (0..12).map(|i| Wrench::ith(i % 6, if i < 6 { 1.0 } else { -1.0 })).collect();
+    let cfg = QualityConfig::default();
+    for (name, grasp, length) in [("cap", &cap, r), ("pinch", &pinch, r), ("cap, λ = 100 m", &cap, 100.0)] {
+        let gws = GraspWrenchSpace::new(grasp, mu(0.5), &TorqueReference::new([0.0; 3], length).unwrap());
+        let initial = gws.edge_wrenches(4, EdgeConvention::UnitNorm);
+        let tq = task_quality(&gws, initial, &tasks, &cfg).unwrap();
+        assert_eq!(tq.resists(), Some(false), "{name}: {tq:?}");
+        let Some(Unresisted { task, witness }) = tq.unresisted else { unreachable!() };
+        let (u, t) = (witness.direction, tasks[task]);
+        assert!((u.norm() - 1.0).abs() < 1e-12, "{name}: {u:?}");
+        assert!(u.dot(&t) > 0.0, "{name}: u·t = {}", u.dot(&t));
+        let (_, point) = gws.support(&u);
+        let exact = hull::dot2(&u.into(), &point.into());
+        assert!(exact <= witness.support && witness.support <= 1e-12, "{name}: support {exact:e}, {witness:?}");
+        let b = tq.per_task[task];
+        assert!(b.lower <= b.upper && b.upper <= witness.support / u.dot(&t) * (1.0 + 1e-9), "{name}: {b:?}");
+        // The largest wrench along the task the grasp can apply: zero, to tolerance.
+        assert!(b.upper * t.norm() <= 2e-12, "{name}: {b:?}");
+        assert!(tq.bounds.upper <= b.upper && tq.bounds.lower <= tq.bounds.upper, "{name}: {:?}", tq.bounds);
+    }
+    let s = r / 3f64.sqrt();
+    let dirs = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]];
+    let tetrahedral = Grasp::new(dirs.iter().map(|d| c(d.map(|x| x * s), *d)).collect()).unwrap();
+    let gws = GraspWrenchSpace::new(&tetrahedral, mu(0.5), &reference());
+    let tq = task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &tasks, &cfg).unwrap();
+    assert_eq!((tq.resists(), tq.unresisted), (Some(true), None), "{tq:?}");
 }
