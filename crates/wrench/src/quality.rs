@@ -629,7 +629,8 @@ fn shoot<S: Support>(
     loop {
         let lower = per_task.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
         let upper = per_task.iter().map(|b| b.upper).fold(f64::INFINITY, f64::min);
-        let settled = upper.is_finite() && config.converged(lower, upper);
+        // A task proved unresisted settles the measure: Q is at most its scale.
+        let settled = unresisted.is_some() || (upper.is_finite() && config.converged(lower, upper));
         // Work on the task wrench with the smallest lower bound that can still improve.
         let next = (iteration < config.max_iterations && !settled)
             .then(|| (0..n).filter(|&j| !done[j]).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower)))
