@@ -260,3 +260,21 @@ fn threads_keep_the_files_order_and_its_first_error() {
         assert_eq!(seen, (0..17).collect::<Vec<_>>(), "{threads} threads");
     }
 }
+
+/// Two antipodal fingers (a parallel-jaw pinch) cannot resist a torque about their line,
+/// but they can hold an object against gravity: with that task wrench alone the line
+/// says so, with Q bracketing the closed form `2μ/√(1+μ²)` (it was `undecided` with
+/// bounds [0, ∞) while a GWS of rank 5 had no task measure in its span).
+#[test]
+fn a_pinch_lifts_its_closed_form_against_gravity() {
+    let text = r#"{"mu":0.5,"torque_length":0.05,
+        "grasps":[{"contacts":[{"point":[0.05,0,0],"normal":[1,0,0]},{"point":[-0.05,0,0],"normal":[-1,0,0]}]}],
+        "task_wrenches":[[0,0,-1,0,0,0]]}"#;
+    let input = QualityInput::parse(text).unwrap();
+    let lines = evaluate(&input, &QualityOptions { tws: Tws::Wrenches, ..QualityOptions::default() }).unwrap();
+    let exact = 1.0 / 1.25f64.sqrt();
+    let l = &lines[0];
+    assert!(l.force_closure && l.converged && l.lower <= exact && exact <= l.upper, "{l:?}");
+    let sphere = evaluate(&input, &QualityOptions::default()).unwrap();
+    assert_eq!(sphere[0].verdict, cli::Verdict::NotForceClosure);
+}

@@ -32,7 +32,7 @@ pub use gws::{
     minkowski_points, union_points,
 };
 pub use quality::{
-    Goal, POINT_ROUNDING, POLYTOPE_REL_TOL, QualityConfig, Step, TaskQuality, Unresisted, ball_quality,
+    Goal, HYPERPLANE_TOL, POINT_ROUNDING, POLYTOPE_REL_TOL, QualityConfig, Step, TaskQuality, Unresisted, ball_quality,
     ball_quality_traced, full_hull_quality, sphere_quality, task_quality,
 };
 

@@ -33,6 +33,12 @@ pub const DEFAULT_BALANCE_LIMIT: f64 = 100.0;
 /// support point of `k` contacts (one unit force per cone, its wrench, and their sum) by
 /// a few tens of `ε` of the set's radius.
 pub const POINT_ROUNDING: f64 = 256.0 * f64::EPSILON;
+/// A task wrench `t` with `|u·t| ≤ HYPERPLANE_TOL · ‖t‖` counts as lying in the
+/// hyperplane `u·w = 0` of a set of rank 5 (dimensionless, the sine of the angle): the
+/// computed null direction `u` of the set is itself only accurate to about
+/// `ε · λ_max/λ_2` (the eigenvalues of `Σ w wᵀ`), so a smaller `u·t` does not tell the
+/// task wrench off the hyperplane. Such a task wrench is measured in the hyperplane.
+pub const HYPERPLANE_TOL: f64 = 1e-9;
 /// The relative tolerance to which a polytope's measure (the L∞ baseline) is refined:
 /// its vertices are finitely many, so the bounds meet, up to the rounding that certified
 /// bounds allow for (about 10⁻¹² of the largest coordinate, [`ConvexHull::offset_slack`]).
@@ -544,42 +550,41 @@ pub fn task_quality<S: Support>(
             return Err(Error::ZeroTask { index });
         }
     }
-    let n = tasks.len();
+    task_quality_in(space, initial, tasks, config, &[])
+}
+
+/// [`task_quality`] on a set thickened along the orthonormal directions `thick` (see
+/// [`in_hyperplane`]), or on the set itself when there are none.
+fn task_quality_in<S: Support>(
+    space: &S,
+    initial: Vec<Wrench>,
+    tasks: &[Wrench],
+    config: &QualityConfig,
+    thick: &[Wrench],
+) -> Result<TaskQuality, Error> {
     let norms: Vec<f64> = tasks.iter().map(|t| t.norm()).collect();
-    let mut per_task = vec![Bounds { lower: 0.0, upper: f64::INFINITY }; n];
+    let per_task = vec![Bounds { lower: 0.0, upper: f64::INFINITY }; tasks.len()];
     if let Some(u) = null_direction(&initial, config.rank_tol) {
         let ((hp, wp), (hm, wm)) = (space.support(&u), space.support(&-u));
         if hp.max(hm) <= config.zero_support {
-            // The set lies in the hyperplane u·w = 0, to `zero_support`: a task wrench off
-            // it scales by next to nothing, one in it is left at the trivial bounds. (A
-            // set only thin along u, reaching out both ways, goes to the hull.)
-            let rounding = POINT_ROUNDING * initial.iter().chain([&wp, &wm]).map(|w| w.amax()).fold(0.0, f64::max);
-            let mut unresisted: Option<(f64, Unresisted)> = None;
-            for (j, (b, t)) in per_task.iter_mut().zip(tasks).enumerate() {
-                for (direction, h) in [(u, hp), (-u, hm)] {
-                    if let Some((limit, zero)) = task_limit(&direction, h, rounding, t, norms[j], config.zero_support) {
-                        b.upper = limit;
-                        if zero && unresisted.is_none_or(|(least, _)| limit < least) {
-                            let witness = Witness { direction, support: h + rounding };
-                            unresisted = Some((limit, Unresisted { task: j, witness }));
-                        }
-                    }
-                }
-            }
-            return Ok(TaskQuality { unresisted: unresisted.map(|u| u.1), ..finish_task(per_task, 0, None) });
+            return in_hyperplane(space, initial, tasks, u, [(hp, wp), (hm, wm)], config, thick);
         }
     }
     // The scale `s` of a task wrench is the same for the set and task mapped by one
     // linear map: where the blocks are far apart in scale, the hull is built on balanced
     // coordinates (see `balance`).
     match balance(&initial, config.balance_limit) {
-        None => shoot(space, initial, tasks, &norms, per_task, config),
+        None => shoot(space, initial, tasks, &norms, per_task, config, &|v| flatten(v, thick)),
         Some(axes) => {
             let map = Matrix6::from_diagonal(&Wrench::from(axes));
             let initial = initial.iter().map(|w| map * w).collect();
             let tasks: Vec<Wrench> = tasks.iter().map(|t| map * t).collect();
             let mapped = Mapped::new(space, map);
-            let mut q = shoot(&mapped, initial, &tasks, &norms, per_task, config)?;
+            // A mapped direction `v` is `D v` before the map, flattened there.
+            let inverse = Wrench::from(axes.map(|a| 1.0 / a));
+            let sharpen =
+                |v: &Wrench| if thick.is_empty() { *v } else { flatten(&(map * v), thick).component_mul(&inverse) };
+            let mut q = shoot(&mapped, initial, &tasks, &norms, per_task, config, &sharpen)?;
             if let Some(u) = &mut q.unresisted {
                 u.witness = mapped.unmap_witness(&u.witness);
             }
@@ -588,8 +593,144 @@ pub fn task_quality<S: Support>(
     }
 }
 
+/// `v` with its components along the orthonormal directions `thick` taken out.
+fn flatten(v: &Wrench, thick: &[Wrench]) -> Wrench {
+    thick.iter().fold(*v, |v, d| v - d * d.dot(&v))
+}
+
+/// [`task_quality`] for a set that lies in the hyperplane `u·w = 0`, to `zero_support`
+/// (`support` along `u` and `−u`, with their points). A task wrench off the hyperplane
+/// is bounded by the set's support along `±u`, and proved unresisted where that makes
+/// the wrench the grasp can apply along it at most `zero_support`. The task wrenches in
+/// it (to [`HYPERPLANE_TOL`]) are measured on `set + [−a, a]·u`, full-dimensional along
+/// `u`, with `a` the largest starting point's length: `s·t = g + c·u` with `g` in the
+/// set has `c = −u·g` there, so the value is the set's own when it lies in the
+/// hyperplane exactly, and that of its projection onto the hyperplane otherwise (which
+/// it lies within `zero_support` of). A set of lower rank is thickened again, one
+/// direction at a time.
+fn in_hyperplane<S: Support>(
+    space: &S,
+    mut initial: Vec<Wrench>,
+    tasks: &[Wrench],
+    u: Wrench,
+    support: [(f64, Wrench); 2],
+    config: &QualityConfig,
+    thick: &[Wrench],
+) -> Result<TaskQuality, Error> {
+    let [(hp, wp), (hm, wm)] = support;
+    let norms: Vec<f64> = tasks.iter().map(|t| t.norm()).collect();
+    let rounding = POINT_ROUNDING * initial.iter().chain([&wp, &wm]).map(|w| w.amax()).fold(0.0, f64::max);
+    let mut per_task = vec![Bounds { lower: 0.0, upper: f64::INFINITY }; tasks.len()];
+    // The proof with the smallest bound on its task's scale.
+    let mut unresisted: Option<(f64, Unresisted)> = None;
+    let mut in_plane = Vec::new();
+    for (j, (b, t)) in per_task.iter_mut().zip(tasks).enumerate() {
+        if u.dot(t).abs() <= HYPERPLANE_TOL * norms[j] {
+            in_plane.push(j);
+            continue;
+        }
+        for (direction, h) in [(u, hp), (-u, hm)] {
+            if let Some((limit, zero)) = task_limit(&direction, h, rounding, t, norms[j], config.zero_support) {
+                b.upper = limit;
+                if zero && unresisted.is_none_or(|(least, _)| limit < least) {
+                    let witness = Witness { direction, support: h + rounding };
+                    unresisted = Some((limit, Unresisted { task: j, witness }));
+                }
+            }
+        }
+    }
+    let a = initial.iter().map(|w| w.norm()).fold(0.0, f64::max);
+    // `u` made orthogonal to the directions thickened already (it nearly is: they are
+    // in the span of the starting points).
+    let fresh = flatten(&u, thick);
+    let mut inner = None;
+    // A task off the hyperplane proved unresisted settles the measure already.
+    let open = unresisted.is_none() && !in_plane.is_empty();
+    if open && a > 0.0 && a.is_finite() && thick.len() < 6 && fresh.norm() > 0.5 {
+        let u = fresh.normalize();
+        initial.extend([u * a, -u * a]);
+        let sub: Vec<Wrench> = in_plane.iter().map(|&j| tasks[j]).collect();
+        let thick: Vec<Wrench> = thick.iter().copied().chain([u]).collect();
+        let q = task_quality_in(&Thickened { inner: space, u, a }, initial, &sub, config, &thick)?;
+        for (k, &j) in in_plane.iter().enumerate() {
+            per_task[j] = q.per_task[k];
+        }
+        // A witness of the thickened set is one of the set, which it contains.
+        if let Some(r) = q.unresisted {
+            let limit = q.per_task[r.task].upper;
+            if unresisted.is_none_or(|(least, _)| limit < least) {
+                unresisted = Some((limit, Unresisted { task: in_plane[r.task], ..r }));
+            }
+        }
+        inner = Some((q.iterations, q.n_vertices, q.n_facets));
+    }
+    let (iterations, n_vertices, n_facets) = inner.unwrap_or((0, 0, 0));
+    Ok(TaskQuality {
+        unresisted: unresisted.map(|u| u.1),
+        n_vertices,
+        n_facets,
+        ..finish_task(per_task, iterations, None)
+    })
+}
+
+/// `inner + [−a, a]·u`, for [`in_hyperplane`].
+struct Thickened<'a> {
+    inner: &'a dyn Support,
+    u: Wrench,
+    a: f64,
+}
+
+impl Support for Thickened<'_> {
+    fn support(&self, v: &Wrench) -> (f64, Wrench) {
+        let (h, w) = self.inner.support(v);
+        let along = self.u.dot(v);
+        let side = if along >= 0.0 { self.a } else { -self.a };
+        (h + side * along, w + self.u * side)
+    }
+}
+
+/// A direction along which `space` does not reach out, to `zero_support`, while task
+/// wrench `t` has a positive component, found from a normal `u` with support point `w`
+/// by the steps `u − c·w` (sharpened), `c` from twice the support over `‖w‖²` growing
+/// 4 times a step, while `u·t` keeps at least half its value: the bound on `s` it gives
+/// (with the unresisted proof) and its witness.
+fn push_off<S: Support>(
+    space: &S,
+    (u, w): (Wrench, Wrench),
+    t: &Wrench,
+    norm: f64,
+    rounding: f64,
+    config: &QualityConfig,
+    sharpen: &dyn Fn(&Wrench) -> Wrench,
+) -> Option<((f64, bool), Witness)> {
+    let (along, reach) = (u.dot(t), w.norm_squared());
+    if !(along > 0.0 && reach > 0.0) {
+        return None;
+    }
+    let mut c = 2.0 * u.dot(&w).max(0.0) / reach;
+    for _ in 0..16 {
+        let d = sharpen(&(u - w * c));
+        if d.dot(t) <= 0.5 * along {
+            return None;
+        }
+        let (h, _) = space.support(&d);
+        if let Some(limit @ (_, true)) = task_limit(&d, h, rounding, t, norm, config.zero_support) {
+            return Some((limit, Witness { direction: d / d.norm(), support: (h + rounding) / d.norm() }));
+        }
+        c *= 4.0;
+    }
+    None
+}
+
+/// Whether a task's bounds are final: they meet the tolerance with the task resisted.
+fn settles(b: &Bounds, config: &QualityConfig) -> bool {
+    b.lower > 0.0 && config.converged(b.lower, b.upper)
+}
+
 /// The ray-shooting loop of [`task_quality`], from the trivial bounds `per_task`;
-/// `norms` are the task wrenches' lengths before any map.
+/// `norms` are the task wrenches' lengths before any map. `sharpen` takes a direction
+/// to one along which the set does not reach out by its thickening (the identity for a
+/// set not thickened): the witness of a task the set cannot resist is sought there.
 fn shoot<S: Support>(
     space: &S,
     initial: Vec<Wrench>,
@@ -597,6 +738,7 @@ fn shoot<S: Support>(
     norms: &[f64],
     mut per_task: Vec<Bounds>,
     config: &QualityConfig,
+    sharpen: &dyn Fn(&Wrench) -> Wrench,
 ) -> Result<TaskQuality, Error> {
     let n = tasks.len();
     let mut points = initial;
@@ -629,8 +771,10 @@ fn shoot<S: Support>(
     loop {
         let lower = per_task.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
         let upper = per_task.iter().map(|b| b.upper).fold(f64::INFINITY, f64::min);
-        // A task proved unresisted settles the measure: Q is at most its scale.
-        let settled = unresisted.is_some() || (upper.is_finite() && config.converged(lower, upper));
+        // A task proved unresisted settles the measure: Q is at most its scale. Bounds
+        // that meet at 0 without that proof settle nothing (as for the sphere measure,
+        // which goes on until the origin is proved inside or a witness is found).
+        let settled = unresisted.is_some() || (upper.is_finite() && lower > 0.0 && config.converged(lower, upper));
         // Work on the task wrench with the smallest lower bound that can still improve.
         let next = (iteration < config.max_iterations && !settled)
             .then(|| (0..n).filter(|&j| !done[j]).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower)))
@@ -654,7 +798,7 @@ fn shoot<S: Support>(
                 exit_of[k] = Some((exit.normal, exit.id, exit.certified <= 0.0));
                 seen[k] = version;
                 per_task[k].lower = exit.certified;
-                done[k] = stuck[k] || config.converged(per_task[k].lower, per_task[k].upper);
+                done[k] = stuck[k] || settles(&per_task[k], config);
             }
             certified_at = version;
             continue;
@@ -695,13 +839,40 @@ fn shoot<S: Support>(
             b.lower = b.lower.max(exit.certified);
             continue;
         }
-        let (normal, exit_id, _) = exit_of[j].expect("set when seen");
+        let (normal, exit_id, from_origin) = exit_of[j].expect("set when seen");
         let u = from_array(&normal);
         let (h, w) = space.support(&u);
         let b = &mut per_task[j];
         // `s·(u·t) ≤ h(u)`, with the rounding of the support value and of `u·t`.
         let rounding = POINT_ROUNDING * hull.largest_coordinate().max(w.amax());
-        let limit = task_limit(&u, h, rounding, &tasks[j], norms[j], config.zero_support);
+        let mut limit = task_limit(&u, h, rounding, &tasks[j], norms[j], config.zero_support);
+        let mut witness = Witness { direction: u, support: h + rounding };
+        // On a thickened set, a normal that leans along the thickening sees its far side;
+        // the same normal without that lean bounds `s` too, and may prove it zero.
+        let mut best = (u, w);
+        let v = sharpen(&u);
+        if v != u && v.norm() > 0.0 {
+            let (hv, wv) = space.support(&v);
+            let sharp = task_limit(&v, hv, rounding, &tasks[j], norms[j], config.zero_support);
+            if let Some(sharp) = sharp
+                && limit.is_none_or(|l| sharp.0 < l.0)
+            {
+                limit = Some(sharp);
+                witness = Witness { direction: v / v.norm(), support: (hv + rounding) / v.norm() };
+                best = (v, wv);
+            }
+        }
+        // A ray that leaves at the origin through a facet whose normal only nearly
+        // touches the set (a chord of a round cone through the origin) converges to the
+        // tangent, where the support is zero, without reaching it: push the normal off
+        // the point that still reaches out, by growing steps, for a direction the set
+        // does not reach along at all.
+        if from_origin
+            && let Some((_, false)) = limit
+            && let Some(pushed) = push_off(space, best, &tasks[j], norms[j], rounding, config, sharpen)
+        {
+            (limit, witness) = (Some(pushed.0), pushed.1);
+        }
         if let Some((limit, _)) = limit {
             b.upper = b.upper.min(limit);
         }
@@ -712,13 +883,12 @@ fn shoot<S: Support>(
         if let Some((limit, true)) = limit {
             // The grasp pushes along `u` with next to nothing: the task is not resisted.
             if unresisted.is_none_or(|(least, _)| limit < least) {
-                unresisted =
-                    Some((limit, Unresisted { task: j, witness: Witness { direction: u, support: h + rounding } }));
+                unresisted = Some((limit, Unresisted { task: j, witness }));
             }
             done[j] = true;
             continue;
         }
-        if config.converged(b.lower, b.upper) {
+        if settles(b, config) {
             done[j] = true;
             continue;
         }

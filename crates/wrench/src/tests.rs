@@ -1063,7 +1063,7 @@ fn balanced_coordinates_keep_the_measure_converging_at_every_lever_ratio() {
                     let what = format!("ratio {ratio:e}, case {case}, task {j}: {a:?} {b:?}");
                     assert!(a.lower <= b.upper * (1.0 + 1e-12) && b.lower <= a.upper * (1.0 + 1e-12), "{what}");
                 }
-                assert!(a.bounds.upper == 0.0 || balanced.converged(a.bounds.lower, a.bounds.upper), "{a:?}");
+                assert!(a.resists() == Some(false) || balanced.converged(a.bounds.lower, a.bounds.upper), "{a:?}");
             }
             let c = Wrench::new(0.3, 0.0, 0.0, 0.0, -0.2, 0.0);
             for center in [Wrench::zeros(), c] {
@@ -1227,4 +1227,48 @@ fn a_task_the_grasp_cannot_push_along_is_proved_unresisted() {
     let gws = GraspWrenchSpace::new(&tetrahedral, mu(0.5), &reference());
     let tq = task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &tasks, &cfg).unwrap();
     assert_eq!((tq.resists(), tq.unresisted), (Some(true), None), "{tq:?}");
+}
+
+/// A set of rank below 6 is measured in its own span for the task wrenches that lie in
+/// it, against closed forms: two antipodal fingers (rank 5) lift `2μ/√(1+μ²)` N with no
+/// torque, push 1 N along their line, and twist about an axis across it; one finger
+/// (rank 3) pushes a unit force anywhere in its cone. (These were left at the trivial
+/// bounds [0, ∞).) A task wrench off the span is still proved unresisted.
+#[test]
+fn a_set_in_a_hyperplane_is_measured_in_it() {
+    let r = RADIUS;
+    let pinch = Grasp::new(vec![c([r, 0.0, 0.0], [1.0, 0.0, 0.0]), c([-r, 0.0, 0.0], [-1.0, 0.0, 0.0])]).unwrap();
+    let finger = Grasp::new(vec![c([r, 0.0, 0.0], [1.0, 0.0, 0.0])]).unwrap();
+    let cfg = QualityConfig::default();
+    for m in [0.2f64, 0.5, 1.0, 2.0] {
+        let lift = 2.0 * m / (1.0 + m * m).sqrt();
+        let w = |f: [f64; 3], t: [f64; 3]| Wrench::new(f[0], f[1], f[2], t[0] / r, t[1] / r, t[2] / r);
+        // Torque about y, 0.01 N·m: opposite tangential forces of at most μ/√(1+μ²) N.
+        let cases = [
+            (&pinch, w([0.0, 0.0, -1.0], [0.0; 3]), lift),
+            (&pinch, w([1.0, 0.0, 0.0], [0.0; 3]), 1.0),
+            (&pinch, w([0.0; 3], [0.0, 0.01, 0.0]), lift * r / 0.01),
+            (&finger, w([-1.0, 0.1, 0.0], [0.0, 0.0, 0.1 * r]), 1.0 / 1.01f64.sqrt()),
+            (&finger, w([-2.0, 0.0, 0.0], [0.0; 3]), 0.5),
+        ];
+        for (i, (grasp, t, exact)) in cases.into_iter().enumerate() {
+            let gws = GraspWrenchSpace::new(grasp, mu(m), &reference());
+            let tq = task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &[t], &cfg).unwrap();
+            let b = tq.bounds;
+            assert!(
+                b.lower <= exact * (1.0 + 1e-9) && exact <= b.upper * (1.0 + 1e-9),
+                "μ {m}, case {i}: {b:?} vs {exact}"
+            );
+            assert!(cfg.converged(b.lower, b.upper) && tq.resists() == Some(true), "μ {m}, case {i}: {tq:?}");
+        }
+    }
+    // Off the span: torque about the fingers' line, and (for one finger) a force it
+    // cannot push.
+    let off =
+        [(&pinch, Wrench::new(0.0, 0.0, 0.0, 1.0, 0.0, 0.0)), (&finger, Wrench::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0))];
+    for (i, (grasp, t)) in off.into_iter().enumerate() {
+        let gws = GraspWrenchSpace::new(grasp, mu(0.5), &reference());
+        let tq = task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &[t], &cfg).unwrap();
+        assert_eq!(tq.resists(), Some(false), "case {i}: {tq:?}");
+    }
 }
