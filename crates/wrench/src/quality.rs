@@ -533,6 +533,15 @@ fn task_limit(u: &Wrench, h: f64, rounding: f64, t: &Wrench, norm: f64, zero_sup
 /// push with zero force), so it is added to the inner hull. Blocks far apart in scale
 /// are balanced as in [`ball_quality`], the task wrenches mapped with the set (a scale
 /// `s` with `s·t` in the set is the same after a linear map of both).
+///
+/// A set whose starting points span fewer than six dimensions, and whose support along
+/// a null direction `±u` is at most `zero_support`, bounds each task wrench off that
+/// hyperplane by its support along `±u` (and proves it unresisted where that support is
+/// zero); the task wrenches in the hyperplane (to [`HYPERPLANE_TOL`]) are measured in
+/// it. Their bounds are those of the set projected onto the hyperplane, which it lies
+/// within `zero_support` of: the set's own when it lies in it exactly (two antipodal
+/// fingers have no torque about their line at all); the upper bounds hold for the set
+/// itself in any case.
 pub fn task_quality<S: Support>(
     space: &S,
     initial: Vec<Wrench>,
