@@ -440,6 +440,29 @@ fn refine<S: Support>(
             let witness = witness(direction, h / width, hull.largest_coordinate() / width);
             return Ok(report(Quality::NotForceClosure(witness), iteration, Some(&hull)));
         }
+        // Where the nearest facet passes the origin and the set only nearly fails to
+        // reach out along its normal, a direction it does not reach along at all may be
+        // a small push away (see `push_off`).
+        let largest = hull.largest_coordinate();
+        if !inside
+            && b <= slack
+            && let Some(witness) = push_off(space, (u, w), &|v| *v, |d, h, push| {
+                if push > 1.0 {
+                    return Push::Stop;
+                }
+                let (direction, width) = match axes {
+                    None => (*d, d.norm()),
+                    Some(a) => (d.component_mul(&Wrench::from(a)), d.component_mul(&Wrench::from(a)).norm()),
+                };
+                if h / width <= config.zero_support {
+                    Push::Found(witness(direction / width, h / width, largest / width))
+                } else {
+                    Push::Further
+                }
+            })
+        {
+            return Ok(report(Quality::NotForceClosure(witness), iteration, Some(&hull)));
+        }
         upper = upper.min((h + rounding) / (width + u.dot(center)));
         if inside {
             lower = lower.max(b - slack);
@@ -698,38 +721,52 @@ impl Support for Thickened<'_> {
     }
 }
 
-/// A direction along which `space` does not reach out, to `zero_support`, while task
-/// wrench `t` has a positive component, found from a normal `u` with support point `w`
-/// by the steps `u − c·w` (sharpened), `c` from twice the support over `‖w‖²` growing
-/// 4 times a step, while `u·t` keeps at least half its value: the bound on `s` it gives
-/// (with the unresisted proof) and its witness.
-fn push_off<S: Support>(
+/// What [`push_off`] makes of a pushed direction.
+enum Push<R> {
+    /// A witness: stop with it.
+    Found(R),
+    /// Push further.
+    Further,
+    /// Pushed too far: give up.
+    Stop,
+}
+
+/// The steps of [`PUSH_STEPS`] at most by which a normal `u`, along which the set only
+/// nearly fails to reach out (support point `w`), is pushed off that point for a
+/// direction along which it does not reach out at all: `u − c·w`, sharpened, with `c`
+/// from twice the support over `‖w‖²`, growing 4 times a step. `judge` gets each
+/// direction, the set's support along it, and `c·‖w‖` (how far it was pushed).
+///
+/// Why: where the set is round where it touches the origin (a friction cone tangent to
+/// the plane of the wrench it cannot give), the facets of an inner hull through or next
+/// to the origin are chords, their normals approach the tangent's, where the support
+/// is zero, by a factor of about 4 in the support per step, and the hull finds the next
+/// support point within its tolerance first (at about 4·10⁻¹¹ N).
+fn push_off<S: Support, R>(
     space: &S,
     (u, w): (Wrench, Wrench),
-    t: &Wrench,
-    norm: f64,
-    rounding: f64,
-    config: &QualityConfig,
     sharpen: &dyn Fn(&Wrench) -> Wrench,
-) -> Option<((f64, bool), Witness)> {
-    let (along, reach) = (u.dot(t), w.norm_squared());
-    if !(along > 0.0 && reach > 0.0) {
+    mut judge: impl FnMut(&Wrench, f64, f64) -> Push<R>,
+) -> Option<R> {
+    let reach = w.norm_squared();
+    let mut c = 2.0 * u.dot(&w) / reach;
+    if !(c > 0.0 && c.is_finite()) {
         return None;
     }
-    let mut c = 2.0 * u.dot(&w).max(0.0) / reach;
-    for _ in 0..16 {
+    for _ in 0..PUSH_STEPS {
         let d = sharpen(&(u - w * c));
-        if d.dot(t) <= 0.5 * along {
-            return None;
-        }
         let (h, _) = space.support(&d);
-        if let Some(limit @ (_, true)) = task_limit(&d, h, rounding, t, norm, config.zero_support) {
-            return Some((limit, Witness { direction: d / d.norm(), support: (h + rounding) / d.norm() }));
+        match judge(&d, h, c * reach.sqrt()) {
+            Push::Found(r) => return Some(r),
+            Push::Stop => return None,
+            Push::Further => c *= 4.0,
         }
-        c *= 4.0;
     }
     None
 }
+
+/// The most steps [`push_off`] takes: `4¹⁶ ≈ 4·10⁹` times the first push.
+const PUSH_STEPS: usize = 16;
 
 /// Whether a task's bounds are final: they meet the tolerance with the task resisted.
 fn settles(b: &Bounds, config: &QualityConfig) -> bool {
@@ -876,9 +913,21 @@ fn shoot<S: Support>(
         // tangent, where the support is zero, without reaching it: push the normal off
         // the point that still reaches out, by growing steps, for a direction the set
         // does not reach along at all.
+        let t = &tasks[j];
+        let along = best.0.dot(t);
         if from_origin
             && let Some((_, false)) = limit
-            && let Some(pushed) = push_off(space, best, &tasks[j], norms[j], rounding, config, sharpen)
+            && let Some(pushed) = push_off(space, best, sharpen, |d, h, _| {
+                if d.dot(t) <= 0.5 * along {
+                    return Push::Stop;
+                }
+                match task_limit(d, h, rounding, t, norms[j], config.zero_support) {
+                    Some(l @ (_, true)) => {
+                        Push::Found((l, Witness { direction: d / d.norm(), support: (h + rounding) / d.norm() }))
+                    }
+                    _ => Push::Further,
+                }
+            })
         {
             (limit, witness) = (Some(pushed.0), pushed.1);
         }

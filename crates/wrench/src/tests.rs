@@ -1272,3 +1272,46 @@ fn a_set_in_a_hyperplane_is_measured_in_it() {
         assert_eq!(tq.resists(), Some(false), "case {i}: {tq:?}");
     }
 }
+
+/// Four fingers below the equator, each friction cone tangent to the horizontal plane:
+/// no finger can push down, but every one can push sideways as far as the tangent. The
+/// origin is on the boundary of the GWS where it is round, so the inner hull's facets
+/// by the origin are chords whose normals only approach the witness (−z with some
+/// torque). Every goal, and the off-centre ball, must prove the grasp not force closure
+/// with a witness whose support is zero; without the push off a near-witness, the sphere
+/// measure ran 138 steps and stopped `Undecided` at an upper bound of 4·10⁻¹¹ N.
+#[test]
+fn a_grasp_tangent_to_its_limit_is_proved_not_force_closure() {
+    let r = RADIUS;
+    for m in [0.3f64, 0.5, 1.0] {
+        let polar = std::f64::consts::FRAC_PI_2 + m.atan();
+        for turn in [0.3, 0.7, 1.1] {
+            let grasp = Grasp::new(
+                (0..4)
+                    .map(|i| {
+                        let a = turn + i as f64 * std::f64::consts::FRAC_PI_2;
+                        let n = [polar.sin() * a.cos(), polar.sin() * a.sin(), polar.cos()];
+                        c(n.map(|x| x * r), n)
+                    })
+                    .collect(),
+            )
+            .unwrap();
+            let gws = GraspWrenchSpace::new(&grasp, mu(m), &reference());
+            let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
+            let center = Wrench::new(0.2, 0.0, 0.1, 0.0, -0.1, 0.0);
+            for (what, goal, centre) in [
+                ("value", Goal::Value, Wrench::zeros()),
+                ("force closure", Goal::ForceClosure, Wrench::zeros()),
+                ("value, off-centre ball", Goal::Value, center),
+            ] {
+                let config = QualityConfig { goal, ..QualityConfig::default() };
+                let q = ball_quality(&gws, initial.clone(), &centre, &config).unwrap().quality;
+                let Quality::NotForceClosure(w) = q else { panic!("μ {m}, turn {turn}, {what}: {q:?}") };
+                let (_, point) = gws.support(&w.direction);
+                let exact = hull::dot2(&w.direction.into(), &point.into());
+                assert!(exact <= w.support && w.support <= 1e-12, "μ {m}, turn {turn}, {what}: {w:?}, {exact:e}");
+                assert!((w.direction.norm() - 1.0).abs() < 1e-12);
+            }
+        }
+    }
+}
