@@ -1315,3 +1315,77 @@ fn a_grasp_tangent_to_its_limit_is_proved_not_force_closure() {
         }
     }
 }
+
+/// The task measure on two-finger grasps (rank 5: no torque about the fingers' line)
+/// for task wrenches in their span, against an independent computation in the span's
+/// own five coordinates: from below, the ray exit of the five-dimensional hull of
+/// DGWS_Q2 with 16 edges per cone, projected onto an orthonormal basis of the span
+/// (a polytope inside the GWS, with no thickening); from above, `h(u)/(u·t)` over
+/// 20,000 random directions `u` of the span.
+#[test]
+fn a_two_finger_task_value_is_bracketed_by_references_in_its_span() {
+    let mut rng = ChaCha8Rng::seed_from_u64(41);
+    let mut checked = 0;
+    for case in 0..12 {
+        // Two fingers facing each other through the centre, at random.
+        let d = unit(&mut rng);
+        let grasp = Grasp::new(vec![c(d.map(|x| x * RADIUS), d), c(d.map(|x| -x * RADIUS), d.map(|x| -x))]).unwrap();
+        let f = mu(rng.random_range(0.2..1.2));
+        let gws = GraspWrenchSpace::new(&grasp, f, &reference());
+        // A task wrench in the span: the wrench of random forces at the two contacts.
+        let t: Wrench = gws.cones().iter().map(|cone| cone.wrench(&nalgebra::Vector3::from(unit(&mut rng)))).sum();
+        let tq = task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &[t], &QualityConfig::default())
+            .unwrap();
+        let b = tq.bounds;
+        // An orthonormal basis of the span, from the Q2 points' singular vectors.
+        let points = minkowski_points(&gws, 16, EdgeConvention::UnitNorm).unwrap();
+        let m = nalgebra::DMatrix::from_fn(6, points.len(), |i, j| points[j][i]);
+        let svd = m.clone().svd(true, false);
+        let mut order: Vec<usize> = (0..6).collect();
+        order.sort_by(|&x, &y| svd.singular_values[y].total_cmp(&svd.singular_values[x]));
+        let u = svd.u.unwrap();
+        assert!(svd.singular_values[order[5]] < 1e-9 * svd.singular_values[order[0]], "case {case}: rank 5");
+        let basis: Vec<Wrench> = order[..5].iter().map(|&k| Wrench::from_fn(|i, _| u[(i, k)])).collect();
+        let coords = |w: &Wrench| -> [f64; 5] { std::array::from_fn(|k| basis[k].dot(w)) };
+        let projected: Vec<[f64; 5]> = points.iter().map(coords).collect();
+        let h5 = hull::ConvexHull::<5>::new(&projected, hull::HullConfig::default()).unwrap();
+        let t5 = coords(&t);
+        let below = h5
+            .facets()
+            .filter_map(|fa| {
+                let nt: f64 = (0..5).map(|k| fa.normal[k] * t5[k]).sum();
+                (nt > 0.0).then(|| fa.offset.max(0.0) / nt)
+            })
+            .fold(f64::INFINITY, f64::min);
+        let bound = |y: &[f64; 5]| {
+            let dir = (0..5).fold(Wrench::zeros(), |s, k| s + basis[k] * y[k]);
+            if dir.dot(&t) > 0.0 { gws.support(&dir).0 / dir.dot(&t) } else { f64::INFINITY }
+        };
+        let (mut above, mut best) = (f64::INFINITY, [0.0; 5]);
+        for _ in 0..20000 {
+            let y: [f64; 5] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+            if bound(&y) < above {
+                (above, best) = (bound(&y), y);
+            }
+        }
+        // Then a random local search from the best, in shrinking steps.
+        for step in [0.1, 0.03, 0.01, 0.003, 0.001, 0.0003] {
+            for _ in 0..1000 {
+                let y: [f64; 5] = std::array::from_fn(|k| best[k] + step * rng.random_range(-1.0..1.0));
+                if bound(&y) < above {
+                    (above, best) = (bound(&y), y);
+                }
+            }
+        }
+        assert!(tq.resists() == Some(true), "case {case}: {tq:?}");
+        assert!(
+            below <= b.upper * (1.0 + 1e-9) && b.lower <= above * (1.0 + 1e-9),
+            "case {case}: {b:?}, {below} / {above}"
+        );
+        // The search is close above; Q2 is below by its linearisation (its cones have no
+        // spherical cap: up to a third along the axis of a wide cone), but not zero.
+        assert!(below > 0.5 * b.lower && above <= 1.01 * b.upper, "case {case}: {b:?}, {below} / {above}");
+        checked += 1;
+    }
+    assert_eq!(checked, 12);
+}
