@@ -442,24 +442,29 @@ fn refine<S: Support>(
         }
         // Where the nearest facet passes the origin and the set only nearly fails to
         // reach out along its normal, a direction it does not reach along at all may be
-        // a small push away (see `push_off`).
+        // close by (see `push_off`). A mapped direction `d` is `D d` before the map.
         let largest = hull.largest_coordinate();
+        let before = |d: &Wrench| axes.map_or(*d, |a| d.component_mul(&Wrench::from(a)));
         if !inside
             && b <= slack
-            && let Some(witness) = push_off(space, (u, w), &|v| *v, |d, h, push| {
-                if push > 1.0 {
-                    return Push::Stop;
-                }
-                let (direction, width) = match axes {
-                    None => (*d, d.norm()),
-                    Some(a) => (d.component_mul(&Wrench::from(a)), d.component_mul(&Wrench::from(a)).norm()),
-                };
-                if h / width <= config.zero_support {
-                    Push::Found(witness(direction / width, h / width, largest / width))
-                } else {
-                    Push::Further
-                }
-            })
+            && let Some(witness) = push_off(
+                (u, w),
+                &|d| {
+                    let (h, w) = space.support(d);
+                    (*d, h, w)
+                },
+                |d, h| {
+                    let e = before(d);
+                    let width = e.norm();
+                    if e.dot(&direction) < 0.5 * width {
+                        Push::Stop
+                    } else if h / width <= config.zero_support {
+                        Push::Found(witness(e / width, h / width, largest / width))
+                    } else {
+                        Push::Further
+                    }
+                },
+            )
         {
             return Ok(report(Quality::NotForceClosure(witness), iteration, Some(&hull)));
         }
@@ -731,42 +736,49 @@ enum Push<R> {
     Stop,
 }
 
-/// The steps of [`PUSH_STEPS`] at most by which a normal `u`, along which the set only
-/// nearly fails to reach out (support point `w`), is pushed off that point for a
-/// direction along which it does not reach out at all: `u − c·w`, sharpened, with `c`
-/// from twice the support over `‖w‖²`, growing 4 times a step. `judge` gets each
-/// direction, the set's support along it, and `c·‖w‖` (how far it was pushed).
+/// A direction along which the set does not reach out at all, sought from a normal `u`
+/// along which it only nearly fails to (support point `w`), by the relaxation method for
+/// the inequalities `e·x ≤ 0` over the set's points: at most [`PUSH_STEPS`] steps
+/// `e ← e − ω·(h(e)/‖w‖²)·w`, each off the current support point `w`, with
+/// `ω = PUSH_RELAXATION`. `support` takes each vector to the direction tried (sharpened,
+/// for a thickened set), the set's support along it and its support point; `judge`
+/// takes the direction and its support and says whether it is a witness, whether to go
+/// on, or whether the direction has strayed too far.
 ///
-/// Why: where the set is round where it touches the origin (a friction cone tangent to
-/// the plane of the wrench it cannot give), the facets of an inner hull through or next
-/// to the origin are chords, their normals approach the tangent's, where the support
-/// is zero, by a factor of about 4 in the support per step, and the hull finds the next
-/// support point within its tolerance first (at about 4·10⁻¹¹ N).
-fn push_off<S: Support, R>(
-    space: &S,
+/// Why: where the set is round where it touches the origin (friction cones tangent to
+/// the plane of the wrench it cannot give), the facets of an inner hull by the origin
+/// are chords, whose normals approach the witness without reaching it: the support fell
+/// about 4 times per step, and the hull found its support point within its tolerance
+/// first, at about 4·10⁻¹¹ N. The witnesses may form a cone of lower dimension (two
+/// opposite fingers' tangent forces cancel, so the set holds a line), which a search
+/// along one direction misses; the relaxation method converges to it.
+fn push_off<R>(
     (u, w): (Wrench, Wrench),
-    sharpen: &dyn Fn(&Wrench) -> Wrench,
-    mut judge: impl FnMut(&Wrench, f64, f64) -> Push<R>,
+    support: &dyn Fn(&Wrench) -> (Wrench, f64, Wrench),
+    mut judge: impl FnMut(&Wrench, f64) -> Push<R>,
 ) -> Option<R> {
-    let reach = w.norm_squared();
-    let mut c = 2.0 * u.dot(&w) / reach;
-    if !(c > 0.0 && c.is_finite()) {
-        return None;
-    }
+    let (mut e, mut h, mut w) = (u, u.dot(&w), w);
     for _ in 0..PUSH_STEPS {
-        let d = sharpen(&(u - w * c));
-        let (h, _) = space.support(&d);
-        match judge(&d, h, c * reach.sqrt()) {
+        let reach = w.norm_squared();
+        let step = PUSH_RELAXATION * h / reach;
+        if !(step > 0.0 && step.is_finite()) {
+            return None;
+        }
+        let (d, hd, wd) = support(&(e - w * step));
+        match judge(&d, hd) {
             Push::Found(r) => return Some(r),
             Push::Stop => return None,
-            Push::Further => c *= 4.0,
+            Push::Further => (e, h, w) = (d, hd, wd),
         }
     }
     None
 }
 
-/// The most steps [`push_off`] takes: `4¹⁶ ≈ 4·10⁹` times the first push.
-const PUSH_STEPS: usize = 16;
+/// The most steps [`push_off`] takes.
+const PUSH_STEPS: usize = 64;
+/// The relaxation factor of [`push_off`]'s steps, in `(0, 2)`: above 1, each step goes
+/// past the half-space's boundary.
+const PUSH_RELAXATION: f64 = 1.5;
 
 /// Whether a task's bounds are final: they meet the tolerance with the task resisted.
 fn settles(b: &Bounds, config: &QualityConfig) -> bool {
@@ -917,17 +929,25 @@ fn shoot<S: Support>(
         let along = best.0.dot(t);
         if from_origin
             && let Some((_, false)) = limit
-            && let Some(pushed) = push_off(space, best, sharpen, |d, h, _| {
-                if d.dot(t) <= 0.5 * along {
-                    return Push::Stop;
-                }
-                match task_limit(d, h, rounding, t, norms[j], config.zero_support) {
-                    Some(l @ (_, true)) => {
-                        Push::Found((l, Witness { direction: d / d.norm(), support: (h + rounding) / d.norm() }))
+            && let Some(pushed) = push_off(
+                best,
+                &|x| {
+                    let d = sharpen(x);
+                    let (h, w) = space.support(&d);
+                    (d, h, w)
+                },
+                |d, h| {
+                    if d.dot(t) <= 0.5 * along {
+                        return Push::Stop;
                     }
-                    _ => Push::Further,
-                }
-            })
+                    match task_limit(d, h, rounding, t, norms[j], config.zero_support) {
+                        Some(l @ (_, true)) => {
+                            Push::Found((l, Witness { direction: d / d.norm(), support: (h + rounding) / d.norm() }))
+                        }
+                        _ => Push::Further,
+                    }
+                },
+            )
         {
             (limit, witness) = (Some(pushed.0), pushed.1);
         }

@@ -1277,8 +1277,8 @@ fn a_set_in_a_hyperplane_is_measured_in_it() {
 /// no finger can push down, but every one can push sideways as far as the tangent. The
 /// origin is on the boundary of the GWS where it is round, so the inner hull's facets
 /// by the origin are chords whose normals only approach the witness (−z with some
-/// torque). Every goal, and the off-centre ball, must prove the grasp not force closure
-/// with a witness whose support is zero; without the push off a near-witness, the sphere
+/// torque). Every goal, and the off-centre ball, also in balanced coordinates, must prove
+/// the grasp not force closure with a witness whose support is zero; without the push off a near-witness, the sphere
 /// measure ran 138 steps and stopped `Undecided` at an upper bound of 4·10⁻¹¹ N.
 #[test]
 fn a_grasp_tangent_to_its_limit_is_proved_not_force_closure() {
@@ -1296,20 +1296,28 @@ fn a_grasp_tangent_to_its_limit_is_proved_not_force_closure() {
                     .collect(),
             )
             .unwrap();
-            let gws = GraspWrenchSpace::new(&grasp, mu(m), &reference());
-            let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
             let center = Wrench::new(0.2, 0.0, 0.1, 0.0, -0.1, 0.0);
-            for (what, goal, centre) in [
-                ("value", Goal::Value, Wrench::zeros()),
-                ("force closure", Goal::ForceClosure, Wrench::zeros()),
-                ("value, off-centre ball", Goal::Value, center),
+            // λ = 100 m puts the torques 2,000 times below the forces: balanced coordinates.
+            for (what, goal, centre, length) in [
+                ("value", Goal::Value, Wrench::zeros(), r),
+                ("force closure", Goal::ForceClosure, Wrench::zeros(), r),
+                ("value, off-centre ball", Goal::Value, center, r),
+                ("value, balanced", Goal::Value, Wrench::zeros(), 100.0),
+                ("value, off-centre ball, balanced", Goal::Value, center, 100.0),
             ] {
+                let gws = GraspWrenchSpace::new(&grasp, mu(m), &TorqueReference::new([0.0; 3], length).unwrap());
+                let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
                 let config = QualityConfig { goal, ..QualityConfig::default() };
                 let q = ball_quality(&gws, initial.clone(), &centre, &config).unwrap().quality;
                 let Quality::NotForceClosure(w) = q else { panic!("μ {m}, turn {turn}, {what}: {q:?}") };
                 let (_, point) = gws.support(&w.direction);
                 let exact = hull::dot2(&w.direction.into(), &point.into());
-                assert!(exact <= w.support && w.support <= 1e-12, "μ {m}, turn {turn}, {what}: {w:?}, {exact:e}");
+                // Zero to `zero_support`, plus the rounding allowance.
+                let allowance = POINT_ROUNDING * 10.0;
+                assert!(
+                    exact <= w.support && w.support <= 1e-12 + allowance,
+                    "μ {m}, turn {turn}, {what}: {w:?}, {exact:e}"
+                );
                 assert!((w.direction.norm() - 1.0).abs() < 1e-12);
             }
         }
