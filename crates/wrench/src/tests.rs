@@ -1397,3 +1397,29 @@ fn a_two_finger_task_value_is_bracketed_by_references_in_its_span() {
     }
     assert_eq!(checked, 12);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, rng_seed: proptest::test_runner::RngSeed::Fixed(12), ..ProptestConfig::default() })]
+
+    /// The two measures agree on what a grasp cannot do: the direction that proves a
+    /// grasp not force closure is a task wrench it is proved not to resist, and a grasp
+    /// proved force closure resists every task wrench.
+    #[test]
+    fn the_sphere_witness_is_an_unresisted_task(seed in any::<u64>(), k in 1usize..5, mu_v in 0.1f64..1.5) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, k);
+        let gws = GraspWrenchSpace::new(&grasp, mu(mu_v), &reference());
+        let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
+        let sphere = sphere_quality(&gws, initial.clone(), &QualityConfig::default()).unwrap().quality;
+        let tasks: Vec<Wrench> = match sphere {
+            Quality::NotForceClosure(w) => vec![w.direction],
+            _ => (0..3).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect(),
+        };
+        let t = task_quality(&gws, initial, &tasks, &QualityConfig::default()).unwrap();
+        match sphere {
+            Quality::NotForceClosure(_) => prop_assert_eq!(t.resists(), Some(false), "{:?} {:?}", sphere, t),
+            Quality::ForceClosure(_) => prop_assert_eq!(t.resists(), Some(true), "{:?} {:?}", sphere, t),
+            Quality::Undecided(_) => {}
+        }
+    }
+}
