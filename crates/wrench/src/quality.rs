@@ -680,7 +680,6 @@ fn in_hyperplane<S: Support>(
     // `u` made orthogonal to the directions thickened already (it nearly is: they are
     // in the span of the starting points).
     let fresh = flatten(&u, thick);
-    let mut inner = None;
     // A task off the hyperplane proved unresisted settles the measure already.
     let open = unresisted.is_none() && !in_plane.is_empty();
     if open && a > 0.0 && a.is_finite() && thick.len() < 6 && fresh.norm() > 0.5 {
@@ -692,22 +691,17 @@ fn in_hyperplane<S: Support>(
         for (k, &j) in in_plane.iter().enumerate() {
             per_task[j] = q.per_task[k];
         }
-        // A witness of the thickened set is one of the set, which it contains.
-        if let Some(r) = q.unresisted {
-            let limit = q.per_task[r.task].upper;
-            if unresisted.is_none_or(|(least, _)| limit < least) {
-                unresisted = Some((limit, Unresisted { task: in_plane[r.task], ..r }));
-            }
-        }
-        inner = Some((q.iterations, q.n_vertices, q.n_facets));
+        // (No task off the hyperplane was proved unresisted.) A witness of the thickened
+        // set is one of the set, which it contains.
+        let unresisted = q.unresisted.map(|r| Unresisted { task: in_plane[r.task], ..r });
+        return Ok(TaskQuality {
+            unresisted,
+            n_vertices: q.n_vertices,
+            n_facets: q.n_facets,
+            ..finish_task(per_task, q.iterations, None)
+        });
     }
-    let (iterations, n_vertices, n_facets) = inner.unwrap_or((0, 0, 0));
-    Ok(TaskQuality {
-        unresisted: unresisted.map(|u| u.1),
-        n_vertices,
-        n_facets,
-        ..finish_task(per_task, iterations, None)
-    })
+    Ok(TaskQuality { unresisted: unresisted.map(|u| u.1), ..finish_task(per_task, 0, None) })
 }
 
 /// `inner + [−a, a]·u`, for [`in_hyperplane`].
