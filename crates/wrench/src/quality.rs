@@ -252,6 +252,13 @@ fn witness(direction: Wrench, support: f64, scale: f64) -> Witness {
     Witness { direction, support: support + POINT_ROUNDING * scale }
 }
 
+/// [`witness`] along `d`, which need not be a unit vector: the support `h` along it plus
+/// its rounding `rounding`, both over `‖d‖`.
+fn witness_along(d: &Wrench, h: f64, rounding: f64) -> Witness {
+    let length = d.norm();
+    Witness { direction: d / length, support: (h + rounding) / length }
+}
+
 /// The largest `Σ|u_i w_i|` over `points`: what a dot product with `u` rounds by, per
 /// unit of [`POINT_ROUNDING`].
 fn magnitude_along(u: &Wrench, points: &[Wrench]) -> f64 {
@@ -459,7 +466,7 @@ fn refine<S: Support>(
                     if e.dot(&direction) < 0.5 * width {
                         Push::Stop
                     } else if h / width <= config.zero_support {
-                        Push::Found(witness(e / width, h / width, largest / width))
+                        Push::Found(witness_along(&e, h, POINT_ROUNDING * largest))
                     } else {
                         Push::Further
                     }
@@ -910,15 +917,14 @@ fn shoot<S: Support>(
                 && limit.is_none_or(|l| sharp.0 < l.0)
             {
                 limit = Some(sharp);
-                witness = Witness { direction: v / v.norm(), support: (hv + rounding) / v.norm() };
+                witness = witness_along(&v, hv, rounding);
                 best = (v, wv);
             }
         }
         // A ray that leaves at the origin through a facet whose normal only nearly
         // touches the set (a chord of a round cone through the origin) converges to the
-        // tangent, where the support is zero, without reaching it: push the normal off
-        // the point that still reaches out, by growing steps, for a direction the set
-        // does not reach along at all.
+        // tangent, where the support is zero, without reaching it: a direction the set
+        // does not reach along at all is sought near the normal (see `push_off`).
         let t = &tasks[j];
         let along = best.0.dot(t);
         if from_origin
@@ -935,9 +941,7 @@ fn shoot<S: Support>(
                         return Push::Stop;
                     }
                     match task_limit(d, h, rounding, t, norms[j], config.zero_support) {
-                        Some(l @ (_, true)) => {
-                            Push::Found((l, Witness { direction: d / d.norm(), support: (h + rounding) / d.norm() }))
-                        }
+                        Some(l @ (_, true)) => Push::Found((l, witness_along(d, h, rounding))),
                         _ => Push::Further,
                     }
                 },
