@@ -245,7 +245,7 @@ fn quality_anatomy(args: &[String]) -> Result<(), String> {
         let tight = QualityConfig { rel_tol: 1e-6, ..QualityConfig::default() };
         for (g, _) in &grasps {
             let gws = wrench::GraspWrenchSpace::new(g, friction, &r);
-            let initial = gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm);
+            let initial = gws.initial_wrenches();
             let mut steps = Vec::new();
             let report = wrench::ball_quality_traced(
                 &gws,

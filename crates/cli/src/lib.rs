@@ -723,37 +723,11 @@ fn evaluate_one(
                 .map(|t| Wrench::new(t[0], t[1], t[2], t[3] / lambda, t[4] / lambda, t[5] / lambda))
                 .collect();
             let gws = GraspWrenchSpace::checked(&p.grasp, p.friction, &p.reference).map_err(wrench_err)?;
-            let tq = match options.method {
-                Method::Exact => wrench::task_quality(
-                    &gws,
-                    gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm),
-                    &scaled,
-                    &options.config,
-                ),
-                Method::Linf { edges, convention } => {
-                    let lin = wrench::LinearizedGws::new(&gws, edges, convention).map_err(wrench_err)?;
-                    wrench::task_quality(&lin, gws.edge_wrenches(edges, convention), &scaled, &polytope(options.config))
-                }
-                Method::L1 { edges, convention } => {
-                    let union = wrench::UnionGws::new(&gws, edges, convention).map_err(wrench_err)?;
-                    wrench::task_quality(
-                        &union,
-                        gws.edge_wrenches(edges, convention),
-                        &scaled,
-                        &polytope(options.config),
-                    )
-                }
-            }
-            .map_err(wrench_err)?;
+            let tq = wrench::task_quality_of(&gws, options.method, &scaled, &options.config).map_err(wrench_err)?;
             task_line(index, &tq, &options.config)
         }
     };
     Ok(QualityLine { micros: start.elapsed().as_secs_f64() * 1e6, ..line })
-}
-
-/// A polytope has finitely many vertices: refine to the hull's own tolerance.
-fn polytope(config: QualityConfig) -> QualityConfig {
-    QualityConfig { rel_tol: wrench::POLYTOPE_REL_TOL, abs_tol: 1e-12, ..config }
 }
 
 /// Parses a method name and edge count as the command line gives them.

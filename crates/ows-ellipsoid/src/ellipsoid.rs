@@ -9,7 +9,7 @@ use crate::{Ellipsoid3, Error, MveeConfig, ObjectWrenchSpace, mvee};
 use grasp::{Friction, Grasp, QualityReport, TorqueReference, Wrench};
 use hull::{ConvexHull, HullConfig, HullError};
 use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3};
-use wrench::{EdgeConvention, GraspWrenchSpace, Mapped, QualityConfig, TaskQuality};
+use wrench::{GraspWrenchSpace, Mapped, QualityConfig, TaskQuality};
 
 /// The 6-D ellipsoid `{w : ‖L (w − w₀)‖ ≤ 1}` enclosing a sampled OWS (or TWS).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -114,8 +114,7 @@ pub fn ows_quality(
 ) -> Result<QualityReport, Error> {
     let gws = GraspWrenchSpace::checked(grasp, friction, ellipsoid.reference())?;
     let l = ellipsoid.map();
-    let initial: Vec<Wrench> =
-        gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm).iter().map(|w| l * w).collect();
+    let initial: Vec<Wrench> = gws.initial_wrenches().iter().map(|w| l * w).collect();
     let center = l * ellipsoid.center();
     let mapped = Mapped::new(&gws, l);
     let mut report = wrench::ball_quality(&mapped, initial, &center, config)?;
@@ -174,12 +173,7 @@ impl SampledOws {
     /// grasp out of scale with its torque length is refused as in [`ows_quality`].
     pub fn quality(&self, grasp: &Grasp, friction: Friction, config: &QualityConfig) -> Result<TaskQuality, Error> {
         let gws = GraspWrenchSpace::checked(grasp, friction, &self.reference)?;
-        Ok(wrench::task_quality(
-            &gws,
-            gws.edge_wrenches(wrench::INITIAL_EDGES, EdgeConvention::UnitNorm),
-            &self.tasks,
-            config,
-        )?)
+        Ok(wrench::task_quality(&gws, gws.initial_wrenches(), &self.tasks, config)?)
     }
 }
 

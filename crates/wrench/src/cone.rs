@@ -47,12 +47,19 @@ pub struct ContactCone {
     lever: Vector3<f64>,
     axis: Unit<Vector3<f64>>,
     mu: f64,
+    /// `cos α = 1/√(1 + μ²)` and `sin α = μ/√(1 + μ²)` of the half angle `α = atan μ`,
+    /// from `hypot`, which does not overflow for any finite μ (`1 + μ²` does above
+    /// about 1.3·10¹⁵⁴, and a support of 0 then "proved" a grasp not force closure).
+    cos: f64,
+    sin: f64,
 }
 
 impl ContactCone {
     /// The cone of `contact` with friction `friction`, torques about `reference`.
     pub fn new(contact: &Contact, friction: Friction, reference: &TorqueReference) -> Self {
-        Self { lever: reference.lever(&contact.point()), axis: -contact.normal(), mu: friction.mu() }
+        let mu = friction.mu();
+        let s = mu.hypot(1.0);
+        Self { lever: reference.lever(&contact.point()), axis: -contact.normal(), mu, cos: 1.0 / s, sin: mu / s }
     }
 
     /// The dimensionless lever arm `(c − r)/λ`.
@@ -115,24 +122,34 @@ impl ContactCone {
             return ConeSupport { case: ProjectionCase::Polar, force: Vector3::zeros(), value: 0.0 };
         }
         // The boundary ray in the plane of the axis and g: d = (a + μ t̂) / √(1 + μ²).
-        let s = (1.0 + self.mu * self.mu).sqrt();
-        let d = (a + gt * (self.mu / t)) / s;
-        let value = (gn + self.mu * t) / s;
+        let d = a * self.cos + (gt / t) * self.sin;
+        let value = gn * self.cos + t * self.sin;
         ConeSupport { case: ProjectionCase::Boundary, force: d, value }
     }
 
     /// The `m` edge forces of the linearised cone (fig. 6.4), the first along the first
     /// tangent of [`tangent_basis`].
     pub fn edges(&self, m: usize, convention: EdgeConvention) -> Vec<Vector3<f64>> {
-        let (t1, t2) = tangent_basis(&self.axis);
-        let a = self.axis.into_inner();
         let (along, across) = match convention {
-            EdgeConvention::UnitNorm => {
-                let s = (1.0 + self.mu * self.mu).sqrt();
-                (1.0 / s, self.mu / s)
-            }
+            EdgeConvention::UnitNorm => (self.cos, self.sin),
             EdgeConvention::UnitNormal => (1.0, self.mu),
         };
+        self.ring(m, along, across)
+    }
+
+    /// `m` unit forces on the cone of half angle `min(α, max_angle)` (rad), placed as
+    /// [`Self::edges`] places the edges: the unit-norm edges when `α ≤ max_angle`.
+    pub fn edges_within(&self, m: usize, max_angle: f64) -> Vec<Vector3<f64>> {
+        if self.sin <= max_angle.sin() {
+            self.ring(m, self.cos, self.sin)
+        } else {
+            self.ring(m, max_angle.cos(), max_angle.sin())
+        }
+    }
+
+    fn ring(&self, m: usize, along: f64, across: f64) -> Vec<Vector3<f64>> {
+        let (t1, t2) = tangent_basis(&self.axis);
+        let a = self.axis.into_inner();
         (0..m)
             .map(|j| {
                 let th = std::f64::consts::TAU * j as f64 / m as f64;
@@ -221,6 +238,33 @@ mod tests {
             let u = Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0));
             let f = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
             assert!((u.dot(&k.wrench(&f)) - k.project(&u).dot(&f)).abs() < 1e-12);
+        }
+    }
+
+    /// For any finite μ, however large, the cone is a half-space cut by the unit ball
+    /// to within `1/μ`: the support is `‖g‖` in front of the contact plane and `‖g_t‖`
+    /// behind it, never 0 because `1 + μ²` overflowed. The limit is computed here from
+    /// the half-ball directly.
+    #[test]
+    fn huge_friction_supports_as_the_half_ball() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for &mu in &[1e8, 1e100, 1e160, 1e300, f64::MAX] {
+            let k = cone(mu);
+            let a = k.axis.into_inner();
+            for _ in 0..200 {
+                let g = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                let gn = g.dot(&a);
+                let half_ball = if gn >= 0.0 { g.norm() } else { (g - gn * a).norm() };
+                let s = k.support_force(&g);
+                let slack = (2.0 / mu + 1e-15) * g.norm();
+                assert!((s.value - half_ball).abs() <= slack, "μ {mu:e}, g {g:?}: {} against {half_ball}", s.value);
+                assert!(s.force.iter().all(|x| x.is_finite()), "μ {mu:e}: {:?}", s.force);
+                assert!(s.force.norm() <= 1.0 + 1e-12 && (g.dot(&s.force) - s.value).abs() <= 1e-12);
+            }
+            // The linearised cone's unit-norm edges stay unit forces in the cone.
+            for e in k.edges(8, EdgeConvention::UnitNorm) {
+                assert!((e.norm() - 1.0).abs() < 1e-12 && k.contains_force(&e, 1e-12), "μ {mu:e}: {e:?}");
+            }
         }
     }
 

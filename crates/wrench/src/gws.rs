@@ -24,6 +24,10 @@ pub const MAX_LEVER_RATIO: f64 = 1e6;
 /// accepts (dimensionless).
 pub const MIN_LEVER_RATIO: f64 = 1e-6;
 
+/// The widest half angle, in rad (75°), of the cone whose edges start the exact
+/// algorithm ([`GraspWrenchSpace::initial_wrenches`]).
+pub const MAX_INITIAL_ANGLE: f64 = 75.0 * std::f64::consts::PI / 180.0;
+
 /// The exact grasp wrench space of eq. (6.3): the Minkowski sum of the contacts' cone
 /// wrench spaces, each finger pushing with at most 1 N inside its friction cone.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,9 +85,25 @@ impl GraspWrenchSpace {
     }
 
     /// The union of `m` edge wrenches per contact: points of the GWS (the other fingers
-    /// push with zero force) and the starting hull of §6.3.3, step 1.
+    /// push with zero force).
     pub fn edge_wrenches(&self, m: usize, convention: EdgeConvention) -> Vec<Wrench> {
         self.cones.iter().flat_map(|k| k.edges(m, convention).into_iter().map(|f| k.wrench(&f))).collect()
+    }
+
+    /// The starting points of the exact algorithm (§6.3.3, step 1): the
+    /// [`crate::INITIAL_EDGES`] unit-norm edge wrenches per contact, taken on the cone of
+    /// half angle `min(atan μ, MAX_INITIAL_ANGLE)` (unit forces inside the friction cone,
+    /// so GWS points; the edges themselves for μ up to `tan 75° ≈ 3.7`).
+    ///
+    /// Edges of a wider cone are nearly tangent to the contact: at μ = 10⁶ their normal
+    /// components are 10⁻⁶, each contact's four edges two nearly opposite pairs, and the
+    /// starting hull thinner than the hull's tolerance along the normal forces, although
+    /// the GWS (half balls) is not thin at all.
+    pub fn initial_wrenches(&self) -> Vec<Wrench> {
+        self.cones
+            .iter()
+            .flat_map(|k| k.edges_within(crate::INITIAL_EDGES, MAX_INITIAL_ANGLE).into_iter().map(|f| k.wrench(&f)))
+            .collect()
     }
 }
 

@@ -28,8 +28,8 @@ pub mod quality;
 
 pub use cone::{ConeSupport, ContactCone, EdgeConvention, ProjectionCase, tangent_basis};
 pub use gws::{
-    GraspWrenchSpace, LinearizedGws, MAX_LEVER_RATIO, MAX_MINKOWSKI_POINTS, MIN_LEVER_RATIO, Mapped, Support, UnionGws,
-    minkowski_points, union_points,
+    GraspWrenchSpace, LinearizedGws, MAX_INITIAL_ANGLE, MAX_LEVER_RATIO, MAX_MINKOWSKI_POINTS, MIN_LEVER_RATIO, Mapped,
+    Support, UnionGws, minkowski_points, union_points,
 };
 pub use quality::{
     Goal, HYPERPLANE_TOL, POINT_ROUNDING, POLYTOPE_REL_TOL, QualityConfig, Step, TaskQuality, Unresisted, ball_quality,
@@ -138,20 +138,79 @@ impl SphereEvaluator {
         let gws = GraspWrenchSpace::checked(grasp, self.friction, &self.reference)?;
         match self.method {
             Method::Exact => {
-                let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
+                let initial = gws.initial_wrenches();
                 sphere_quality(&gws, initial, &self.config)
             }
-            Method::L1 { edges, convention } => {
-                full_hull_quality(&union_points(&gws, edges, convention)?, &self.config)
-            }
-            Method::Linf { edges, convention } => {
-                let lin = LinearizedGws::new(&gws, edges, convention)?;
-                let initial = gws.edge_wrenches(edges, convention);
+            Method::L1 { edges, convention } => in_unit_norm(convention, self.friction, &self.config, |config| {
+                full_hull_quality(&union_points(&gws, edges, EdgeConvention::UnitNorm)?, config)
+            }),
+            Method::Linf { edges, convention } => in_unit_norm(convention, self.friction, &self.config, |config| {
+                let lin = LinearizedGws::new(&gws, edges, EdgeConvention::UnitNorm)?;
+                let initial = gws.edge_wrenches(edges, EdgeConvention::UnitNorm);
                 // A polytope has finitely many vertices: refine to the hull tolerance.
-                let config = QualityConfig { rel_tol: POLYTOPE_REL_TOL, abs_tol: 1e-12, ..self.config };
+                let config = QualityConfig { rel_tol: POLYTOPE_REL_TOL, abs_tol: 1e-12, ..*config };
                 sphere_quality(&lin, initial, &config)
-            }
+            }),
         }
+    }
+}
+
+/// The task measure (§6.3.3 for a TWS of task wrenches `tasks`, torques already over
+/// λ) on the GWS model `method`: the exact GWS, or DGWS_Q1 or DGWS_Q2 refined to the
+/// polytope's own vertices, as [`SphereEvaluator::try_quality`] measures the sphere
+/// (unit-normal edges at unit norm, as there).
+pub fn task_quality_of(
+    gws: &GraspWrenchSpace,
+    method: Method,
+    tasks: &[Wrench],
+    config: &QualityConfig,
+) -> Result<TaskQuality, Error> {
+    let (edges, convention, linf) = match method {
+        Method::Exact => return task_quality(gws, gws.initial_wrenches(), tasks, config),
+        Method::L1 { edges, convention } => (edges, convention, false),
+        Method::Linf { edges, convention } => (edges, convention, true),
+    };
+    let unit = EdgeConvention::UnitNorm;
+    // One μ for every contact (`GraspWrenchSpace::new`); a grasp has a contact.
+    let s = gws.cones().first().map_or(1.0, |k| unit_normal_scale(convention, k.mu()));
+    // A polytope has finitely many vertices: refine to the hull's own tolerance.
+    let config = QualityConfig { rel_tol: POLYTOPE_REL_TOL, abs_tol: 1e-12, ..config.in_units_of(s) };
+    let initial = gws.edge_wrenches(edges, unit);
+    let measure = if linf {
+        task_quality(&LinearizedGws::new(gws, edges, unit)?, initial, tasks, &config)?
+    } else {
+        task_quality(&UnionGws::new(gws, edges, unit)?, initial, tasks, &config)?
+    };
+    Ok(if s == 1.0 { measure } else { measure.times(s) })
+}
+
+/// How many times larger the linearised sets of `convention` are than the unit-norm
+/// ones: `√(1 + μ²)` for unit-normal edges (from `hypot`, finite for every finite μ),
+/// 1 for unit-norm ones.
+fn unit_normal_scale(convention: EdgeConvention, mu: f64) -> f64 {
+    match convention {
+        EdgeConvention::UnitNorm => 1.0,
+        EdgeConvention::UnitNormal => mu.hypot(1.0),
+    }
+}
+
+/// A linearised measure in the edge `convention`, computed on unit-norm edges.
+///
+/// Unit-normal edges are unit-norm ones times `s = √(1 + μ²)`, so DGWS_Q1 and DGWS_Q2
+/// are `s` times theirs and so is ε; the witness directions are the same. Computing at
+/// unit norm keeps the hull's coordinates near 1 for any μ (unit-normal edges reach
+/// 10¹⁵⁴ and more, where the hull's products overflow), and the measure in N is the
+/// same: the tolerances in N (`abs_tol`, `zero_support`, the goal's values) are divided
+/// by `s` on the way in and the bounds multiplied by it on the way out, rounded outward.
+fn in_unit_norm(
+    convention: EdgeConvention,
+    friction: Friction,
+    config: &QualityConfig,
+    measure: impl FnOnce(&QualityConfig) -> Result<QualityReport, Error>,
+) -> Result<QualityReport, Error> {
+    match unit_normal_scale(convention, friction.mu()) {
+        1.0 => measure(config),
+        s => Ok(quality::times(measure(&config.in_units_of(s))?, s)),
     }
 }
 

@@ -111,6 +111,20 @@ impl Default for QualityConfig {
 }
 
 impl QualityConfig {
+    /// The same tolerances for a set `s` times smaller (`s > 0`): every value in N
+    /// (`abs_tol`, `zero_support`, the goal's threshold and bin width) divided by `s`;
+    /// the dimensionless ones unchanged.
+    pub fn in_units_of(&self, s: f64) -> Self {
+        let goal = match self.goal {
+            Goal::Threshold(t) => Goal::Threshold(t / s),
+            Goal::Histogram { bin_width, threshold } => {
+                Goal::Histogram { bin_width: bin_width / s, threshold: threshold / s }
+            }
+            g @ (Goal::Value | Goal::ForceClosure) => g,
+        };
+        Self { abs_tol: self.abs_tol / s, zero_support: self.zero_support / s, goal, ..*self }
+    }
+
     /// Do the bounds meet the stopping rule `upper − lower ≤ max(abs_tol, rel_tol · upper)`?
     pub fn converged(&self, lower: f64, upper: f64) -> bool {
         upper - lower <= self.abs_tol.max(self.rel_tol * upper.abs())
@@ -263,6 +277,27 @@ fn witness_along(d: &Wrench, h: f64, rounding: f64) -> Witness {
 /// unit of [`POINT_ROUNDING`].
 fn magnitude_along(u: &Wrench, points: &[Wrench]) -> f64 {
     points.iter().map(|w| u.abs().dot(&w.abs())).fold(0.0f64, f64::max)
+}
+
+/// The report of a measure on a set `s` times smaller (`s > 0`), in the set's own
+/// units: bounds and witness support times `s`, rounded outward (a lower bound of 0
+/// stays 0); the witness direction and the counts unchanged.
+pub(crate) fn times(report: QualityReport, s: f64) -> QualityReport {
+    let bounds = |b: Bounds| bounds_times(b, s);
+    let quality = match report.quality {
+        Quality::ForceClosure(b) => Quality::ForceClosure(bounds(b)),
+        Quality::Undecided(b) => Quality::Undecided(bounds(b)),
+        Quality::NotForceClosure(w) => {
+            Quality::NotForceClosure(Witness { direction: w.direction, support: (w.support * s).next_up() })
+        }
+    };
+    QualityReport { quality, ..report }
+}
+
+/// Bounds times `s > 0`, rounded outward (a lower bound of 0 stays 0).
+fn bounds_times(b: Bounds, s: f64) -> Bounds {
+    let lower = b.lower * s;
+    Bounds { lower: if lower > 0.0 { lower.next_down() } else { lower }, upper: (b.upper * s).next_up() }
 }
 
 fn report(quality: Quality, iterations: usize, hull: Option<&ConvexHull<6>>) -> QualityReport {
@@ -534,6 +569,24 @@ impl TaskQuality {
             Some(true)
         } else {
             None
+        }
+    }
+}
+
+impl TaskQuality {
+    /// The measure of a set `s` times smaller (`s > 0`), in the set's own units: every
+    /// bound and witness support times `s`, rounded outward.
+    pub(crate) fn times(self, s: f64) -> Self {
+        let bounds = |b: Bounds| bounds_times(b, s);
+        let unresisted = self.unresisted.map(|u| Unresisted {
+            task: u.task,
+            witness: Witness { direction: u.witness.direction, support: (u.witness.support * s).next_up() },
+        });
+        Self {
+            bounds: bounds(self.bounds),
+            per_task: self.per_task.into_iter().map(bounds).collect(),
+            unresisted,
+            ..self
         }
     }
 }
@@ -1064,6 +1117,14 @@ fn finish_task(per_task: Vec<Bounds>, iterations: usize, hull: Option<&ConvexHul
 /// bound's rounding is taken per point along the direction, not from the largest
 /// coordinate.
 pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<QualityReport, Error> {
+    // Points far from unit size (whose squares overflow or underflow) are measured
+    // scaled by a power of two, which is exact, and the measure scaled back.
+    let largest = points.iter().flat_map(|w| w.iter()).fold(0.0f64, |m, x| m.max(x.abs()));
+    if largest.is_finite() && largest > 0.0 && !(2f64.powi(-100)..=2f64.powi(100)).contains(&largest) {
+        let s = 2f64.powi((largest.log2().floor() as i32).clamp(-1022, 1023));
+        let unit: Vec<Wrench> = points.iter().map(|w| w / s).collect();
+        return Ok(times(full_hull_quality(&unit, &config.in_units_of(s))?, s));
+    }
     if let Some(u) = null_direction(points, config.rank_tol) {
         let support = points.iter().map(|w| u.dot(w)).fold(f64::NEG_INFINITY, f64::max);
         let minus = points.iter().map(|w| -u.dot(w)).fold(f64::NEG_INFINITY, f64::max);
@@ -1092,7 +1153,9 @@ pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<Qu
             // points' own support along the normal must confirm; a hyperplane through
             // the origin to rounding, with points on both sides, proves nothing.
             let scale = arrays.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
-            let normal = affine_hull(&arrays, config.hull.relative_tolerance * scale).normals()[0];
+            let Some(&normal) = affine_hull(&arrays, config.hull.relative_tolerance * scale).normals().first() else {
+                return Err(Error::Thin { missing: dim - affine_dim.min(dim), source: e });
+            };
             let u = unmap(&normal);
             let direction = if u.dot(&points[0]) <= 0.0 { u } else { -u };
             let support = points.iter().map(|w| direction.dot(w)).fold(f64::NEG_INFINITY, f64::max);

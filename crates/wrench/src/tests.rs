@@ -142,20 +142,105 @@ fn linf_incremental_equals_full_minkowski_hull() {
 
 #[test]
 fn q1_uses_the_union_hull() {
-    // Q1 must equal the full hull of the union of edge wrenches, computed here directly.
+    // Q1 must equal the full hull of the union of edge wrenches, computed here directly
+    // on the convention's own edges (the measure computes unit-normal ones at unit norm).
     let mut rng = ChaCha8Rng::seed_from_u64(4);
     for _ in 0..20 {
         let grasp = sphere_grasp(&mut rng, 4);
         let gws = GraspWrenchSpace::new(&grasp, mu(0.4), &reference());
-        let points: Vec<[f64; 6]> = union_points(&gws, 8, EdgeConvention::UnitNorm)
-            .unwrap()
-            .iter()
-            .map(|w| std::array::from_fn(|i| w[i]))
+        for convention in [EdgeConvention::UnitNorm, EdgeConvention::UnitNormal] {
+            let points: Vec<[f64; 6]> =
+                union_points(&gws, 8, convention).unwrap().iter().map(|w| std::array::from_fn(|i| w[i])).collect();
+            let h = hull::ConvexHull::<6>::new(&points, hull::HullConfig::default()).unwrap();
+            let eps = h.facets().map(|f| f.offset).fold(f64::INFINITY, f64::min);
+            let q1 = value(Method::L1 { edges: 8, convention }, &grasp, mu(0.4));
+            assert!(
+                (q1 - eps.max(0.0)).abs() < 1e-12 || (eps <= 0.0 && q1 == 0.0),
+                "{convention:?}: {q1} against {eps}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_polytope_of_any_finite_size_is_measured() {
+    // The cross-polytope `conv{±s e_k}` has ε = s/√6 (closed form), at every scale a
+    // caller may give: squares of coordinates above 10¹⁵⁴ overflow, and the hull of
+    // points at 10¹⁶⁰ was refused as thin, or at 10³⁰⁸ indexed an empty list. Moved off
+    // the origin by 2s along x, it is not force closure, with −x as the witness.
+    for e in [-300, -200, -150, -20, 0, 20, 150, 200, 300, 308] {
+        let s = 10f64.powi(e).min(f64::MAX / 4.0);
+        let cross: Vec<Wrench> = (0..12)
+            .map(|i| {
+                let mut w = Wrench::zeros();
+                w[i / 2] = if i % 2 == 0 { s } else { -s };
+                w
+            })
             .collect();
-        let h = hull::ConvexHull::<6>::new(&points, hull::HullConfig::default()).unwrap();
-        let eps = h.facets().map(|f| f.offset).fold(f64::INFINITY, f64::min);
-        let q1 = value(Method::L1 { edges: 8, convention: EdgeConvention::UnitNorm }, &grasp, mu(0.4));
-        assert!((q1 - eps.max(0.0)).abs() < 1e-12 || (eps <= 0.0 && q1 == 0.0));
+        let config = QualityConfig { zero_support: 1e-12 * s, abs_tol: 1e-9 * s, ..QualityConfig::default() };
+        let q = full_hull_quality(&cross, &config).unwrap().quality;
+        let Quality::ForceClosure(b) = q else { panic!("s {s:e}: {q:?}") };
+        let exact = s / 6f64.sqrt();
+        assert!(b.lower <= exact && exact <= b.upper && b.upper - b.lower <= 1e-9 * exact, "s {s:e}: {b:?}, {exact:e}");
+        let off: Vec<Wrench> = cross.iter().map(|w| w + Wrench::new(2.0 * s, 0.0, 0.0, 0.0, 0.0, 0.0)).collect();
+        match full_hull_quality(&off, &config).unwrap().quality {
+            Quality::NotForceClosure(w) => {
+                let h = off.iter().map(|p| w.direction.dot(p)).fold(f64::NEG_INFINITY, f64::max);
+                assert!(
+                    h <= w.support && w.support < 0.0 && (w.direction.norm() - 1.0).abs() < 1e-12,
+                    "s {s:e}: {w:?}"
+                );
+            }
+            q => panic!("s {s:e}: {q:?}"),
+        }
+    }
+}
+
+#[test]
+fn any_friction_coefficient_gets_the_limit_of_its_neighbours() {
+    // μ up to the largest f64: the cones approach half-spaces (cut by the unit ball),
+    // and each measure's value approaches its value at μ = 10⁸, where `1 + μ²` is still
+    // finite; the unit-normal edges, √(1 + μ²) ≈ μ long, scale their measures by it.
+    // `1 + μ²` overflowed above about 1.3·10¹⁵⁴, the support along the cone's boundary
+    // became 0, and the exact measure "proved" these grasps not force closure.
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    let mut checked = 0;
+    while checked < 6 {
+        let grasp = sphere_grasp(&mut rng, 3 + checked % 3);
+        let at = |method: Method, x: f64| {
+            SphereEvaluator::new(mu(x), reference(), method).unwrap().try_quality(&grasp).unwrap().quality
+        };
+        let Quality::ForceClosure(base) = at(Method::Exact, 1e8) else { continue };
+        for x in [1e100, 1e160, 1e300, f64::MAX] {
+            let Quality::ForceClosure(b) = at(Method::Exact, x) else { panic!("μ {x:e}: {:?}", at(Method::Exact, x)) };
+            assert!(
+                b.lower <= base.upper * (1.0 + 1e-6) && base.lower <= b.upper * (1.0 + 1e-6),
+                "μ {x:e}: {b:?} {base:?}"
+            );
+            for (l, n) in [
+                (
+                    Method::L1 { edges: 8, convention: EdgeConvention::UnitNorm },
+                    Method::L1 { edges: 8, convention: EdgeConvention::UnitNormal },
+                ),
+                (
+                    Method::Linf { edges: 6, convention: EdgeConvention::UnitNorm },
+                    Method::Linf { edges: 6, convention: EdgeConvention::UnitNormal },
+                ),
+            ] {
+                let (Quality::ForceClosure(lb), Quality::ForceClosure(nb), Quality::ForceClosure(base)) =
+                    (at(l, x), at(n, x), at(l, 1e8))
+                else {
+                    panic!("μ {x:e}, {l:?}: {:?} {:?} {:?}", at(l, x), at(n, x), at(l, 1e8));
+                };
+                assert!((lb.lower - base.lower).abs() <= 1e-6 * base.lower, "μ {x:e}, {l:?}: {lb:?} {base:?}");
+                let s = x.hypot(1.0);
+                assert!(nb.lower <= lb.upper * s && nb.upper >= lb.lower * s, "μ {x:e}, {n:?}: {nb:?} {lb:?}");
+                // Above 10³⁰⁰ the unit-normal value in N can exceed the largest f64: its
+                // upper bound is then ∞, which still holds.
+                assert!(nb.lower.is_finite() && (x > 1e300 || nb.upper.is_finite()), "μ {x:e}, {n:?}: {nb:?}");
+            }
+        }
+        checked += 1;
     }
 }
 
@@ -514,6 +599,19 @@ proptest! {
         prop_assert!(a.lower <= b.upper * (1.0 + 1e-9) + 1e-12, "{:?} -> {:?}", a, b);
     }
 
+    /// More friction never lowers the exact Q: the cones, and so the GWS, are nested.
+    /// μ runs over the whole finite range, `10⁻²` to `10³⁰⁸`.
+    #[test]
+    fn more_friction_never_lowers(seed in any::<u64>(), k in 2usize..6, e1 in -2.0f64..308.0, de in 0.0f64..20.0) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, k);
+        let (low, high) = (10f64.powf(e1), 10f64.powf((e1 + de).min(308.0)));
+        let a = exact(&grasp, mu(low), reference()).quality;
+        let b = exact(&grasp, mu(high.max(low)), reference()).quality;
+        prop_assert!(a.bounds().lower <= b.bounds().upper * (1.0 + 1e-9) + 1e-12, "μ {:e} {:?} -> μ {:e} {:?}", low, a, high, b);
+        prop_assert!(!(a.is_force_closure() && matches!(b, Quality::NotForceClosure(_))), "{:?} -> {:?}", a, b);
+    }
+
     /// The exact support point is a GWS point: each contact force lies in its cone with
     /// norm at most 1, and the value is the point's projection.
     #[test]
@@ -817,7 +915,7 @@ proptest! {
         let center = Wrench::new(cf, 0.0, 0.0, 0.0, 0.0, ct);
         let run = |limit: f64| {
             let config = QualityConfig { balance_limit: limit, ..QualityConfig::default() };
-            ball_quality(&gws, gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm), &center, &config).unwrap().quality
+            ball_quality(&gws, gws.initial_wrenches(), &center, &config).unwrap().quality
         };
         let (a, b) = (run(1.0), run(f64::INFINITY));
         prop_assert_eq!(a.is_force_closure(), b.is_force_closure(), "{:?} against {:?}", a, b);
@@ -924,7 +1022,7 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
                 (0..rng.random_range(1..=3)).map(|_| Wrench::from_fn(|_, _| wide(&mut rng, spread))).collect();
             let gws = GraspWrenchSpace::new(&grasp, friction, &reference);
             let result = gws.check_scale().and_then(|()| {
-                let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
+                let initial = gws.initial_wrenches();
                 task_quality(&gws, initial, &tasks, &QualityConfig::default())
             });
             match result {
@@ -1018,7 +1116,7 @@ fn task_bounds_are_consistent_at_every_lever_ratio() {
             let friction = mu(10f64.powf(rng.random_range(-1.5..0.5)));
             let gws = GraspWrenchSpace::new(&grasp, friction, &reference);
             let tasks: Vec<Wrench> = (0..3).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect();
-            let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
+            let initial = gws.initial_wrenches();
             let t = task_quality(&gws, initial, &tasks, &QualityConfig::default()).unwrap();
             for (j, b) in t.per_task.iter().enumerate() {
                 assert!(
@@ -1053,7 +1151,7 @@ fn balanced_coordinates_keep_the_measure_converging_at_every_lever_ratio() {
         for case in 0..cases {
             let grasp = sphere_grasp(&mut rng, 4);
             let gws = GraspWrenchSpace::new(&grasp, friction, &reference);
-            let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
+            let initial = gws.initial_wrenches();
             if case < 100 {
                 // The task measure, balanced and not, on three random task wrenches.
                 let tasks: Vec<Wrench> = (0..3).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect();
@@ -1306,7 +1404,7 @@ fn a_grasp_tangent_to_its_limit_is_proved_not_force_closure() {
                 ("value, off-centre ball, balanced", Goal::Value, center, 100.0),
             ] {
                 let gws = GraspWrenchSpace::new(&grasp, mu(m), &TorqueReference::new([0.0; 3], length).unwrap());
-                let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
+                let initial = gws.initial_wrenches();
                 let config = QualityConfig { goal, ..QualityConfig::default() };
                 let q = ball_quality(&gws, initial.clone(), &centre, &config).unwrap().quality;
                 let Quality::NotForceClosure(w) = q else { panic!("μ {m}, turn {turn}, {what}: {q:?}") };
@@ -1409,7 +1507,7 @@ proptest! {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let grasp = sphere_grasp(&mut rng, k);
         let gws = GraspWrenchSpace::new(&grasp, mu(mu_v), &reference());
-        let initial = gws.edge_wrenches(INITIAL_EDGES, EdgeConvention::UnitNorm);
+        let initial = gws.initial_wrenches();
         let sphere = sphere_quality(&gws, initial.clone(), &QualityConfig::default()).unwrap().quality;
         let tasks: Vec<Wrench> = match sphere {
             Quality::NotForceClosure(w) => vec![w.direction],
