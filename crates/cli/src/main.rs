@@ -55,7 +55,7 @@ enum Command {
         /// The GWS model.
         #[arg(long, value_enum, default_value = "exact")]
         method: MethodArg,
-        /// Friction cone edges for l1 and linf [default: 8].
+        /// Friction cone edges for l1 and linf, 3 to 1,024 [default: 8].
         #[arg(long)]
         edges: Option<usize>,
         /// How linearised cone edges are scaled, for l1 and linf [default: unit-norm].

@@ -35,6 +35,11 @@ fn rounding_per_unit<const D: usize>() -> f64 {
 /// Default for [`HullConfig::relative_tolerance`].
 pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-10;
 
+/// Default for [`HullConfig::max_facets`]: 4·10⁶ facets; a 6-D hull that reaches it holds about 1 GB.
+/// A 6-D hull of `n` points can have on the order of `n³` facets: the full hull of 1,024
+/// linearised cone edges (256 per contact) has about 10⁷.
+pub const DEFAULT_MAX_FACETS: usize = 4_000_000;
+
 /// Numerical settings of a hull.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HullConfig {
@@ -45,11 +50,14 @@ pub struct HullConfig {
     /// A point no further than this outside every facet is inside; a new facet whose
     /// vertices are flatter than a hundredth of it is refused as degenerate.
     pub relative_tolerance: f64,
+    /// The most facets the hull may hold; a build or insertion that would need more
+    /// stops with [`HullError::TooManyFacets`] instead of taking the machine's memory.
+    pub max_facets: usize,
 }
 
 impl Default for HullConfig {
     fn default() -> Self {
-        Self { relative_tolerance: DEFAULT_RELATIVE_TOLERANCE }
+        Self { relative_tolerance: DEFAULT_RELATIVE_TOLERANCE, max_facets: DEFAULT_MAX_FACETS }
     }
 }
 
@@ -57,6 +65,12 @@ impl Default for HullConfig {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum HullError {
+    /// The hull outgrew its facet budget, [`HullConfig::max_facets`].
+    #[error(
+        "the hull needs more than {limit} facets (HullConfig::max_facets): give fewer points (a 6-D hull of n points \
+         can have about n³ facets), or a larger budget"
+    )]
+    TooManyFacets { limit: usize },
     /// A coordinate was NaN or infinite.
     #[error("point {index} has a non-finite coordinate {coordinate}: {value}")]
     NonFinite { index: usize, coordinate: usize, value: f64 },
@@ -201,6 +215,8 @@ pub struct ConvexHull<const D: usize> {
     n_alive: usize,
     interior: [f64; D],
     tolerance: f64,
+    /// [`HullConfig::max_facets`].
+    max_facets: usize,
     /// Per facet slot: the offset, `+∞` for a dead slot (scanned by `nearest_facet`).
     offsets: Vec<f64>,
     /// Per facet slot when a ball or ellipsoid is set: its [`Ball::score`], `+∞` when
@@ -302,6 +318,7 @@ impl<const D: usize> ConvexHull<D> {
             n_alive: 0,
             interior,
             tolerance,
+            max_facets: config.max_facets,
             offsets: Vec::with_capacity(8 * D),
             scores: Vec::new(),
             ball: None,
@@ -331,6 +348,9 @@ impl<const D: usize> ConvexHull<D> {
                 .max_by(|&&a, &&b| hull.distance(f, a).total_cmp(&hull.distance(f, b)))
                 .expect("non-empty");
             match hull.insert(far, f) {
+                Ok(()) if hull.n_alive > hull.max_facets => {
+                    return Err(HullError::TooManyFacets { limit: hull.max_facets });
+                }
                 Ok(()) => {}
                 Err(HullError::Degenerate { .. }) => {
                     // The farthest point cannot be inserted robustly: it lies within
@@ -879,6 +899,9 @@ impl<const D: usize> ConvexHull<D> {
         let Some(start) = start else {
             return Ok(Insertion::Inside);
         };
+        if self.n_alive >= self.max_facets {
+            return Err(HullError::TooManyFacets { limit: self.max_facets });
+        }
         let largest = point.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         self.largest = self.largest.max(largest);
         self.rounding = rounding_per_unit::<D>() * self.largest;

@@ -130,6 +130,27 @@ fn facet_counts_match_brute_force() {
 }
 
 #[test]
+fn a_hull_past_its_facet_budget_is_a_typed_error() {
+    // 200 random 6-D points have a few thousand facets (counted here, with the default
+    // budget); a budget of half that stops the build, and a point that an incremental
+    // hull at its budget would need leaves the hull as it was.
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let points = random_points::<6>(&mut rng, 200);
+    let full = ConvexHull::<6>::new(&points, HullConfig::default()).unwrap().n_facets();
+    assert!(full > 1000, "{full}");
+    let tight = HullConfig { max_facets: full / 2, ..HullConfig::default() };
+    assert_eq!(ConvexHull::<6>::new(&points, tight).unwrap_err(), HullError::TooManyFacets { limit: full / 2 });
+    let mut inc = ConvexHull::<6>::new(&points[..7], HullConfig { max_facets: 7, ..HullConfig::default() }).unwrap();
+    let before = (inc.n_facets(), inc.points().len());
+    let far = [10.0; 6];
+    assert_eq!(inc.add_point(far).unwrap_err(), HullError::TooManyFacets { limit: 7 });
+    assert_eq!((inc.n_facets(), inc.points().len()), before);
+    inc.validate(true).unwrap();
+    // A point inside needs no facets and is not refused.
+    assert_eq!(inc.add_point(inc.points()[0]).unwrap(), Insertion::Inside);
+}
+
+#[test]
 fn incremental_equals_batch() {
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let points = random_points::<6>(&mut rng, 200);
@@ -293,7 +314,7 @@ fn degenerate_inputs() {
     check_error::<6>(&flat, HullError::LowerDimensional { affine_dim: 5, dim: 6 });
     check_error::<3>(&[[0.0; 3]; 3], HullError::TooFewPoints { got: 3, need: 4, dim: 3 });
     assert!(matches!(
-        ConvexHull::<3>::new(&cube::<3>(), HullConfig { relative_tolerance: 0.0 }),
+        ConvexHull::<3>::new(&cube::<3>(), HullConfig { relative_tolerance: 0.0, ..HullConfig::default() }),
         Err(HullError::BadTolerance { .. })
     ));
 }

@@ -231,8 +231,14 @@ impl<S: Support> Support for Mapped<S> {
 }
 
 pub(crate) fn check_edges(m: usize) -> Result<(), Error> {
-    if m < 3 { Err(Error::EdgeCount { edges: m }) } else { Ok(()) }
+    if (3..=MAX_EDGES).contains(&m) { Ok(()) } else { Err(Error::EdgeCount { edges: m }) }
 }
+
+/// The most edges a linearised cone may have: at 64 the linearisation is already within
+/// 0.2 % (`docs/benchmarks.md`), and the hulls of the baselines grow as the cube of the
+/// edge count (the full DGWS_Q1 hull of 4 contacts × 256 edges outgrows the default
+/// facet budget of 4·10⁶).
+pub const MAX_EDGES: usize = 1024;
 
 /// The point set of DGWS_Q1 (eq. 6.9): the union of every contact's `m` edge wrenches.
 pub fn union_points(gws: &GraspWrenchSpace, m: usize, convention: EdgeConvention) -> Result<Vec<Wrench>, Error> {

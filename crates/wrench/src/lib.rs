@@ -28,8 +28,8 @@ pub mod quality;
 
 pub use cone::{ConeSupport, ContactCone, EdgeConvention, ProjectionCase, tangent_basis};
 pub use gws::{
-    GraspWrenchSpace, LinearizedGws, MAX_INITIAL_ANGLE, MAX_LEVER_RATIO, MAX_MINKOWSKI_POINTS, MIN_LEVER_RATIO, Mapped,
-    Support, UnionGws, minkowski_points, union_points,
+    GraspWrenchSpace, LinearizedGws, MAX_EDGES, MAX_INITIAL_ANGLE, MAX_LEVER_RATIO, MAX_MINKOWSKI_POINTS,
+    MIN_LEVER_RATIO, Mapped, Support, UnionGws, minkowski_points, union_points,
 };
 pub use quality::{
     Goal, HYPERPLANE_TOL, POINT_ROUNDING, POLYTOPE_REL_TOL, QualityConfig, Step, TaskQuality, Unresisted, ball_quality,
@@ -42,8 +42,8 @@ use grasp::{Bounds, Friction, Grasp, Quality, QualityEvaluator, QualityReport, T
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// A linearised cone needs at least three edges.
-    #[error("a linearised friction cone needs at least 3 edges, got {edges}")]
+    /// A linearised cone needs at least three edges and at most [`gws::MAX_EDGES`].
+    #[error("a linearised friction cone needs between 3 and {max} edges, got {edges}", max = gws::MAX_EDGES)]
     EdgeCount { edges: usize },
     /// The full Minkowski point set would be too large.
     #[error("DGWS_Q2 with {edges} edges and {contacts} contacts has more than {limit} points")]

@@ -445,6 +445,25 @@ fn bad_values_are_typed_errors() {
             .unwrap_err(),
         Error::EdgeCount { edges: 2 }
     );
+    // Too many edges is refused at once too, naming the count (100,000 edges per cone
+    // took 40 s and a gigabyte to outgrow the hull's facet budget).
+    for method in [
+        Method::L1 { edges: MAX_EDGES + 1, convention: EdgeConvention::UnitNorm },
+        Method::Linf { edges: 100_000, convention: EdgeConvention::UnitNormal },
+    ] {
+        let e = SphereEvaluator::new(mu(0.5), reference(), method).unwrap_err();
+        assert!(matches!(e, Error::EdgeCount { .. }) && e.to_string().contains("got "), "{e}");
+    }
+    // A full hull past its facet budget is a typed error, not the machine's memory: the
+    // DGWS_Q1 hull of 4 contacts × 64 edges has about 2·10⁵ facets.
+    let grasp4 = sphere_grasp(&mut ChaCha8Rng::seed_from_u64(3), 4);
+    let budget =
+        QualityConfig { hull: hull::HullConfig { max_facets: 20_000, ..Default::default() }, ..Default::default() };
+    let eval =
+        SphereEvaluator::new(mu(0.5), reference(), Method::L1 { edges: 64, convention: EdgeConvention::UnitNorm })
+            .unwrap()
+            .with_config(budget);
+    assert_eq!(eval.try_quality(&grasp4).unwrap_err(), Error::Hull(hull::HullError::TooManyFacets { limit: 20_000 }));
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let grasp = sphere_grasp(&mut rng, 4);
     let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
