@@ -639,7 +639,7 @@ fn evaluate_ows(
         }
         Some(exact) => {
             let t = exact.quality(&p.grasp, p.friction, &options.config).map_err(ows_err)?;
-            task_line(index, &t, &options.config)
+            task_line(index, &t)
         }
     };
     Ok(QualityLine { micros: start.elapsed().as_secs_f64() * 1e6, ..line })
@@ -676,7 +676,7 @@ fn report_line(index: usize, r: &grasp::QualityReport, config: &QualityConfig) -
     }
 }
 
-fn task_line(index: usize, t: &wrench::TaskQuality, config: &QualityConfig) -> QualityLine {
+fn task_line(index: usize, t: &wrench::TaskQuality) -> QualityLine {
     let verdict = match t.resists() {
         Some(true) => Verdict::ForceClosure,
         Some(false) => Verdict::NotForceClosure,
@@ -688,7 +688,7 @@ fn task_line(index: usize, t: &wrench::TaskQuality, config: &QualityConfig) -> Q
         verdict,
         lower: t.bounds.lower,
         upper: t.bounds.upper,
-        converged: converged(verdict, t.bounds.lower, t.bounds.upper, config),
+        converged: t.converged,
         iterations: t.iterations,
         vertices: t.n_vertices,
         facets: t.n_facets,
@@ -724,7 +724,7 @@ fn evaluate_one(
                 .collect();
             let gws = GraspWrenchSpace::checked(&p.grasp, p.friction, &p.reference).map_err(wrench_err)?;
             let tq = wrench::task_quality_of(&gws, options.method, &scaled, &options.config).map_err(wrench_err)?;
-            task_line(index, &tq, &options.config)
+            task_line(index, &tq)
         }
     };
     Ok(QualityLine { micros: start.elapsed().as_secs_f64() * 1e6, ..line })

@@ -31,7 +31,7 @@ mod topology;
 pub use collada::from_dae_str;
 pub use edges::{DEFAULT_SHARP_ANGLE, SharpEdges};
 pub use mass::{MassMethod, MassProperties};
-pub use mesh::{LoadOptions, Mesh};
+pub use mesh::{LoadOptions, MAX_COORDINATE, MIN_EXTENT, Mesh};
 pub use sample::{SurfaceSample, SurfaceSampler};
 pub use topology::{DEGENERATE_AREA, MeshReport};
 
@@ -60,6 +60,21 @@ pub enum Error {
     /// The scale factor must be positive and finite.
     #[error("scale must be positive and finite, got {scale}")]
     Scale { scale: f64 },
+    /// A vertex lies farther from the origin than [`mesh::MAX_COORDINATE`]: areas,
+    /// volumes and inertias (up to the fifth power of a length) would overflow.
+    #[error(
+        "vertex {index} has a coordinate of {value:e} m, beyond ±{max:e} m (is the mesh in another unit? \
+         set the scale)",
+        max = mesh::MAX_COORDINATE
+    )]
+    Coordinate { index: usize, value: f64 },
+    /// The mesh's bounding box is smaller across than [`mesh::MIN_EXTENT`]: its areas
+    /// and inertias would underflow.
+    #[error(
+        "the mesh is {extent:e} m across, below {min:e} m (is the mesh in another unit? set the scale)",
+        min = mesh::MIN_EXTENT
+    )]
+    Extent { extent: f64 },
     /// An error in a named file.
     #[error("{path}: {source}")]
     InFile { path: String, source: Box<Error> },

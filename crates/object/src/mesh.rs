@@ -26,9 +26,17 @@ impl Default for LoadOptions {
     }
 }
 
+/// The largest vertex coordinate a mesh may have, in m (10⁶ m): its volume and inertia,
+/// up to the fifth power of a length, stay far from overflow.
+pub const MAX_COORDINATE: f64 = 1e6;
+/// The smallest bounding-box diagonal a mesh may have, in m (10⁻⁹ m): its area and
+/// inertia stay far from underflow.
+pub const MIN_EXTENT: f64 = 1e-9;
+
 impl Mesh {
-    /// A mesh from vertices and triangles; checks that coordinates are finite, indices in
-    /// range and that there is at least one triangle.
+    /// A mesh from vertices and triangles; checks that coordinates are finite and within
+    /// [`MAX_COORDINATE`], the mesh at least [`MIN_EXTENT`] across, indices in range and
+    /// that there is at least one triangle.
     pub fn new(vertices: Vec<Point3<f64>>, triangles: Vec<[u32; 3]>) -> Result<Self, Error> {
         if triangles.is_empty() {
             return Err(Error::Empty);
@@ -40,7 +48,27 @@ impl Mesh {
         if let Some((triangle, t)) = triangles.iter().enumerate().find(|(_, t)| t.iter().any(|&i| i as usize >= n)) {
             return Err(Error::IndexOutOfRange { triangle, indices: *t, n_vertices: n });
         }
-        Ok(Self { vertices, triangles })
+        let mesh = Self { vertices, triangles };
+        mesh.check_size()?;
+        Ok(mesh)
+    }
+
+    /// The size checks of [`Mesh::new`], over the vertices the triangles use.
+    fn check_size(&self) -> Result<(), Error> {
+        let (mut lo, mut hi) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
+        for &index in self.triangles.iter().flatten() {
+            let v = self.vertices[index as usize].coords;
+            if let Some(&value) = v.iter().find(|x| x.abs() > MAX_COORDINATE) {
+                return Err(Error::Coordinate { index: index as usize, value });
+            }
+            lo = lo.inf(&v);
+            hi = hi.sup(&v);
+        }
+        let extent = (hi - lo).norm();
+        if extent < MIN_EXTENT {
+            return Err(Error::Extent { extent });
+        }
+        Ok(())
     }
 
     /// The vertices, in m.
@@ -98,7 +126,9 @@ impl Mesh {
             }
             _ => return Err(Error::Format { path: name }),
         };
-        Ok(mesh.scaled(options.scale).welded())
+        let mesh = mesh.scaled(options.scale).welded();
+        mesh.check_size().map_err(|e| e.in_file(&name))?;
+        Ok(mesh)
     }
 
     /// Parses OBJ text: every object and group becomes part of one mesh.

@@ -100,6 +100,28 @@ fn bad_meshes_are_typed_errors() {
     assert!(missing.contains("/nonexistent/x.obj"), "{missing}");
     assert!(matches!(Mesh::load("x.ply2", LoadOptions::default()), Err(Error::Format { .. })));
     assert!(matches!(Mesh::load("x.obj", LoadOptions { scale: 0.0 }), Err(Error::Scale { .. })));
+    // A tetrahedron 10³⁰⁰ m across: its area overflowed and was reported as none; one
+    // 10⁻³⁰⁰ m across underflowed the same way. Both name the size now, also when the
+    // scale makes them so.
+    let tet = |s: f64| {
+        let v = [[0.0, 0.0, 0.0], [s, 0.0, 0.0], [0.0, s, 0.0], [0.0, 0.0, s]].map(Point3::from);
+        Mesh::new(v.to_vec(), vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    };
+    for s in [1e300, 2e6] {
+        let e = tet(s).unwrap_err();
+        assert!(matches!(e, Error::Coordinate { index: 2, value } if value == s), "{e}");
+        assert!(e.to_string().contains("scale"), "{e}");
+    }
+    assert!(matches!(tet(1e-300).unwrap_err(), Error::Extent { extent } if extent < 1e-299));
+    assert!(tet(1e5).is_ok() && tet(1e-8).is_ok());
+    let dir = std::env::temp_dir().join(format!("object-size-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("tet.obj");
+    std::fs::write(&path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n").unwrap();
+    let e = Mesh::load(&path, LoadOptions { scale: 1e-12 }).unwrap_err().to_string();
+    assert!(e.contains("tet.obj") && e.contains("across"), "{e}");
+    assert!(Mesh::load(&path, LoadOptions { scale: 1e-3 }).is_ok());
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

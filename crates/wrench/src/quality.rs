@@ -49,7 +49,8 @@ pub const POLYTOPE_REL_TOL: f64 = 1e-9;
 pub struct QualityConfig {
     /// Stop when `upper − lower ≤ max(abs_tol, rel_tol · upper)` (dimensionless).
     pub rel_tol: f64,
-    /// The absolute part of the stopping rule, in N (or dimensionless for a task TWS).
+    /// The absolute part of the stopping rule, in N; for a task TWS, in N along the task
+    /// wrench (`abs_tol / ‖t‖` on its scale, [`QualityConfig::task_converged`]).
     pub abs_tol: f64,
     /// Refinement steps after the initial hull; on reaching it the bounds still hold.
     pub max_iterations: usize,
@@ -128,6 +129,14 @@ impl QualityConfig {
     /// Do the bounds meet the stopping rule `upper − lower ≤ max(abs_tol, rel_tol · upper)`?
     pub fn converged(&self, lower: f64, upper: f64) -> bool {
         upper - lower <= self.abs_tol.max(self.rel_tol * upper.abs())
+    }
+
+    /// The stopping rule for the scale `s` of a task wrench of length `norm` (N):
+    /// `upper − lower ≤ max(abs_tol / norm, rel_tol · upper)`, so that the absolute part
+    /// is `abs_tol` N along the task wrench. (Taken on the scale itself, `abs_tol` let
+    /// the bounds of a 10⁸ N task wrench, `s ≈ 10⁻⁸`, stop 7 % apart.)
+    pub fn task_converged(&self, lower: f64, upper: f64, norm: f64) -> bool {
+        upper - lower <= (self.abs_tol / norm).max(self.rel_tol * upper.abs())
     }
 
     /// Is the goal settled by these bounds (with the origin inside the inner hull)?
@@ -556,6 +565,11 @@ pub struct TaskQuality {
     pub n_vertices: usize,
     /// Facets of the final inner hull.
     pub n_facets: usize,
+    /// Whether the bounds meet the stopping rule ([`QualityConfig::task_converged`],
+    /// with the longest task wrench's length): true for a proof that a task is not
+    /// resisted, false for bounds left apart (the hull found its support points within
+    /// its tolerance, or the iteration budget ran out).
+    pub converged: bool,
 }
 
 impl TaskQuality {
@@ -755,13 +769,12 @@ fn in_hyperplane<S: Support>(
         // set is one of the set, which it contains.
         let unresisted = q.unresisted.map(|r| Unresisted { task: in_plane[r.task], ..r });
         return Ok(TaskQuality {
-            unresisted,
             n_vertices: q.n_vertices,
             n_facets: q.n_facets,
-            ..finish_task(per_task, q.iterations, None)
+            ..finish_task(per_task, unresisted, q.iterations, None, &norms, config)
         });
     }
-    Ok(TaskQuality { unresisted: unresisted.map(|u| u.1), ..finish_task(per_task, 0, None) })
+    Ok(finish_task(per_task, unresisted.map(|u| u.1), 0, None, &norms, config))
 }
 
 /// `inner + [−a, a]·u`, for [`in_hyperplane`].
@@ -834,9 +847,10 @@ const PUSH_STEPS: usize = 64;
 /// past the half-space's boundary.
 const PUSH_RELAXATION: f64 = 1.5;
 
-/// Whether a task's bounds are final: they meet the tolerance with the task resisted.
-fn settles(b: &Bounds, config: &QualityConfig) -> bool {
-    b.lower > 0.0 && config.converged(b.lower, b.upper)
+/// Whether a task's bounds are final: they meet the tolerance for a task wrench of
+/// length `norm`, with the task resisted.
+fn settles(b: &Bounds, norm: f64, config: &QualityConfig) -> bool {
+    b.lower > 0.0 && config.task_converged(b.lower, b.upper, norm)
 }
 
 /// The ray-shooting loop of [`task_quality`], from the trivial bounds `per_task`;
@@ -853,6 +867,7 @@ fn shoot<S: Support>(
     sharpen: &dyn Fn(&Wrench) -> Wrench,
 ) -> Result<TaskQuality, Error> {
     let n = tasks.len();
+    let longest = norms.iter().copied().fold(0.0, f64::max);
     let mut points = initial;
     let origin = points.len() as u32;
     points.push(Wrench::zeros());
@@ -886,7 +901,8 @@ fn shoot<S: Support>(
         // A task proved unresisted settles the measure: Q is at most its scale. Bounds
         // that meet at 0 without that proof settle nothing (as for the sphere measure,
         // which goes on until the origin is proved inside or a witness is found).
-        let settled = unresisted.is_some() || (upper.is_finite() && lower > 0.0 && config.converged(lower, upper));
+        let settled =
+            unresisted.is_some() || (upper.is_finite() && lower > 0.0 && config.task_converged(lower, upper, longest));
         // Work on the task wrench with the smallest lower bound that can still improve.
         let next = (iteration < config.max_iterations && !settled)
             .then(|| (0..n).filter(|&j| !done[j]).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower)))
@@ -910,7 +926,7 @@ fn shoot<S: Support>(
                 exit_of[k] = Some((exit.normal, exit.id, exit.certified <= 0.0));
                 seen[k] = version;
                 per_task[k].lower = exit.certified;
-                done[k] = stuck[k] || settles(&per_task[k], config);
+                done[k] = stuck[k] || settles(&per_task[k], norms[k], config);
             }
             certified_at = version;
             continue;
@@ -1017,7 +1033,7 @@ fn shoot<S: Support>(
             done[j] = true;
             continue;
         }
-        if settles(b, config) {
+        if settles(b, norms[j], config) {
             done[j] = true;
             continue;
         }
@@ -1042,7 +1058,7 @@ fn shoot<S: Support>(
             Err(e) => return Err(Error::Hull(e)),
         }
     }
-    Ok(TaskQuality { unresisted: unresisted.map(|u| u.1), ..finish_task(per_task, iteration, Some(&hull)) })
+    Ok(finish_task(per_task, unresisted.map(|u| u.1), iteration, Some(&hull), norms, config))
 }
 
 /// Where the ray `s·t` (s ≥ 0) leaves the hull, from [`ray_exit`].
@@ -1093,18 +1109,29 @@ fn ray_exits<'a>(
         .collect()
 }
 
-fn finish_task(per_task: Vec<Bounds>, iterations: usize, hull: Option<&ConvexHull<6>>) -> TaskQuality {
+/// The measure from each task's bounds; `norms` are the task wrenches' lengths.
+fn finish_task(
+    per_task: Vec<Bounds>,
+    unresisted: Option<Unresisted>,
+    iterations: usize,
+    hull: Option<&ConvexHull<6>>,
+    norms: &[f64],
+    config: &QualityConfig,
+) -> TaskQuality {
     let worst = (0..per_task.len()).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower)).unwrap_or(0);
     let lower = per_task.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
     let upper = per_task.iter().map(|b| b.upper).fold(f64::INFINITY, f64::min);
+    let longest = norms.iter().copied().fold(0.0, f64::max);
+    let converged = unresisted.is_some() || (lower > 0.0 && config.task_converged(lower, upper, longest));
     TaskQuality {
         bounds: Bounds { lower, upper },
         worst,
         per_task,
-        unresisted: None,
+        unresisted,
         iterations,
         n_vertices: hull.map_or(0, |h| h.n_vertices()),
         n_facets: hull.map_or(0, |h| h.n_facets()),
+        converged,
     }
 }
 

@@ -554,6 +554,37 @@ fn task_wrenches_against_references() {
 }
 
 #[test]
+fn task_wrenches_of_any_length_meet_the_relative_tolerance() {
+    // The scale of `c·t` is that of `t` over `c`, and the stopping rule's absolute part
+    // is taken along the task wrench (1e-9 N), so its bounds meet the relative tolerance
+    // at every length. With `abs_tol` on the scale itself, a task wrench of 10⁸ N
+    // (`s ≈ 10⁻⁸`) stopped with bounds 7 % apart, reported converged.
+    let mut rng = ChaCha8Rng::seed_from_u64(41);
+    let mut checked = 0;
+    while checked < 4 {
+        let grasp = sphere_grasp(&mut rng, 4);
+        let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
+        let tasks: Vec<Wrench> = (0..2).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect();
+        let cfg = QualityConfig::default();
+        let unit = task_quality(&gws, gws.initial_wrenches(), &tasks, &cfg).unwrap();
+        if unit.resists() != Some(true) {
+            continue;
+        }
+        for e in [-6, 3, 8, 100, 300] {
+            let c = 10f64.powi(e);
+            let long: Vec<Wrench> = tasks.iter().map(|t| t * c).collect();
+            let q = task_quality(&gws, gws.initial_wrenches(), &long, &cfg).unwrap();
+            let b = q.bounds;
+            assert!(q.converged && b.upper - b.lower <= cfg.rel_tol * b.upper, "×10^{e}: {q:?}");
+            // Both intervals hold the true value.
+            assert!(b.lower * c <= unit.bounds.upper * (1.0 + 1e-9), "×10^{e}: {b:?} {:?}", unit.bounds);
+            assert!(unit.bounds.lower <= b.upper * c * (1.0 + 1e-9), "×10^{e}: {b:?} {:?}", unit.bounds);
+        }
+        checked += 1;
+    }
+}
+
+#[test]
 fn task_quality_of_all_directions_approaches_the_sphere_value() {
     // The sphere measure is the task measure over every unit wrench; with many unit
     // task wrenches the task value comes down close to it and never below.
@@ -1180,7 +1211,12 @@ fn balanced_coordinates_keep_the_measure_converging_at_every_lever_ratio() {
                     let what = format!("ratio {ratio:e}, case {case}, task {j}: {a:?} {b:?}");
                     assert!(a.lower <= b.upper * (1.0 + 1e-12) && b.lower <= a.upper * (1.0 + 1e-12), "{what}");
                 }
-                assert!(a.resists() == Some(false) || balanced.converged(a.bounds.lower, a.bounds.upper), "{a:?}");
+                // Converged, or stopped at the hull's resolution: within twice `abs_tol`
+                // in N along the longest task wrench (at ratio 10⁻⁶ the scales are about
+                // 10⁻⁸ and 12 of these 100 stop there, 0.6–1.1·10⁻⁹ apart).
+                let longest = tasks.iter().map(|t| t.norm()).fold(0.0, f64::max);
+                let gap = (a.bounds.upper - a.bounds.lower) * longest;
+                assert!(a.resists() == Some(false) || a.converged || gap <= 2.0 * balanced.abs_tol, "{a:?}");
             }
             let c = Wrench::new(0.3, 0.0, 0.0, 0.0, -0.2, 0.0);
             for center in [Wrench::zeros(), c] {
