@@ -59,8 +59,8 @@ pub enum Error {
     /// The hand could not be loaded.
     #[error("hand {path}: {source}")]
     Hand { path: PathBuf, source: hand_kinematics::Error },
-    /// The object could not be loaded.
-    #[error("object {path}: {source}")]
+    /// The object could not be loaded (the mesh's own errors name the file).
+    #[error("object: {source}")]
     Object { path: PathBuf, source: object::Error },
     /// The OWS needs a closed solid.
     #[error(
