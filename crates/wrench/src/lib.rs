@@ -170,6 +170,7 @@ pub fn task_quality_of(
         Method::L1 { edges, convention } => (edges, convention, false),
         Method::Linf { edges, convention } => (edges, convention, true),
     };
+    gws::check_edges(edges)?;
     let unit = EdgeConvention::UnitNorm;
     // One μ for every contact (`GraspWrenchSpace::new`); a grasp has a contact.
     let s = gws.cones().first().map_or(1.0, |k| unit_normal_scale(convention, k.mu()));
