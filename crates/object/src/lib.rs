@@ -60,7 +60,7 @@ pub enum Error {
     /// The scale factor must be positive and finite.
     #[error("scale must be positive and finite, got {scale}")]
     Scale { scale: f64 },
-    /// A vertex lies farther from the origin than [`mesh::MAX_COORDINATE`]: areas,
+    /// A vertex lies farther from the origin than [`MAX_COORDINATE`]: areas,
     /// volumes and inertias (up to the fifth power of a length) would overflow.
     #[error(
         "vertex {index} has a coordinate of {value:e} m, beyond ±{max:e} m (is the mesh in another unit? \
@@ -68,7 +68,7 @@ pub enum Error {
         max = mesh::MAX_COORDINATE
     )]
     Coordinate { index: usize, value: f64 },
-    /// The mesh's bounding box is smaller across than [`mesh::MIN_EXTENT`]: its areas
+    /// The mesh's bounding box is smaller across than [`MIN_EXTENT`]: its areas
     /// and inertias would underflow.
     #[error(
         "the mesh is {extent:e} m across, below {min:e} m (is the mesh in another unit? set the scale)",

@@ -18,7 +18,21 @@ pub struct OwsEllipsoid {
     torque: Ellipsoid3,
     reference: TorqueReference,
     map: Matrix6<f64>,
+    /// The smallest and largest singular values of `map`: `1/(√2 ·` the longest and
+    /// shortest semi-axes`)`.
+    least_gain: f64,
+    most_gain: f64,
 }
+
+/// The most the ellipsoid's semi-axes may differ, longest over shortest, for
+/// [`ows_quality`], which maps the ellipsoid onto the unit ball and so scales the GWS's
+/// force and torque blocks by their inverses: far apart, the support sums lose the
+/// short block's digits. Measured on the cube with gravity weighted by c (test
+/// `heavy_gravity_scales_the_measure_and_keeps_the_verdict`): the measure met rel. 1e-3
+/// at c = 10⁶ (axes about 3·10⁶ apart), stopped up to 0.2 % short of it at 10⁸, still
+/// converged on some grasps at 10⁹, stopped undecided at 10¹², and at 10²⁹⁰ "proved" a
+/// force-closure grasp not force closure.
+pub const MAX_AXIS_RATIO: f64 = 1e10;
 
 impl OwsEllipsoid {
     /// The ellipsoid of §6.4.2 around the samples of `tws`: force radius `c` the largest
@@ -43,8 +57,8 @@ impl OwsEllipsoid {
             floor_semi_axis: if max_torque > 0.0 { 1e-3 * max_torque } else { 1e-3 * force_radius },
         });
         let torque = mvee(&torques, &config)?;
-        let map = unit_ball_map(force_radius, &torque);
-        Ok(Self { force_radius, torque, reference: *tws.reference(), map })
+        let (map, least_gain, most_gain) = unit_ball_map(force_radius, &torque);
+        Ok(Self { force_radius, torque, reference: *tws.reference(), map, least_gain, most_gain })
     }
 
     /// The force radius `c`, in N.
@@ -80,9 +94,23 @@ impl OwsEllipsoid {
     pub fn map(&self) -> Matrix6<f64> {
         self.map
     }
+
+    /// The tolerances of `config`, which are in N, for the mapped set `L·GWS`: a support
+    /// value `h` along a mapped unit direction `v` is the GWS's along `Lᵀv`, which is at
+    /// least `σ_min(L)` long, so `zero_support · σ_min(L)` there is at most
+    /// `zero_support` N in the grasp's own space; and a gap `Δk` in Q_BF is at most
+    /// `Δk / σ_min(L)` N there, so `abs_tol` becomes `abs_tol · σ_min(L)`. Without this,
+    /// an ellipsoid 10³⁰⁰ N across (gravity of a very heavy object) mapped every grasp's
+    /// wrench space below `zero_support` and "proved" force-closure grasps not force
+    /// closure.
+    pub fn mapped_config(&self, config: &QualityConfig) -> QualityConfig {
+        let s = self.least_gain;
+        QualityConfig { zero_support: config.zero_support * s, abs_tol: config.abs_tol * s, ..*config }
+    }
 }
 
-fn unit_ball_map(force_radius: f64, torque: &Ellipsoid3) -> Matrix6<f64> {
+/// The map `L` and its smallest and largest singular values.
+fn unit_ball_map(force_radius: f64, torque: &Ellipsoid3) -> (Matrix6<f64>, f64, f64) {
     let eig = SymmetricEigen::new(torque.shape / 2.0);
     let root: Matrix3<f64> = eig.eigenvectors
         * Matrix3::from_diagonal(&eig.eigenvalues.map(|x| x.max(0.0).sqrt()))
@@ -93,7 +121,8 @@ fn unit_ball_map(force_radius: f64, torque: &Ellipsoid3) -> Matrix6<f64> {
         l[(k, k)] = s;
     }
     l.fixed_view_mut::<3, 3>(3, 3).copy_from(&root);
-    l
+    let gains = eig.eigenvalues.map(|x| x.max(0.0).sqrt());
+    (l, gains.iter().copied().fold(s, f64::min), gains.iter().copied().fold(s, f64::max))
 }
 
 /// Q_BF against the OWS ellipsoid (§6.4): the largest `k` with `k · E ⊆ GWS`, computed by
@@ -112,12 +141,16 @@ pub fn ows_quality(
     ellipsoid: &OwsEllipsoid,
     config: &QualityConfig,
 ) -> Result<QualityReport, Error> {
+    let ratio = ellipsoid.most_gain / ellipsoid.least_gain;
+    if ratio.is_nan() || ratio > MAX_AXIS_RATIO {
+        return Err(Error::AxisRatio { ratio });
+    }
     let gws = GraspWrenchSpace::checked(grasp, friction, ellipsoid.reference())?;
     let l = ellipsoid.map();
     let initial: Vec<Wrench> = gws.initial_wrenches().iter().map(|w| l * w).collect();
     let center = l * ellipsoid.center();
     let mapped = Mapped::new(&gws, l);
-    let mut report = wrench::ball_quality(&mapped, initial, &center, config)?;
+    let mut report = wrench::ball_quality(&mapped, initial, &center, &ellipsoid.mapped_config(config))?;
     if let grasp::Quality::NotForceClosure(w) = &mut report.quality {
         *w = mapped.unmap_witness(w);
     }

@@ -19,9 +19,9 @@ mod ellipsoid;
 mod mvee;
 mod ows;
 
-pub use ellipsoid::{OwsEllipsoid, OwsEvaluator, SampledOws, ows_quality};
+pub use ellipsoid::{MAX_AXIS_RATIO, OwsEllipsoid, OwsEvaluator, SampledOws, ows_quality};
 pub use mvee::{Ellipsoid3, MveeConfig, mvee};
-pub use ows::{MassWrenchSpace, ObjectWrenchSpace, OwsConfig};
+pub use ows::{MAX_SAMPLES, MassWrenchSpace, ObjectWrenchSpace, OwsConfig};
 
 /// The errors of OWS computations.
 #[derive(Debug, thiserror::Error)]
@@ -30,6 +30,9 @@ pub enum Error {
     /// No samples to enclose.
     #[error("the wrench space has no samples")]
     NoSamples,
+    /// More surface samples than [`MAX_SAMPLES`].
+    #[error("{samples} OWS samples asked for; at most {max} (10⁶ take 0.2 GB)", max = ows::MAX_SAMPLES)]
+    TooManySamples { samples: usize },
     /// A sample was NaN or infinite.
     #[error("a sample is not finite: {value:?}")]
     NonFiniteSample { value: [f64; 3] },
@@ -48,6 +51,14 @@ pub enum Error {
     /// The mesh is not a closed solid, so it has no volume or centre of mass.
     #[error("the mesh is not a closed solid ({reason}); the mass wrench space needs its volume")]
     NotSolid { reason: String },
+    /// The ellipsoid's longest and shortest semi-axes are too far apart for the mapped
+    /// measure to resolve both: its support sums lose the short axes' digits.
+    #[error(
+        "the ellipsoid's semi-axes are {ratio:.3e} apart, beyond {max:e}: the measure cannot resolve forces and \
+         torques together (a gravity weight far above the unit disturbance?)",
+        max = ellipsoid::MAX_AXIS_RATIO
+    )]
+    AxisRatio { ratio: f64 },
     /// A grasp or core value was invalid.
     #[error(transparent)]
     Grasp(#[from] grasp::Error),

@@ -6,6 +6,10 @@ use nalgebra::{Point3, Vector3};
 use object::{Mesh, SurfaceSampler};
 use rand::Rng;
 
+/// The most surface samples an OWS may have (10⁷): 10⁶ take 0.7 s and 0.2 GB, so 10⁸
+/// would take some 20 GB, most of this machine's memory.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
 /// How to sample an OWS.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OwsConfig {
@@ -39,6 +43,9 @@ impl ObjectWrenchSpace {
     pub fn sample(mesh: &Mesh, config: &OwsConfig, rng: &mut impl Rng) -> Result<Self, Error> {
         if config.samples == 0 {
             return Err(Error::NoSamples);
+        }
+        if config.samples > MAX_SAMPLES {
+            return Err(Error::TooManySamples { samples: config.samples });
         }
         let sampler = SurfaceSampler::new(mesh).ok_or(Error::NoArea)?;
         let origin = match config.reference {

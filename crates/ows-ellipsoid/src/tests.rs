@@ -208,6 +208,50 @@ fn bad_mass_parameters() {
         ObjectWrenchSpace::sample(&sphere, &OwsConfig { samples: 0, ..OwsConfig::default() }, &mut rng),
         Err(Error::NoSamples)
     ));
+    // More samples than memory allows is refused at once, naming the count.
+    let many = OwsConfig { samples: MAX_SAMPLES + 1, ..OwsConfig::default() };
+    let e = ObjectWrenchSpace::sample(&sphere, &many, &mut rng).unwrap_err();
+    assert!(matches!(e, Error::TooManySamples { samples } if samples == MAX_SAMPLES + 1), "{e}");
+    assert!(e.to_string().contains(&(MAX_SAMPLES + 1).to_string()), "{e}");
+}
+
+#[test]
+fn heavy_gravity_scales_the_measure_and_keeps_the_verdict() {
+    // With gravity weighted by c (about the centre of mass, so no torque), Q_BF tends to
+    // a constant over c as c grows; the measure converges to it, to rel. 1e-3 at
+    // c = 10⁶ and within 0.5 % at 10⁸. Beyond `MAX_AXIS_RATIO` (c about 10¹⁰ here) the map's force block is so
+    // much smaller than its torque block that the support sums lose the force digits,
+    // and the measure is refused with a typed error naming the ratio. Before: with
+    // `abs_tol` taken in the mapped set as if it were N, the bounds at c = 10⁶ stopped
+    // 0.4 % apart reported converged; from c ≈ 10¹² the measure stopped undecided, and at
+    // 10²⁹⁰ it "proved" these force-closure grasps not force closure.
+    let (mesh, ows) = ows_of("cube", 400, None, 3);
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    let cfg = QualityConfig::default();
+    let mut checked = 0;
+    while checked < 2 {
+        let grasp = random_grasp(&mesh, 4, &mut rng);
+        let at = |c: f64| {
+            let mws = MassWrenchSpace::of_solid(&mesh, 500.0, c).unwrap();
+            let e = OwsEllipsoid::new(&ows.with_mass(&mws, 64), None).unwrap();
+            ows_quality(&grasp, mu(), &e, &cfg)
+        };
+        let Some(base) = bounds(at(1e3).unwrap().quality) else { continue };
+        let (lo, hi) = (base.lower * 1e3, base.upper * 1e3);
+        for c in [1e6, 1e8] {
+            let q = at(c).unwrap().quality;
+            let b = q.bounds();
+            // At 10⁸ (axes 3·10⁸ apart) the hull may stop 0.2 % short of the tolerance.
+            let tol = if c <= 1e6 { cfg.rel_tol } else { 5.0 * cfg.rel_tol };
+            assert!(q.is_force_closure() && b.upper - b.lower <= tol * b.upper, "c {c:e}: {q:?}");
+            assert!(b.lower * c <= hi * 1.01 && lo * 0.99 <= b.upper * c, "c {c:e}: {b:?} against {base:?} at 10³");
+        }
+        for c in [1e12, 1e290] {
+            let e = at(c).unwrap_err();
+            assert!(matches!(e, Error::AxisRatio { ratio } if ratio > MAX_AXIS_RATIO), "c {c:e}: {e}");
+        }
+        checked += 1;
+    }
 }
 
 #[test]
