@@ -407,6 +407,9 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             if name == "exact" && (edges.is_some() || convention.is_some()) {
                 return Err("--edges and --convention apply to --method l1 and linf, not exact".into());
             }
+            if threads > grasp::MAX_THREADS {
+                return Err(format!("--threads {threads}: at most {}", grasp::MAX_THREADS).into());
+            }
             let edges = edges.unwrap_or(8);
             let convention = match convention.unwrap_or(ConventionArg::UnitNorm) {
                 ConventionArg::UnitNorm => EdgeConvention::UnitNorm,

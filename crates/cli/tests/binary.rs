@@ -21,6 +21,7 @@ fn options_that_cannot_apply_exit_with_a_message() {
         (vec!["--edges", "16"], "--edges and --convention apply to --method l1 and linf"),
         (vec!["--convention", "unit-normal"], "--edges and --convention apply to --method l1 and linf"),
         (vec!["--rel-tol", "2"], "--rel-tol must lie in (0, 1), got 2"),
+        (vec!["--threads", "100000"], "--threads 100000: at most 1024"),
     ] {
         let out = grasp().args(["quality", "--input", &example()]).args(&args).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);

@@ -32,6 +32,12 @@ pub type Wrench = Vector6<f64>;
 /// A normal read from a file is normalised; one shorter than this has no direction.
 pub const MIN_NORMAL_NORM: f64 = 1e-9;
 
+/// The most worker threads a parallel entry point (`grasp quality`, `grasp plan`,
+/// `cargo xtask stats`) takes: more than any machine has cores only costs memory and
+/// start-up (100,000 made the study's thread pool run for minutes before its first
+/// sample, and a two-second plan take seven).
+pub const MAX_THREADS: usize = 1024;
+
 /// The errors of the core types.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]

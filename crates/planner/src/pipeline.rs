@@ -102,7 +102,8 @@ impl Default for PlanConfig {
 }
 
 impl PlanConfig {
-    /// Refuses a zero grasp count, a zero time limit or a zero candidate budget.
+    /// Refuses a zero grasp count, a zero time limit, a zero candidate budget or more
+    /// than [`grasp::MAX_THREADS`] threads.
     pub fn validate(&self) -> Result<(), Error> {
         if self.grasps == 0 {
             return Err(Error::Option { what: "grasps", value: "0".into(), need: "at least 1" });
@@ -112,6 +113,9 @@ impl PlanConfig {
         }
         if self.max_candidates == 0 {
             return Err(Error::Option { what: "max candidates", value: "0".into(), need: "at least 1" });
+        }
+        if self.threads > grasp::MAX_THREADS {
+            return Err(Error::Option { what: "threads", value: self.threads.to_string(), need: "at most 1024" });
         }
         Ok(())
     }

@@ -423,6 +423,10 @@ pub struct RunOptions {
 /// the summary outputs. Returns the cells.
 pub fn run(config: &StudyConfig, options: &RunOptions) -> Result<Vec<Cell>, Error> {
     config.validate()?;
+    if options.threads > grasp::MAX_THREADS {
+        let message = format!("{} threads; at most {}", options.threads, grasp::MAX_THREADS);
+        return Err(Error::Option { option: "--threads", message });
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
         .build()
