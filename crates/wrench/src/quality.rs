@@ -296,11 +296,15 @@ pub(crate) fn times(report: QualityReport, s: f64) -> QualityReport {
     let quality = match report.quality {
         Quality::ForceClosure(b) => Quality::ForceClosure(bounds(b)),
         Quality::Undecided(b) => Quality::Undecided(bounds(b)),
-        Quality::NotForceClosure(w) => {
-            Quality::NotForceClosure(Witness { direction: w.direction, support: (w.support * s).next_up() })
-        }
+        Quality::NotForceClosure(w) => Quality::NotForceClosure(witness_times(w, s)),
     };
     QualityReport { quality, ..report }
+}
+
+/// A witness of a set `s` times smaller, in the set's own units: the same direction,
+/// its support times `s`, rounded up.
+fn witness_times(w: Witness, s: f64) -> Witness {
+    Witness { direction: w.direction, support: (w.support * s).next_up() }
 }
 
 /// Bounds times `s > 0`, rounded outward (a lower bound of 0 stays 0).
@@ -573,6 +577,19 @@ pub struct TaskQuality {
 }
 
 impl TaskQuality {
+    /// The measure of a set `s` times smaller (`s > 0`), in the set's own units: every
+    /// bound and witness support times `s`, rounded outward.
+    pub(crate) fn times(self, s: f64) -> Self {
+        let bounds = |b: Bounds| bounds_times(b, s);
+        let unresisted = self.unresisted.map(|u| Unresisted { witness: witness_times(u.witness, s), ..u });
+        Self {
+            bounds: bounds(self.bounds),
+            per_task: self.per_task.into_iter().map(bounds).collect(),
+            unresisted,
+            ..self
+        }
+    }
+
     /// Whether the grasp resists every task wrench: `Some(false)` with a proof in
     /// [`TaskQuality::unresisted`], `Some(true)` when the certified `lower` is positive,
     /// and `None` (undecided) otherwise.
@@ -583,24 +600,6 @@ impl TaskQuality {
             Some(true)
         } else {
             None
-        }
-    }
-}
-
-impl TaskQuality {
-    /// The measure of a set `s` times smaller (`s > 0`), in the set's own units: every
-    /// bound and witness support times `s`, rounded outward.
-    pub(crate) fn times(self, s: f64) -> Self {
-        let bounds = |b: Bounds| bounds_times(b, s);
-        let unresisted = self.unresisted.map(|u| Unresisted {
-            task: u.task,
-            witness: Witness { direction: u.witness.direction, support: (u.witness.support * s).next_up() },
-        });
-        Self {
-            bounds: bounds(self.bounds),
-            per_task: self.per_task.into_iter().map(bounds).collect(),
-            unresisted,
-            ..self
         }
     }
 }
