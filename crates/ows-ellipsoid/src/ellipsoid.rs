@@ -18,8 +18,8 @@ pub struct OwsEllipsoid {
     torque: Ellipsoid3,
     reference: TorqueReference,
     map: Matrix6<f64>,
-    /// The smallest and largest singular values of `map`: `1/(√2 ·` the longest and
-    /// shortest semi-axes`)`.
+    /// The smallest and largest singular values of `map`: the inverses of the
+    /// ellipsoid's longest and shortest semi-axes.
     least_gain: f64,
     most_gain: f64,
 }
@@ -100,9 +100,9 @@ impl OwsEllipsoid {
     /// least `σ_min(L)` long, so `zero_support · σ_min(L)` there is at most
     /// `zero_support` N in the grasp's own space; and a gap `Δk` in Q_BF is at most
     /// `Δk / σ_min(L)` N there, so `abs_tol` becomes `abs_tol · σ_min(L)`. Without this,
-    /// an ellipsoid 10³⁰⁰ N across (gravity of a very heavy object) mapped every grasp's
-    /// wrench space below `zero_support` and "proved" force-closure grasps not force
-    /// closure.
+    /// with gravity weighted 10⁶ times the unit disturbance the bounds stopped 0.4 % apart
+    /// reported converged, and with far heavier gravity the mapped wrench space fell
+    /// below `zero_support` and force-closure grasps were "proved" not force closure.
     pub fn mapped_config(&self, config: &QualityConfig) -> QualityConfig {
         let s = self.least_gain;
         QualityConfig { zero_support: config.zero_support * s, abs_tol: config.abs_tol * s, ..*config }
