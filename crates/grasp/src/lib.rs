@@ -34,8 +34,8 @@ pub const MIN_NORMAL_NORM: f64 = 1e-9;
 
 /// The most worker threads a parallel entry point (`grasp quality`, `grasp plan`,
 /// `cargo xtask stats`) takes: more than any machine has cores only costs memory and
-/// start-up (100,000 made the study's thread pool run for minutes before its first
-/// sample, and a two-second plan take seven).
+/// start-up (with 100,000 the study had not finished its quick run on one object after
+/// two minutes, and a two-second plan took seven).
 pub const MAX_THREADS: usize = 1024;
 
 /// The errors of the core types.

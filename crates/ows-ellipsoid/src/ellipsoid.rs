@@ -29,8 +29,8 @@ pub struct OwsEllipsoid {
 /// force and torque blocks by their inverses: far apart, the support sums lose the
 /// short block's digits. Measured on the cube with gravity weighted by c (test
 /// `heavy_gravity_scales_the_measure_and_keeps_the_verdict`): the measure met rel. 1e-3
-/// at c = 10⁶ (axes about 3·10⁶ apart), stopped up to 0.2 % short of it at 10⁸, still
-/// converged on some grasps at 10⁹, stopped undecided at 10¹², and at 10²⁹⁰ "proved" a
+/// at c = 10⁶ (axes about 3·10⁶ apart), stopped up to 0.2 % short of it at 10⁸ and up
+/// to 2 % short at 10⁹, stopped undecided at 10¹², and at 10²⁹⁰ "proved" a
 /// force-closure grasp not force closure.
 pub const MAX_AXIS_RATIO: f64 = 1e10;
 

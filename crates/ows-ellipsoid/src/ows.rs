@@ -7,7 +7,7 @@ use object::{Mesh, SurfaceSampler};
 use rand::Rng;
 
 /// The most surface samples an OWS may have (10⁷): 10⁶ take 0.7 s and 0.2 GB, so 10⁸
-/// would take some 20 GB, most of this machine's memory.
+/// would take on the order of 20 GB (extrapolated), most of this machine's memory.
 pub const MAX_SAMPLES: usize = 10_000_000;
 
 /// How to sample an OWS.

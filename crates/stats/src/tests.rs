@@ -131,7 +131,8 @@ fn bad_options_are_typed_errors() {
     }
     let e = run(&StudyConfig { objects: vec!["no_such_object".into()], ..small() }, &options(&dir, 1)).unwrap_err();
     assert!(e.to_string().contains("no_such_object"), "{e}");
-    // 100,000 threads ran the pool's start-up for minutes; more than MAX_THREADS is refused.
+    // With 100,000 threads a quick run had not finished after two minutes; more than
+    // MAX_THREADS is refused.
     let e = run(&small(), &options(&dir, grasp::MAX_THREADS + 1)).unwrap_err().to_string();
     assert!(e.contains("--threads") && e.contains(&(grasp::MAX_THREADS + 1).to_string()), "{e}");
     let _ = std::fs::remove_dir_all(&dir);

@@ -234,8 +234,9 @@ pub(crate) fn check_edges(m: usize) -> Result<(), Error> {
     if (3..=MAX_EDGES).contains(&m) { Ok(()) } else { Err(Error::EdgeCount { edges: m }) }
 }
 
-/// The most edges a linearised cone may have: at 64 the linearisation is already within
-/// 0.2 % (`docs/benchmarks.md`), and the hulls of the baselines grow as the cube of the
+/// The most edges a linearised cone may have: at 64 the median Q2 error is 1.15 % for
+/// 4 contacts (`docs/benchmarks.md`), most of the rest being the spherical cap that no
+/// edge count recovers, and the hulls of the baselines grow as the cube of the
 /// edge count (the full DGWS_Q1 hull of 4 contacts × 256 edges outgrows the default
 /// facet budget of 4·10⁶).
 pub const MAX_EDGES: usize = 1024;
