@@ -249,7 +249,7 @@ fn bad_input_gets_a_typed_error_naming_it() {
     let e = p.plan(&PlanConfig { grasps: 0, ..PlanConfig::default() }).unwrap_err().to_string();
     assert!(e.contains("grasps is 0"), "{e}");
     let e = p.plan(&PlanConfig { threads: 100_000, ..PlanConfig::default() }).unwrap_err().to_string();
-    assert!(e.contains("threads is 100000"), "{e}");
+    assert!(e.contains("threads is 100000") && e.contains(&format!("at most {}", grasp::MAX_THREADS)), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
