@@ -10,15 +10,15 @@
   <joint name="f1_spread" type="revolute">
     <parent link="palm"/>
     <child link="f1_base"/>
-    <origin xyz="0.025 0.025 0" rpy="0 0 0"/>
-    <axis xyz="0 0 -1"/>
+    <origin xyz="0 0.025 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
     <limit lower="0" upper="3.14159265" effort="30" velocity="1"/>
   </joint>
   <link name="f1_base"/>
   <joint name="f1_proximal" type="revolute">
     <parent link="f1_base"/>
     <child link="f1_link1"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <origin xyz="0.035 0 0" rpy="0 1.57079633 0"/>
     <axis xyz="0 -1 0"/>
     <limit lower="0" upper="2.44346095" effort="30" velocity="1"/>
   </joint>
@@ -51,8 +51,8 @@
   <joint name="f2_spread" type="revolute">
     <parent link="palm"/>
     <child link="f2_base"/>
-    <origin xyz="0.025 -0.025 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
+    <origin xyz="0 -0.025 0" rpy="0 0 0"/>
+    <axis xyz="0 0 -1"/>
     <limit lower="0" upper="3.14159265" effort="30" velocity="1"/>
     <mimic joint="f1_spread" multiplier="1" offset="0"/>
   </joint>
@@ -60,7 +60,7 @@
   <joint name="f2_proximal" type="revolute">
     <parent link="f2_base"/>
     <child link="f2_link1"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <origin xyz="0.035 0 0" rpy="0 1.57079633 0"/>
     <axis xyz="0 -1 0"/>
     <limit lower="0" upper="2.44346095" effort="30" velocity="1"/>
   </joint>
@@ -93,13 +93,13 @@
   <joint name="f3_mount" type="fixed">
     <parent link="palm"/>
     <child link="f3_base"/>
-    <origin xyz="-0.025 0 0" rpy="0 0 3.14159265"/>
+    <origin xyz="0 0 0" rpy="0 0 3.14159265"/>
   </joint>
   <link name="f3_base"/>
   <joint name="f3_proximal" type="revolute">
     <parent link="f3_base"/>
     <child link="f3_link1"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <origin xyz="0.035 0 0" rpy="0 1.57079633 0"/>
     <axis xyz="0 -1 0"/>
     <limit lower="0" upper="2.44346095" effort="30" velocity="1"/>
   </joint>

@@ -26,7 +26,7 @@ const TASKS: &[(&str, &str)] = &[
         "fingertip IK time per grasp on the bundled hands, from random starts (docs/benchmarks.md)",
     ),
     (
-        "bench-plan [--seeds N] [--time-limit S] [--objects a,b]",
+        "bench-plan [--seeds N] [--time-limit S] [--objects a,b] [--hand NAME]",
         "the planner with the DLR Hand II on each bundled object: median time to the first and the 10th grasp, stage rejection rates (docs/benchmarks.md)",
     ),
     (
@@ -696,13 +696,17 @@ fn bench_plan(args: &[String]) -> Result<(), String> {
     let seeds = option(args, "--seeds", 20)?;
     let limit = option(args, "--time-limit", 8)?;
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let hand = match args.iter().position(|a| a == "--hand") {
+        Some(i) => args.get(i + 1).ok_or("--hand needs a folder name under hands/")?.clone(),
+        None => "dlr_hand_ii".to_string(),
+    };
     let all = ["glass", "bottle", "cylinder", "cube", "sphere", "cone", "cone2", "torus", "mug"];
     let objects: Vec<String> = match args.iter().position(|a| a == "--objects") {
         Some(i) => args.get(i + 1).ok_or("--objects needs a list")?.split(',').map(str::to_string).collect(),
         None => all.iter().map(|s| s.to_string()).collect(),
     };
     println!(
-        "`grasp plan` defaults (hand-driven contacts, Q_BF(OWS) > 0, edges 5 mm, IK, collision), DLR Hand II, seeds 1–{seeds}, \
+        "`grasp plan` defaults (hand-driven contacts, Q_BF(OWS) > 0, edges 5 mm, IK, collision), hands/{hand}, seeds 1–{seeds}, \
          10 grasps or {limit} s per run, all cores. Times are wall clock from the start of planning (setup not included); \
          a median is `> {limit} s` when half the runs or more did not get there. Rejection rates are over all runs' candidates.\n"
     );
@@ -714,7 +718,7 @@ fn bench_plan(args: &[String]) -> Result<(), String> {
     println!("|---|---|---|---|---|{}", "---|".repeat(STAGE_NAMES.len() + 1));
     for name in &objects {
         let object = root.join(format!("objects/{name}.obj"));
-        let setup = Setup::load(&root.join("hands/dlr_hand_ii"), &object, SetupOptions::default())
+        let setup = Setup::load(&root.join("hands").join(&hand), &object, SetupOptions::default())
             .map_err(|e| e.to_string())?;
         let planner = setup.planner().map_err(|e| e.to_string())?;
         let (mut first, mut tenth) = (Vec::new(), Vec::new());

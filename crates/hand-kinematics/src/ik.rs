@@ -29,6 +29,17 @@ pub const HASTY_RESTARTS: usize = 16;
 /// is still farther off than the residual at that iteration is abandoned.
 pub const HASTE: [(usize, f64); 2] = [(12, 0.004), (40, 0.0005)];
 
+/// In [`IkSolver::slide`], how much a tip's offset along its contact's tangent plane
+/// counts against its offset from the plane (dimensionless): a centimetre along it weighs
+/// as a millimetre off it, or as 11° of pad angle at the default `normal_weight`. The
+/// least-squares optimum trades the two, so a smaller weight turns more pads within the
+/// tolerance but slides them farther, off the tangent plane's reach on a curved surface.
+/// Of 100 Barrett-like poses with every contact normal 18° off its pad (test
+/// `sliding_turns_one_joint_fingers_onto_their_contact_planes`), 21 slid within the
+/// tolerance at 0.1 and 96 at 0.01; in the planner (Barrett-like hand, 10 seeds,
+/// `docs/benchmarks.md`) 0.1 found grasps sooner on the curved objects.
+pub const SLIDE_WEIGHT: f64 = 0.1;
+
 /// Half-width of the joint perturbation of [`IkSolver::configure_near`]'s restarts, in
 /// rad (or m for prismatic joints).
 pub const NEAR_SPREAD: f64 = 0.15;
@@ -171,6 +182,9 @@ impl Library {
 /// direction (a pad or a rounded tip), and the largest angle allowed from it (rad).
 struct Target {
     point: Vector3<f64>,
+    /// The contact's outward unit normal: the normal of the tangent plane a sliding tip
+    /// must reach ([`IkSolver::slide`]).
+    normal: Vector3<f64>,
     inward: Option<Vector3<f64>>,
     tolerance: f64,
 }
@@ -180,7 +194,7 @@ fn target(finger: &Finger, c: &Contact, pad_tolerance: f64) -> Target {
     // A spherical or rounded tip touches the surface from outside: its centre is r along n.
     let point = c.point().coords + n * finger.tip_offset();
     let inward = finger.direction().map(|_| -n);
-    Target { point, inward, tolerance: finger.cone(pad_tolerance) }
+    Target { point, normal: n, inward, tolerance: finger.cone(pad_tolerance) }
 }
 
 /// `(JᵀJ, Jᵀr)` from column dot products, the symmetric half computed once.
@@ -297,6 +311,11 @@ impl IkSolver {
         (score, best.into_iter().map(|(_, e)| self.library.q[e].clone()).collect())
     }
 
+    /// The solver's settings.
+    pub fn config(&self) -> &IkConfig {
+        &self.config
+    }
+
     /// The hand.
     pub fn hand(&self) -> &Hand {
         &self.hand
@@ -309,13 +328,26 @@ impl IkSolver {
 
     /// Solves for contacts with a fixed assignment (`assignment[i]` is the finger of
     /// contact `i`), starting from `q0` and the rigid fit; returns the configuration and
-    /// whether it meets the tolerances.
+    /// whether it meets the tolerances. With `slide`, a tip need only reach its
+    /// contact's tangent plane (the position residual is the offset along the contact
+    /// normal), and the fit starts from `palm0` instead of the rigid fit.
     fn solve_from(
         &self,
         contacts: &[Contact],
         assignment: &[usize],
         q0: Vec<f64>,
         patient: bool,
+    ) -> Option<(HandConfiguration, bool)> {
+        self.solve(contacts, assignment, q0, patient, None)
+    }
+
+    fn solve(
+        &self,
+        contacts: &[Contact],
+        assignment: &[usize],
+        q0: Vec<f64>,
+        patient: bool,
+        slide: Option<Isometry3<f64>>,
     ) -> Option<(HandConfiguration, bool)> {
         let fingers: Vec<&Finger> = assignment.iter().map(|&f| &self.hand.fingers[f]).collect();
         let targets = self.targets(contacts, assignment);
@@ -335,7 +367,7 @@ impl IkSolver {
                 to.push(t.point - inward * 0.02);
             }
         }
-        let mut palm = kabsch(&from, &to);
+        let mut palm = slide.unwrap_or_else(|| kabsch(&from, &to));
         let w = self.config.normal_weight;
         let n = q.len();
         let rows: usize = targets.iter().map(|t| if t.inward.is_some() { 6 } else { 3 }).sum();
@@ -352,18 +384,35 @@ impl IkSolver {
                 let ph = poses[f.link] * Point3::from(pl);
                 let pw = palm * ph;
                 let e = pw.coords - t.point;
-                worst_p = worst_p.max(e.norm());
                 let jq = model.jacobian_at(&poses, f.link, &pl);
                 let rot = palm.rotation.to_rotation_matrix();
                 let arm = pw.coords - palm.translation.vector;
-                for k in 0..3 {
-                    r[row + k] = e[k];
-                }
-                jac.view_mut((row, 0), (3, 3)).copy_from(&Matrix3::identity());
-                jac.view_mut((row, 3), (3, 3)).copy_from(&(-skew(&arm)));
                 let jl = rot.matrix() * jq.rows(0, 3);
-                jac.view_mut((row, 6), (3, n)).copy_from(&jl);
-                row += 3;
+                if slide.is_some() {
+                    // The offset from the tangent plane must vanish; the offset along it
+                    // only weighs SLIDE_WEIGHT, so that a tip slides no farther than
+                    // turning its pad needs.
+                    let nn = t.normal * t.normal.transpose();
+                    let a = nn + (Matrix3::identity() - nn) * SLIDE_WEIGHT;
+                    worst_p = worst_p.max(t.normal.dot(&e).abs());
+                    let ae = a * e;
+                    for k in 0..3 {
+                        r[row + k] = ae[k];
+                    }
+                    jac.view_mut((row, 0), (3, 3)).copy_from(&a);
+                    jac.view_mut((row, 3), (3, 3)).copy_from(&(a * -skew(&arm)));
+                    jac.view_mut((row, 6), (3, n)).copy_from(&(a * &jl));
+                    row += 3;
+                } else {
+                    worst_p = worst_p.max(e.norm());
+                    for k in 0..3 {
+                        r[row + k] = e[k];
+                    }
+                    jac.view_mut((row, 0), (3, 3)).copy_from(&Matrix3::identity());
+                    jac.view_mut((row, 3), (3, 3)).copy_from(&(-skew(&arm)));
+                    jac.view_mut((row, 6), (3, n)).copy_from(&jl);
+                    row += 3;
+                }
                 if let (Some(nl), Some(inward)) = (f.direction(), t.inward) {
                     let nw = palm.rotation * (poses[f.link].rotation * nl);
                     let angle = nw.dot(&inward).clamp(-1.0, 1.0).acos();
@@ -457,6 +506,27 @@ impl IkSolver {
             normal_residual: wn.0,
         };
         Some((config, ok(wp, wn)))
+    }
+
+    /// From `hint` (its palm pose, joints and assignment), moves the hand so that every
+    /// fingertip reaches the tangent plane of its contact, within the position tolerance,
+    /// and faces the surface within the normal tolerance (less the margin the solver keeps,
+    /// [`NORMAL_MARGIN`]): the contacts may slide along the surface, which a hand with few
+    /// joints needs in order to turn its pads onto a surface (a Barrett-like finger has one
+    /// joint). One Levenberg–Marquardt run, no restarts; `None` when it does not converge.
+    /// The caller moves the contacts to where the tips now are, and on a curved surface
+    /// repeats.
+    pub fn slide(&self, contacts: &[Contact], hint: &HandConfiguration) -> Option<HandConfiguration> {
+        let valid = hint.assignment.len() == contacts.len()
+            && hint.assignment.iter().all(|&f| f < self.hand.fingers.len())
+            && hint.joints.len() == self.hand.model.n_dofs();
+        if !valid {
+            return None;
+        }
+        match self.solve(contacts, &hint.assignment, hint.joints.clone(), true, Some(hint.object_from_palm))? {
+            (c, true) => Some(c),
+            _ => None,
+        }
     }
 
     /// Solves for contacts with a fixed finger assignment, with the configured restarts.

@@ -21,8 +21,8 @@ mod ik;
 mod model;
 mod sidecar;
 
-pub use ik::{IkConfig, IkSolver, NEAR_SPREAD, SPAN_SAMPLES};
-pub use model::{Geometry, HandModel, Joint, JointKind, Link, Mimic, Shape, resolve_mesh_path};
+pub use ik::{IkConfig, IkSolver, NEAR_SPREAD, NORMAL_MARGIN, SLIDE_WEIGHT, SPAN_SAMPLES};
+pub use model::{Geometry, HandModel, Joint, JointKind, Link, MAX_LENGTH, Mimic, Shape, resolve_mesh_path};
 pub use sidecar::{Constraints, Finger, FingerSpec, Hand, Sidecar, Tip};
 
 /// The errors of hand loading and kinematics, each naming what is wrong.
@@ -77,6 +77,9 @@ pub enum Error {
     /// A NaN or infinite number.
     #[error("{what} is not finite: {value}")]
     NonFinite { what: String, value: f64 },
+    /// A length beyond [`MAX_LENGTH`].
+    #[error("{what} is {value} m; a hand's lengths must lie within ±{max} m (is the unit mm?)", max = MAX_LENGTH)]
+    TooLong { what: String, value: f64 },
     /// A joint vector of the wrong length.
     #[error("the hand has {expected} independent joints, got {got} values")]
     JointCount { expected: usize, got: usize },

@@ -136,12 +136,29 @@ fn finite(what: String, values: &[f64]) -> Result<(), Error> {
     }
 }
 
+/// The largest length a hand file may give, in m: a link offset, a collision shape's
+/// size, a prismatic joint's travel or a fingertip's offset. Hands are well under a
+/// metre; a file with kilometre offsets has the wrong unit or a typo, and with lengths
+/// near f64's range, forward kinematics and the IK's squared distances overflow.
+pub const MAX_LENGTH: f64 = 100.0;
+
+/// `values` are finite and within ±[`MAX_LENGTH`] (m).
+pub(crate) fn length(what: String, values: &[f64]) -> Result<(), Error> {
+    finite(what.clone(), values)?;
+    match values.iter().find(|x| x.abs() > MAX_LENGTH) {
+        Some(&value) => Err(Error::TooLong { what, value }),
+        None => Ok(()),
+    }
+}
+
 fn geometry(g: &urdf_rs::Geometry, base: &Path, link: &str) -> Result<Geometry, Error> {
     let positive = |what: &str, v: f64| {
-        if v.is_finite() && v > 0.0 {
-            Ok(v)
-        } else {
+        if !(v.is_finite() && v > 0.0) {
             Err(Error::BadGeometry { link: link.to_string(), what: what.to_string(), value: v })
+        } else if v > MAX_LENGTH {
+            Err(Error::TooLong { what: format!("link {link:?}: {what}"), value: v })
+        } else {
+            Ok(v)
         }
     };
     Ok(match g {
@@ -225,7 +242,8 @@ impl HandModel {
                     .ok_or_else(|| Error::UnknownLink { joint: j.name.clone(), link: name.to_string() })
             };
             let (parent, child) = (find(&j.parent.link)?, find(&j.child.link)?);
-            finite(format!("joint {} origin", j.name), &[j.origin.xyz.0, j.origin.rpy.0].concat())?;
+            finite(format!("joint {} origin", j.name), &j.origin.rpy.0)?;
+            length(format!("joint {} origin", j.name), &j.origin.xyz.0)?;
             finite(format!("joint {} axis", j.name), &j.axis.xyz.0)?;
             let axis = Vector3::from(j.axis.xyz.0);
             let axis = if kind == JointKind::Fixed {
@@ -240,6 +258,9 @@ impl HandModel {
                     let (lo, hi) = (j.limit.lower, j.limit.upper);
                     if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
                         return Err(Error::BadLimits { joint: j.name.clone(), lower: lo, upper: hi });
+                    }
+                    if kind == JointKind::Prismatic {
+                        length(format!("joint {} limit", j.name), &[lo, hi])?;
                     }
                     (lo, hi)
                 }

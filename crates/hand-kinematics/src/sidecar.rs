@@ -155,6 +155,12 @@ fn check_positive(what: String, value: f64) -> Result<(), Error> {
     }
 }
 
+/// A positive length within [`crate::MAX_LENGTH`], in m.
+fn check_length(what: String, value: f64) -> Result<(), Error> {
+    check_positive(what.clone(), value)?;
+    crate::model::length(what, &[value])
+}
+
 impl Hand {
     /// The largest distance between two fingertips over `samples` random configurations
     /// drawn from `rng`, in m: an estimate of how large an object the hand can hold in a
@@ -237,7 +243,7 @@ impl Hand {
             check_positive(format!("finger {} max_force", f.name), f.max_force)?;
             match f.tip {
                 Tip::Pad { point, normal, radius } => {
-                    check_positive(format!("finger {} pad radius", f.name), radius)?;
+                    check_length(format!("finger {} pad radius", f.name), radius)?;
                     if !point.iter().all(|x| x.is_finite())
                         || Vector3::from(normal).norm() < 1e-9
                         || !normal.iter().all(|x| x.is_finite())
@@ -249,17 +255,19 @@ impl Hand {
                             ),
                         });
                     }
+                    crate::model::length(format!("finger {} pad point", f.name), &point)?;
                 }
                 Tip::Sphere { center, radius } => {
-                    check_positive(format!("finger {} tip radius", f.name), radius)?;
+                    check_length(format!("finger {} tip radius", f.name), radius)?;
                     if !center.iter().all(|x| x.is_finite()) {
                         return Err(Error::Sidecar {
                             message: format!("finger {}: tip centre {center:?} must be finite", f.name),
                         });
                     }
+                    crate::model::length(format!("finger {} tip centre", f.name), &center)?;
                 }
                 Tip::Rounded { center, radius, normal, cone } => {
-                    check_positive(format!("finger {} tip radius", f.name), radius)?;
+                    check_length(format!("finger {} tip radius", f.name), radius)?;
                     if !center.iter().chain(&normal).all(|x| x.is_finite()) || Vector3::from(normal).norm() < 1e-9 {
                         return Err(Error::Sidecar {
                             message: format!(
@@ -268,6 +276,7 @@ impl Hand {
                             ),
                         });
                     }
+                    crate::model::length(format!("finger {} tip centre", f.name), &center)?;
                     if !(cone > 0.0 && cone <= std::f64::consts::FRAC_PI_2) {
                         return Err(Error::Sidecar {
                             message: format!("finger {}: tip cone {cone} rad must lie in (0, π/2]", f.name),

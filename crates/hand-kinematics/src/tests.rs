@@ -69,13 +69,22 @@ fn barrett_forward_kinematics_by_hand() {
     assert_eq!(h.model.n_dofs(), 4, "spread + 3 flexions");
     let mimics = h.model.joints().iter().filter(|j| j.mimic.is_some()).count();
     assert_eq!(mimics, 4, "spread of F2 and three distal couplings");
-    // F3 flexed by θ: the distal follows by 0.3443 θ; F3 curls toward +x from x = −0.025.
-    let t = 1.0;
-    let q = q_of(&h, &[("f3_proximal", t)]);
-    let d = 0.3443 * t;
-    let x = -0.025 + 0.07 * t.sin() + 0.056 * (t + d).sin();
-    let z = 0.07 * t.cos() + 0.056 * (t + d).cos();
-    close(tip(&h, "thumb", &q), [x, 0.0, z], "F3");
+    // F3 flexed by θ: the distal follows by 0.3443 θ; from its knuckle at x = −0.035 the
+    // finger lies flat along −x at θ = 0, stands up at 90° and curls toward +x beyond.
+    for t in [0.0, 1.0, std::f64::consts::FRAC_PI_2, 2.4] {
+        let q = q_of(&h, &[("f3_proximal", t)]);
+        let d = 0.3443 * t;
+        let x = -0.035 - 0.07 * t.cos() - 0.056 * (t + d).cos();
+        let z = 0.07 * t.sin() + 0.056 * (t + d).sin();
+        close(tip(&h, "thumb", &q), [x, 0.0, z], "F3");
+    }
+    // F1 spread by σ and flexed by θ: its knuckle turns about the spread axis at
+    // (0, 0.025, 0), away from F2, and the finger with it.
+    let (sigma, t) = (0.7f64, 1.2f64);
+    let q = q_of(&h, &[("f1_spread", sigma), ("f1_proximal", t)]);
+    let reach = 0.035 + 0.07 * t.cos() + 0.056 * (t + 0.3443 * t).cos();
+    let z = 0.07 * t.sin() + 0.056 * (t + 0.3443 * t).sin();
+    close(tip(&h, "finger1", &q), [reach * sigma.cos(), 0.025 + reach * sigma.sin(), z], "F1");
     // Spread by σ: F1 and F2 turn about the palm normal in opposite senses, symmetric in y.
     let q = q_of(&h, &[("f1_spread", 0.5), ("f1_proximal", 0.8), ("f2_proximal", 0.8)]);
     let (a, b) = (tip(&h, "finger1", &q), tip(&h, "finger2", &q));
@@ -200,6 +209,25 @@ fn invalid_models_are_typed_errors() {
       <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><limit lower="0" upper="1" effort="1" velocity="1"/><mimic joint="j2"/></joint>
       <joint name="j2" type="revolute"><parent link="b"/><child link="c"/><limit lower="0" upper="1" effort="1" velocity="1"/><mimic joint="j1"/></joint></robot>"#;
     assert!(matches!(bad(three), Error::MimicCycle { .. }));
+    // Lengths past MAX_LENGTH (a unit mix-up, or numbers near f64's range) are refused by
+    // name; MAX_LENGTH itself is accepted.
+    let offset = |x: f64| {
+        j(&format!(
+            r#"<joint name="j" type="fixed"><origin xyz="0 {x:e} 0"/><parent link="a"/><child link="b"/></joint>"#
+        ))
+    };
+    assert!(HandModel::from_urdf_str(&offset(MAX_LENGTH), Path::new(".")).is_ok());
+    for x in [1e300, -2.0 * MAX_LENGTH] {
+        let e = bad(&offset(x));
+        assert!(matches!(e, Error::TooLong { ref what, value } if what == "joint j origin" && value == x), "{e}");
+        assert!(e.to_string().contains(&format!("{x}")), "{e}");
+    }
+    let travel = j(
+        r#"<joint name="s" type="prismatic"><parent link="a"/><child link="b"/><limit lower="0" upper="1e9" effort="1" velocity="1"/></joint>"#,
+    );
+    assert!(matches!(bad(&travel), Error::TooLong { ref what, .. } if what == "joint s limit"));
+    let huge_box = r#"<robot name="r"><link name="a"><collision><geometry><box size="1 1e200 1"/></geometry></collision></link><link name="b"/><joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint></robot>"#;
+    assert!(matches!(bad(huge_box), Error::TooLong { ref what, .. } if what.contains("box size")));
     let h = hand("parallel_jaw");
     assert!(matches!(h.model.forward(&[0.0, 1.0]), Err(Error::JointCount { expected: 1, got: 2 })));
     assert!(matches!(h.model.forward(&[f64::NAN]), Err(Error::NonFinite { .. })));
@@ -324,8 +352,14 @@ fn rounded_tips_touch_anywhere_within_their_cone() {
     let text = std::fs::read_to_string(hands_dir().join("dlr_hand_ii/hand.toml")).unwrap();
     let mut sidecar: Sidecar = toml::from_str(&text).unwrap();
     sidecar.fingers[0].tip = Tip::Rounded { center, radius, normal, cone: 2.0 };
-    let e = Hand::new(h.model.clone(), sidecar, ".".into()).unwrap_err();
+    let e = Hand::new(h.model.clone(), sidecar.clone(), ".".into()).unwrap_err();
     assert!(e.to_string().contains("cone 2"), "{e}");
+    // So are tip centres and radii past MAX_LENGTH.
+    for (c, r) in [([0.0, 0.0, 1e300], radius), (center, 1e3)] {
+        sidecar.fingers[0].tip = Tip::Rounded { center: c, radius: r, normal, cone: 0.5 };
+        let e = Hand::new(h.model.clone(), sidecar.clone(), ".".into()).unwrap_err();
+        assert!(matches!(e, Error::TooLong { .. }) && e.to_string().contains("finger"), "{e}");
+    }
 }
 
 #[test]
@@ -366,4 +400,60 @@ fn ik_uses_the_whole_cone_of_a_rounded_tip() {
     }
     println!("{solved} of {n} solved with every contact 35° off its cone axis");
     assert!(solved >= 95, "{solved} of {n}");
+}
+
+#[test]
+fn sliding_turns_one_joint_fingers_onto_their_contact_planes() {
+    // The Barrett-like hand (one joint per finger) with each pad on its contact but the
+    // contact's normal 18° off the pad's: the IK, which keeps the contacts where they
+    // are, has to turn pads it cannot turn in place; sliding may move the tips along
+    // the contacts' tangent planes, and lands every tip on its plane, facing it within
+    // the tolerance.
+    let h = hand("barrett_bh8_like");
+    let config = IkConfig::default();
+    let solver = IkSolver::new(h.clone(), config);
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    let assignment: Vec<usize> = (0..h.fingers.len()).collect();
+    let (mut slid, mut pinned, n) = (0, 0, 100);
+    for _ in 0..n {
+        let q = h.model.random_configuration(&mut rng);
+        let palm = nalgebra::Isometry3::new(Vector3::zeros(), Vector3::from_fn(|_, _| rng.random_range(-3.0..3.0)));
+        let poses = h.model.forward(&q).unwrap();
+        let contacts: Vec<grasp::Contact> = h
+            .fingers
+            .iter()
+            .map(|f| {
+                let link = palm * poses[f.link];
+                let axis = link.rotation * f.direction().unwrap();
+                let side = nalgebra::UnitQuaternion::from_scaled_axis(axis * rng.random_range(0.0..6.3))
+                    * axis.cross(&Vector3::new(0.3, -0.5, 0.8)).normalize();
+                let d = nalgebra::UnitQuaternion::from_scaled_axis(side * 18f64.to_radians()) * axis;
+                let p = link * Point3::from(f.tip_point());
+                grasp::Contact::new(p.coords.into(), (-d).into()).unwrap()
+            })
+            .collect();
+        let hint = grasp::HandConfiguration {
+            object_from_palm: palm,
+            joints: q,
+            assignment: assignment.clone(),
+            position_residual: 0.0,
+            normal_residual: 18f64.to_radians(),
+        };
+        if let Some(c) = solver.slide(&contacts, &hint) {
+            let poses = h.model.forward(&c.joints).unwrap();
+            for (contact, f) in contacts.iter().zip(&h.fingers) {
+                let at = c.object_from_palm * f.tip_in_root(&poses);
+                let off_plane = contact.normal().dot(&(at - contact.point()));
+                let angle = f.miss(&poses, &c.object_from_palm, contact).1;
+                assert!(off_plane.abs() <= config.position_tolerance, "{off_plane} m off the plane");
+                assert!(angle <= config.normal_tolerance + 1e-12, "{}°", angle.to_degrees());
+            }
+            slid += 1;
+        }
+        if grasp::HandConfigurator::configure_near(&solver, &grasp::Grasp::new(contacts).unwrap(), &hint).is_ok() {
+            pinned += 1;
+        }
+    }
+    println!("{slid} of {n} slid onto their planes; {pinned} solved with the contacts pinned");
+    assert!(slid >= 15 && slid > 3 * pinned, "{slid} slid, {pinned} pinned, of {n}");
 }

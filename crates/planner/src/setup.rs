@@ -353,11 +353,13 @@ impl Setup {
     pub fn stages(&self) -> Result<Stages, Error> {
         let k = self.hand.fingers.len();
         let no_area = || Error::NoArea { path: self.object_path.clone() };
+        let ik = Arc::new(self.ik());
         let generator: Box<dyn grasp::ContactGenerator + Send + Sync> = match self.options.generator {
             Generator::Hand => {
                 let mut g = HandContacts::new(self.mesh.clone(), self.collider.clone(), Arc::new(self.hand.clone()))
                     .ok_or_else(no_area)?;
                 g.checker = self.checker.clone();
+                g.ik = Some(ik.clone());
                 g.edges = Some((self.edges.clone(), self.options.edge_distance));
                 g.constraints = Some(self.hand.constraints);
                 Box::new(g)
@@ -376,7 +378,7 @@ impl Setup {
             min_quality: self.min_quality,
             measure: self.evaluator(self.options.rel_tol, Goal::Value),
             edges: Box::new(EdgeCheck { edges: self.edges.clone(), min_distance: self.options.edge_distance }),
-            ik: Box::new(self.ik()),
+            ik: Box::new(ArcIk(ik)),
             collision,
         })
     }
@@ -393,6 +395,24 @@ impl Setup {
 }
 
 struct ArcChecker(Arc<Checker>);
+
+/// The IK solver shared by the contact generator (which slides pads onto the surface)
+/// and the IK stage.
+struct ArcIk(Arc<IkSolver>);
+
+impl grasp::HandConfigurator for ArcIk {
+    fn configure(&self, grasp: &Grasp) -> Result<grasp::HandConfiguration, grasp::Rejection> {
+        self.0.configure(grasp)
+    }
+
+    fn configure_near(
+        &self,
+        grasp: &Grasp,
+        hint: &grasp::HandConfiguration,
+    ) -> Result<grasp::HandConfiguration, grasp::Rejection> {
+        self.0.configure_near(grasp, hint)
+    }
+}
 
 impl grasp::CollisionChecker for ArcChecker {
     fn check(&self, grasp: &Grasp, configuration: &grasp::HandConfiguration) -> Result<(), grasp::Collision> {

@@ -96,6 +96,11 @@ pub struct HandContacts {
     /// A finger's contact normal must make at least this angle's cosine with the thumb's:
     /// fingers oppose the thumb (0: at least 90° apart).
     pub oppose_cos: f64,
+    /// The IK stage's solver: when a placed pad faces the surface more obliquely than it
+    /// accepts, the hand is slid into a pose whose pads all face the surface, the contacts
+    /// moving with the pads ([`hand_kinematics::IkSolver::slide`]). Without it candidates are returned
+    /// as placed.
+    pub ik: Option<Arc<hand_kinematics::IkSolver>>,
 }
 
 /// Joint vectors drawn uniformly within the limits (seeded) whose thumb pad normal points
@@ -294,6 +299,7 @@ impl HandContacts {
             finger_tries: 48,
             close_steps: CLOSE_STEPS,
             oppose_cos: 0.0,
+            ik: None,
             edges: None,
             constraints: None,
         })
@@ -426,6 +432,70 @@ impl HandContacts {
         Ok(None)
     }
 }
+
+impl HandContacts {
+    /// Does a pad of `hint` face its contact more obliquely than the IK's tolerance less
+    /// its margin, so that the IK, which keeps the contacts where they are, would have to
+    /// turn it in place?
+    fn oblique(&self, ik: &hand_kinematics::IkSolver, grasp: &Grasp, hint: &HandConfiguration) -> bool {
+        let tolerance = ik.config().normal_tolerance;
+        let Ok(poses) = self.hand.model.forward(&hint.joints) else { return false };
+        grasp.contacts().iter().zip(&hint.assignment).any(|(c, &f)| {
+            let finger = &self.hand.fingers[f];
+            let cone = finger.cone(tolerance);
+            let limit = cone - hand_kinematics::NORMAL_MARGIN.min(0.5 * cone);
+            finger.miss(&poses, &hint.object_from_palm, c).1 > limit
+        })
+    }
+
+    /// Slides the hand from `hint` until every pad reaches the surface facing it within the
+    /// IK's tolerance ([`hand_kinematics::IkSolver::slide`] onto the contacts' tangent
+    /// planes, then the contacts moved to the surface points nearest the pads, up to
+    /// [`SLIDE_ROUNDS`] times); `None` when it does not get there.
+    fn slide(
+        &self,
+        ik: &hand_kinematics::IkSolver,
+        mut grasp: Grasp,
+        mut hint: HandConfiguration,
+    ) -> Result<Option<Candidate>, String> {
+        let tolerance = ik.config().normal_tolerance;
+        let reach = ik.config().position_tolerance;
+        for _ in 0..SLIDE_ROUNDS {
+            let Some(slid) = ik.slide(grasp.contacts(), &hint) else { return Ok(None) };
+            let poses = self.hand.model.forward(&slid.joints).map_err(|e| e.to_string())?;
+            let mut contacts = Vec::with_capacity(hint.assignment.len());
+            let (mut gap, mut angle) = (0.0f64, 0.0f64);
+            for &f in &slid.assignment {
+                let finger = &self.hand.fingers[f];
+                let (p, n) = self.pad(f, &poses, &slid.object_from_palm);
+                let Some((q, normal, sd)) = self.collider.closest_within(&p, FAR + finger.tip_offset()) else {
+                    return Ok(None);
+                };
+                let a = n.map_or(0.0, |n| n.dot(&-normal).clamp(-1.0, 1.0).acos());
+                gap = gap.max((sd - finger.tip_offset()).abs());
+                angle = angle.max(a);
+                let Ok(c) = Contact::new(q.coords.into(), normal.into()) else { return Ok(None) };
+                contacts.push(c);
+            }
+            // The contacts moved: they must still keep away from the edges and from each
+            // other as the placed ones did.
+            if !contacts.iter().enumerate().all(|(i, c)| self.acceptable(c, &contacts[..i])) {
+                return Ok(None);
+            }
+            grasp = Grasp::new(contacts).map_err(|e| e.to_string())?;
+            hint = HandConfiguration { position_residual: gap, normal_residual: angle, ..slid };
+            if gap <= reach && angle <= tolerance {
+                return Ok(Some(Candidate { grasp, hint: Some(hint) }));
+            }
+        }
+        Ok(None)
+    }
+}
+
+/// Rounds of the hand-driven generator's slide ([`hand_kinematics::IkSolver::slide`]): on a flat face the first lands the pads on the
+/// surface; on a curved one each round leaves them off it by about the square of the
+/// last round's slide over the radius of curvature.
+pub const SLIDE_ROUNDS: usize = 4;
 
 /// Beyond this distance from the surface a pad counts as far, in m.
 pub const FAR: f64 = 0.03;
@@ -598,6 +668,12 @@ impl ContactGenerator for HandContacts {
                 position_residual: worst_gap,
                 normal_residual: worst_angle,
             };
+            if let Some(ik) = &self.ik
+                && self.oblique(ik, &grasp, &hint)
+                && let Some(slid) = self.slide(ik, grasp.clone(), hint.clone())?
+            {
+                return Ok(slid);
+            }
             return Ok(Candidate { grasp, hint: Some(hint) });
         }
         let widest = self.hand.fingers.iter().map(|f| f.cone(self.snap_angle)).fold(0.0, f64::max);

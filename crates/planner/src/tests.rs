@@ -448,3 +448,38 @@ fn an_object_in_the_wrong_unit_is_warned_about() {
         }
     }
 }
+
+/// The Barrett-like hand (one joint per finger) on the cube: a pad can only face a flat
+/// face where the hand's pose puts it, so the generator slides the hand until every pad
+/// lies on the surface facing it within the IK's tolerance. Those candidates are IK
+/// solutions as they stand, and the planner finds grasps; without the slide, the same
+/// candidates go to the IK as placed.
+#[test]
+fn a_hand_with_one_joint_per_finger_slides_its_pads_onto_the_cube() {
+    let s =
+        Setup::load(&root().join("hands/barrett_bh8_like"), &root().join("objects/cube.obj"), SetupOptions::default())
+            .unwrap();
+    let stages = s.stages().unwrap();
+    let tolerance = s.options.ik.normal_tolerance;
+    let reach = s.options.ik.position_tolerance;
+    let (mut candidates, mut exact) = (0, 0);
+    for seed in 0..300 {
+        let Ok(c) = stages.generator.generate(seed) else { continue };
+        candidates += 1;
+        let hint = c.hint.expect("the hand-driven generator gives its pose");
+        let poses = s.hand.model.forward(&hint.joints).unwrap();
+        let on = c.grasp.contacts().iter().zip(&hint.assignment).all(|(contact, &f)| {
+            let (miss, angle) = s.hand.fingers[f].miss(&poses, &hint.object_from_palm, contact);
+            miss <= reach && angle <= tolerance
+        });
+        if on {
+            exact += 1;
+            let ik = stages.ik.configure_near(&c.grasp, &hint);
+            assert!(ik.is_ok(), "seed {seed}: an exact pose refused by the IK: {:?}", ik.err());
+        }
+    }
+    println!("{exact} of {candidates} candidates with every pad on the cube within {reach} m and {tolerance} rad");
+    assert!(exact >= 5, "{exact} of {candidates}");
+    let plan = s.planner().unwrap().plan(&config(1, 5_000, 2)).unwrap();
+    assert!(!plan.grasps.is_empty(), "{:?}", plan.diagnosis());
+}
