@@ -328,9 +328,7 @@ impl IkSolver {
 
     /// Solves for contacts with a fixed assignment (`assignment[i]` is the finger of
     /// contact `i`), starting from `q0` and the rigid fit; returns the configuration and
-    /// whether it meets the tolerances. With `slide`, a tip need only reach its
-    /// contact's tangent plane (the position residual is the offset along the contact
-    /// normal), and the fit starts from `palm0` instead of the rigid fit.
+    /// whether it meets the tolerances.
     fn solve_from(
         &self,
         contacts: &[Contact],
@@ -341,6 +339,9 @@ impl IkSolver {
         self.solve(contacts, assignment, q0, patient, None)
     }
 
+    /// [`Self::solve_from`], or with `slide` (a palm pose to start from instead of the
+    /// rigid fit) the sliding problem of [`Self::slide`]: a tip need only reach its
+    /// contact's tangent plane, its offset along the plane weighing [`SLIDE_WEIGHT`].
     fn solve(
         &self,
         contacts: &[Contact],

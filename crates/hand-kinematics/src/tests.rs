@@ -362,6 +362,34 @@ fn rounded_tips_touch_anywhere_within_their_cone() {
     }
 }
 
+/// A random configuration and palm pose of `h` (every finger with a direction), and a
+/// contact for each finger that its tip makes there but for the normal: the inward
+/// normal is `tilt` (rad) off the tip's direction about a random side, and a round tip
+/// touches at the point of its sphere along that normal.
+fn tilted_contacts(
+    h: &Hand,
+    rng: &mut ChaCha8Rng,
+    tilt: f64,
+) -> (Vec<f64>, nalgebra::Isometry3<f64>, Vec<grasp::Contact>) {
+    let q = h.model.random_configuration(rng);
+    let palm = nalgebra::Isometry3::new(Vector3::zeros(), Vector3::from_fn(|_, _| rng.random_range(-3.0..3.0)));
+    let poses = h.model.forward(&q).unwrap();
+    let contacts = h
+        .fingers
+        .iter()
+        .map(|f| {
+            let link = palm * poses[f.link];
+            let axis = link.rotation * f.direction().unwrap();
+            let side = nalgebra::UnitQuaternion::from_scaled_axis(axis * rng.random_range(0.0..6.3))
+                * axis.cross(&Vector3::new(0.3, -0.5, 0.8)).normalize();
+            let d = nalgebra::UnitQuaternion::from_scaled_axis(side * tilt) * axis;
+            let p = link * Point3::from(f.tip_point()) + d * f.tip_offset();
+            grasp::Contact::new(p.coords.into(), (-d).into()).unwrap()
+        })
+        .collect();
+    (q, palm, contacts)
+}
+
 #[test]
 fn ik_uses_the_whole_cone_of_a_rounded_tip() {
     // Contacts of random configurations moved to a point of each tip's sphere 35° off its
@@ -372,22 +400,7 @@ fn ik_uses_the_whole_cone_of_a_rounded_tip() {
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let (mut solved, n) = (0, 100);
     for _ in 0..n {
-        let q = h.model.random_configuration(&mut rng);
-        let palm = nalgebra::Isometry3::new(Vector3::zeros(), Vector3::from_fn(|_, _| rng.random_range(-3.0..3.0)));
-        let poses = h.model.forward(&q).unwrap();
-        let contacts: Vec<grasp::Contact> = h
-            .fingers
-            .iter()
-            .map(|f| {
-                let link = palm * poses[f.link];
-                let axis = link.rotation * f.direction().unwrap();
-                let side = nalgebra::UnitQuaternion::from_scaled_axis(axis * rng.random_range(0.0..6.3))
-                    * axis.cross(&Vector3::new(0.3, -0.5, 0.8)).normalize();
-                let d = nalgebra::UnitQuaternion::from_scaled_axis(side * 35f64.to_radians()) * axis;
-                let p = link * Point3::from(f.tip_point()) + d * f.tip_offset();
-                grasp::Contact::new(p.coords.into(), (-d).into()).unwrap()
-            })
-            .collect();
+        let (_, _, contacts) = tilted_contacts(&h, &mut rng, 35f64.to_radians());
         let assignment: Vec<usize> = (0..h.fingers.len()).collect();
         if let Ok(c) = solver.solve_assigned(&contacts, &assignment) {
             let poses = h.model.forward(&c.joints).unwrap();
@@ -416,22 +429,7 @@ fn sliding_turns_one_joint_fingers_onto_their_contact_planes() {
     let assignment: Vec<usize> = (0..h.fingers.len()).collect();
     let (mut slid, mut pinned, n) = (0, 0, 100);
     for _ in 0..n {
-        let q = h.model.random_configuration(&mut rng);
-        let palm = nalgebra::Isometry3::new(Vector3::zeros(), Vector3::from_fn(|_, _| rng.random_range(-3.0..3.0)));
-        let poses = h.model.forward(&q).unwrap();
-        let contacts: Vec<grasp::Contact> = h
-            .fingers
-            .iter()
-            .map(|f| {
-                let link = palm * poses[f.link];
-                let axis = link.rotation * f.direction().unwrap();
-                let side = nalgebra::UnitQuaternion::from_scaled_axis(axis * rng.random_range(0.0..6.3))
-                    * axis.cross(&Vector3::new(0.3, -0.5, 0.8)).normalize();
-                let d = nalgebra::UnitQuaternion::from_scaled_axis(side * 18f64.to_radians()) * axis;
-                let p = link * Point3::from(f.tip_point());
-                grasp::Contact::new(p.coords.into(), (-d).into()).unwrap()
-            })
-            .collect();
+        let (q, palm, contacts) = tilted_contacts(&h, &mut rng, 18f64.to_radians());
         let hint = grasp::HandConfiguration {
             object_from_palm: palm,
             joints: q,

@@ -97,9 +97,9 @@ pub struct HandContacts {
     /// fingers oppose the thumb (0: at least 90° apart).
     pub oppose_cos: f64,
     /// The IK stage's solver: when a placed pad faces the surface more obliquely than it
-    /// accepts, the hand is slid into a pose whose pads all face the surface, the contacts
-    /// moving with the pads ([`hand_kinematics::IkSolver::slide`]). Without it candidates are returned
-    /// as placed.
+    /// accepts, the hand is slid into a pose whose pads all face the surface, the
+    /// contacts moving with the pads ([`hand_kinematics::IkSolver::slide`]). Without it
+    /// candidates are returned as placed.
     pub ik: Option<Arc<hand_kinematics::IkSolver>>,
 }
 
@@ -431,9 +431,7 @@ impl HandContacts {
         }
         Ok(None)
     }
-}
 
-impl HandContacts {
     /// Does a pad of `hint` face its contact more obliquely than the IK's tolerance less
     /// its margin, so that the IK, which keeps the contacts where they are, would have to
     /// turn it in place?
@@ -464,7 +462,7 @@ impl HandContacts {
             let Some(slid) = ik.slide(grasp.contacts(), &hint) else { return Ok(None) };
             let poses = self.hand.model.forward(&slid.joints).map_err(|e| e.to_string())?;
             let mut contacts = Vec::with_capacity(hint.assignment.len());
-            let (mut gap, mut angle) = (0.0f64, 0.0f64);
+            let (mut gap, mut angle, mut beyond) = (0.0f64, 0.0f64, false);
             for &f in &slid.assignment {
                 let finger = &self.hand.fingers[f];
                 let (p, n) = self.pad(f, &poses, &slid.object_from_palm);
@@ -474,6 +472,8 @@ impl HandContacts {
                 let a = n.map_or(0.0, |n| n.dot(&-normal).clamp(-1.0, 1.0).acos());
                 gap = gap.max((sd - finger.tip_offset()).abs());
                 angle = angle.max(a);
+                // Each tip against its own cone: a pad's tolerance, a rounded tip's cone.
+                beyond = beyond || a > finger.cone(tolerance);
                 let Ok(c) = Contact::new(q.coords.into(), normal.into()) else { return Ok(None) };
                 contacts.push(c);
             }
@@ -484,7 +484,7 @@ impl HandContacts {
             }
             grasp = Grasp::new(contacts).map_err(|e| e.to_string())?;
             hint = HandConfiguration { position_residual: gap, normal_residual: angle, ..slid };
-            if gap <= reach && angle <= tolerance {
+            if gap <= reach && !beyond {
                 return Ok(Some(Candidate { grasp, hint: Some(hint) }));
             }
         }
@@ -492,9 +492,10 @@ impl HandContacts {
     }
 }
 
-/// Rounds of the hand-driven generator's slide ([`hand_kinematics::IkSolver::slide`]): on a flat face the first lands the pads on the
-/// surface; on a curved one each round leaves them off it by about the square of the
-/// last round's slide over the radius of curvature.
+/// Rounds of the hand-driven generator's slide ([`hand_kinematics::IkSolver::slide`]):
+/// on a flat face the first lands the pads on the surface; on a curved one each round
+/// leaves them off it by about the square of the last round's slide over the radius of
+/// curvature.
 pub const SLIDE_ROUNDS: usize = 4;
 
 /// Beyond this distance from the surface a pad counts as far, in m.
