@@ -153,29 +153,28 @@ pub(crate) fn length(what: String, values: &[f64]) -> Result<(), Error> {
 
 fn geometry(g: &urdf_rs::Geometry, base: &Path, link: &str) -> Result<Geometry, Error> {
     let positive = |what: &str, v: f64| {
-        if !(v.is_finite() && v > 0.0) {
-            Err(Error::BadGeometry { link: link.to_string(), what: what.to_string(), value: v })
-        } else if v > MAX_LENGTH {
-            Err(Error::TooLong { what: format!("link {link:?}: {what}"), value: v })
-        } else {
+        if v.is_finite() && v > 0.0 {
             Ok(v)
+        } else {
+            Err(Error::BadGeometry { link: link.to_string(), what: what.to_string(), value: v })
         }
+    };
+    // A size, in m (a mesh's scale is a ratio and only has to be positive).
+    let extent = |what: &str, v: f64| {
+        let v = positive(what, v)?;
+        if v > MAX_LENGTH { Err(Error::TooLong { what: format!("link {link:?}: {what}"), value: v }) } else { Ok(v) }
     };
     Ok(match g {
         urdf_rs::Geometry::Box { size } => Geometry::Box {
-            size: [
-                positive("box size", size.0[0])?,
-                positive("box size", size.0[1])?,
-                positive("box size", size.0[2])?,
-            ],
+            size: [extent("box size", size.0[0])?, extent("box size", size.0[1])?, extent("box size", size.0[2])?],
         },
         urdf_rs::Geometry::Cylinder { radius, length } => {
-            Geometry::Cylinder { radius: positive("radius", *radius)?, length: positive("length", *length)? }
+            Geometry::Cylinder { radius: extent("radius", *radius)?, length: extent("length", *length)? }
         }
         urdf_rs::Geometry::Capsule { radius, length } => {
-            Geometry::Capsule { radius: positive("radius", *radius)?, length: positive("length", *length)? }
+            Geometry::Capsule { radius: extent("radius", *radius)?, length: extent("length", *length)? }
         }
-        urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: positive("radius", *radius)? },
+        urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: extent("radius", *radius)? },
         urdf_rs::Geometry::Mesh { filename, scale } => {
             let s = scale.as_ref().map_or([1.0; 3], |v| v.0);
             for v in s {

@@ -228,6 +228,9 @@ fn invalid_models_are_typed_errors() {
     assert!(matches!(bad(&travel), Error::TooLong { ref what, .. } if what == "joint s limit"));
     let huge_box = r#"<robot name="r"><link name="a"><collision><geometry><box size="1 1e200 1"/></geometry></collision></link><link name="b"/><joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint></robot>"#;
     assert!(matches!(bad(huge_box), Error::TooLong { ref what, .. } if what.contains("box size")));
+    // A mesh's scale is a ratio, not a length: a mesh in km scaled by 1000 is fine.
+    let km = r#"<robot name="r"><link name="a"><visual><geometry><mesh filename="x.stl" scale="1000 1000 1000"/></geometry></visual></link></robot>"#;
+    assert!(HandModel::from_urdf_str(km, Path::new(".")).is_ok());
     let h = hand("parallel_jaw");
     assert!(matches!(h.model.forward(&[0.0, 1.0]), Err(Error::JointCount { expected: 1, got: 2 })));
     assert!(matches!(h.model.forward(&[f64::NAN]), Err(Error::NonFinite { .. })));
