@@ -18,6 +18,16 @@
 //!   lie within `pad_reach` of the contact;
 //! - optionally, links that are not neighbours in the tree must not overlap.
 //!
+//! **Link meshes** become their convex hulls, which answer parry's support queries by
+//! climbing their edge graph rather than scanning every vertex (a real hand's link hull
+//! has hundreds). A yes/no check ([`Checker::check`], [`Checker::is_clear_on`]) gives
+//! the verdict that [`Checker::report`] gives with parry's queries over the whole mesh,
+//! but skips what cannot change it: triangles outside one of the hull's face planes,
+//! vertex probes that cannot be the deepest by the Lipschitz bound of the signed
+//! distance (closed meshes), and triangles that a separating axis shows sink no deeper
+//! than the deepest point found (they need no EPA). On the Barrett BH282's meshes this
+//! made the hand-driven generator 28× faster per candidate (`docs/benchmarks.md`).
+//!
 //! The object's acceleration structure (parry's BVH over the triangles, and the
 //! pseudo-normals) is built once in [`ObjectCollider::new`] and shared by every check.
 //!
@@ -40,6 +50,8 @@
 //! assert!((sphere_depth(&collider, &nalgebra::Point3::new(0.038, 0.0, 0.04), 0.005) - 0.007).abs() < 1e-3);
 //! # Ok::<(), collision::Error>(())
 //! ```
+
+mod climb;
 
 use grasp::{Collision, CollisionChecker, CollisionKind, Grasp, HandConfiguration};
 use hand_kinematics::{Geometry, Hand};
@@ -276,6 +288,33 @@ enum Piece {
     Unsure,
 }
 
+/// `points` sorted along a Z-order (Morton) curve over their bounding box: consecutive
+/// probes are mostly close, so that each is a good Lipschitz anchor for the next
+/// ([`Checker::deepest_probe`]).
+fn chain(points: &[Point3<f64>]) -> Vec<Point3<f64>> {
+    let (lo, hi) =
+        points.iter().fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), p| {
+            (lo.inf(&p.coords), hi.sup(&p.coords))
+        });
+    let span = (hi - lo).max().max(f64::MIN_POSITIVE);
+    // 21 bits per axis interleaved into 63.
+    let code = |p: &Point3<f64>| {
+        let cell = |x: f64, l: f64| (((x - l) / span) * 2_097_151.0).clamp(0.0, 2_097_151.0) as u64;
+        let spread = |mut v: u64| {
+            let mut out = 0u64;
+            for bit in 0..21 {
+                out |= (v & 1) << (3 * bit);
+                v >>= 1;
+            }
+            out
+        };
+        spread(cell(p.x, lo.x)) | (spread(cell(p.y, lo.y)) << 1) | (spread(cell(p.z, lo.z)) << 2)
+    };
+    let mut out = points.to_vec();
+    out.sort_by_key(code);
+    out
+}
+
 /// Probes along a segment from `a` to `b` spaced at most `radius / 2` apart.
 fn axis_probes(a: Point3<f64>, b: Point3<f64>, radius: f64) -> Vec<Probe> {
     let n = (((b - a).norm() / (0.5 * radius)).ceil() as usize).max(1);
@@ -347,8 +386,9 @@ impl LinkShape {
                 let bound = vertices.iter().map(|p| (p - center).norm()).fold(0.0, f64::max);
                 let inner = (-hull.project_local_point(point(&center), false).point.distance(point(&center))).abs();
                 let mut probes = vec![Probe { local: center, radius: inner }];
-                probes.extend(vertices.iter().map(|&local| Probe { local, radius: 0.0 }));
-                Self { link, origin: s.origin, core: Core::Convex, shape: Box::new(hull), probes, center, bound, inner }
+                probes.extend(chain(&vertices).into_iter().map(|local| Probe { local, radius: 0.0 }));
+                let shape = Box::new(climb::ClimbingHull::new(hull));
+                Self { link, origin: s.origin, core: Core::Convex, shape, probes, center, bound, inner }
             }
         })
     }
@@ -517,12 +557,130 @@ impl Checker {
     }
 
     /// The deepest probe of a shape: its depth and the nearest surface point.
-    fn deepest_probe(&self, s: &LinkShape, world: &Isometry3<f64>) -> (f64, Point3<f64>) {
+    fn deepest_probe(
+        &self,
+        s: &LinkShape,
+        world: &Isometry3<f64>,
+        known: (f64, Point3<f64>),
+        enough: Option<f64>,
+    ) -> (f64, Point3<f64>) {
         let mut best = (f64::NEG_INFINITY, Point3::origin());
+        // On a closed mesh the signed distance is 1-Lipschitz, so a probe within `d` of a
+        // point whose signed distance `d₀` is known has `d ≥ d₀ − |p − p₀|`: when even
+        // that cannot beat the deepest probe so far, the probe is skipped (the last probe
+        // asked about and the shape's centre are the known points). On an open mesh the
+        // sign can flip away from the surface, and every probe is asked about.
+        let lipschitz = self.object.closed;
+        let (mut last_d, mut last_p) = known;
+        let (center_d, center) = known;
         for p in &s.probes {
-            let (d, surface) = self.object.nearest(&(world * p.local));
+            let at = world * p.local;
+            if lipschitz {
+                let bound = p.radius - (last_d - (at - last_p).norm()).max(center_d - (at - center).norm());
+                if bound < best.0 {
+                    continue;
+                }
+            }
+            let (d, surface) = self.object.nearest(&at);
+            (last_d, last_p) = (d, at);
             if p.radius - d > best.0 {
                 best = (p.radius - d, surface);
+                if enough.is_some_and(|e| best.0 > e) {
+                    break;
+                }
+            }
+        }
+        best
+    }
+
+    /// Whether a convex shape at `at_pose` meets a triangle of the mesh: parry's
+    /// intersection test, triangle by triangle in the shape's bounding box, where a
+    /// triangle wholly outside one of a link hull's face planes is skipped without GJK
+    /// (the face that separated the last triangle is tried first).
+    fn touches(&self, s: &LinkShape, at_pose: &Pose) -> Option<bool> {
+        let mesh = &*self.object.mesh;
+        let Some(hull) = s.shape.as_shape::<climb::ClimbingHull>() else {
+            return Some(query::intersection_test(&Pose::IDENTITY, mesh, at_pose, s.shape.as_ref()).ok()?.intersecting);
+        };
+        let aabb = s.shape.compute_aabb(at_pose);
+        let mut hint = 0;
+        for id in mesh.bvh().intersect_aabb(&aabb) {
+            let triangle = mesh.triangle(id);
+            let local = [triangle.a, triangle.b, triangle.c].map(|v| at_pose.inverse_transform_point(v));
+            if hull.shallow(&local, 0.0, &mut hint) {
+                continue;
+            }
+            if query::intersection_test(&Pose::IDENTITY, &triangle, at_pose, s.shape.as_ref()).ok()?.intersecting {
+                return Some(true);
+            }
+        }
+        Some(false)
+    }
+
+    /// The deepest penetration of a mesh triangle into a convex shape at `at_pose`, and
+    /// its point on the triangle, when some triangle sinks deeper than `floor` (m);
+    /// `None` otherwise; with `enough`, the first found deeper than that. Parry's contact
+    /// query over the mesh gives the same deepest triangle, but runs GJK and EPA on every
+    /// triangle in the shape's bounding box. Here a triangle is first bounded: pushing it
+    /// out along a direction `u` by `h(u) − min u·v` (`h` the shape's support function,
+    /// `v` its vertices) separates it, so its penetration depth is at most that. The
+    /// directions tried are a link hull's face normals ([`climb::ClimbingHull::shallow`],
+    /// the face that bounded the last triangle first), the triangle's own normal either
+    /// way, and the direction from the shape's centre to the triangle. A triangle that
+    /// one of them bounds within `floor`, or within the deepest found so far, cannot be
+    /// the deepest beyond `floor` and is skipped.
+    fn deepest_triangle(
+        &self,
+        s: &LinkShape,
+        world: &Isometry3<f64>,
+        at_pose: &Pose,
+        floor: f64,
+        enough: Option<f64>,
+    ) -> Option<(f64, Point3<f64>)> {
+        let mesh = &*self.object.mesh;
+        let Some(support) = s.shape.as_support_map() else {
+            let c = query::contact(&Pose::IDENTITY, mesh, at_pose, s.shape.as_ref(), 0.0).ok()??;
+            return (-c.dist > floor).then(|| (-c.dist, back(c.point1)));
+        };
+        let hull = s.shape.as_shape::<climb::ClimbingHull>();
+        let aabb = s.shape.compute_aabb(at_pose);
+        let centre = point(&(world * s.center));
+        let mut hint = 0;
+        let mut best = None;
+        let mut floor = floor;
+        for id in mesh.bvh().intersect_aabb(&aabb) {
+            let triangle = mesh.triangle(id);
+            if let Some(hull) = hull {
+                let local = [triangle.a, triangle.b, triangle.c].map(|v| at_pose.inverse_transform_point(v));
+                if hull.shallow(&local, floor, &mut hint) {
+                    continue;
+                }
+            }
+            // Along the triangle's normal, either way.
+            if let Some(n) = triangle.normal() {
+                let a = triangle.a.dot(n);
+                let up = support.support_point(at_pose, n).dot(n) - a;
+                let down = a - support.support_point(at_pose, -n).dot(n);
+                if up.min(down) <= floor {
+                    continue;
+                }
+            }
+            // And along the direction from the shape's centre to the triangle's nearest point.
+            let q = triangle.project_local_point(centre, true).point;
+            if let Some(u) = (q - centre).try_normalize() {
+                let side = support.support_point(at_pose, u).dot(u) - q.dot(u);
+                if side <= floor {
+                    continue;
+                }
+            }
+            if let Ok(Some(c)) = query::contact(&Pose::IDENTITY, &triangle, at_pose, s.shape.as_ref(), 0.0)
+                && -c.dist > floor
+            {
+                floor = -c.dist;
+                best = Some((floor, back(c.point1)));
+                if enough.is_some_and(|e| floor > e) {
+                    break;
+                }
             }
         }
         best
@@ -579,11 +737,15 @@ impl Checker {
     /// segment–mesh distance while the axis is outside; other convex shapes use parry's
     /// distance and, when they touch, its contact depth. Where the core crosses the
     /// surface, the deepest probe gives the depth.
-    /// How a shape meets the object, or `None` when it is clear. With `exact` false
-    /// (a yes/no check), a convex shape whose centre is outside and that does not touch
-    /// the mesh at all is settled by parry's boolean intersection test, without the
-    /// distance that a report shows.
-    fn shape_hit(&self, s: &LinkShape, world: &Isometry3<f64>, exact: bool) -> Option<Hit> {
+    /// How a shape meets the object, or `None` when it is clear. A report (`want` =
+    /// [`Depth::Report`]) computes every depth with parry's queries over the whole mesh. A
+    /// check computes the same verdict with less: for a convex shape, whether it meets the
+    /// mesh at all ([`Self::touches`]), the probes with Lipschitz skipping, and only the
+    /// triangles that could sink deeper than the probes ([`Self::deepest_triangle`]); a
+    /// yes/no check ([`Depth::None`]) also stops at the first depth beyond every
+    /// allowance.
+    fn shape_hit(&self, s: &LinkShape, world: &Isometry3<f64>, want: Depth) -> Option<Hit> {
+        let exact = want == Depth::Report;
         let tol = self.config.penetration_tolerance;
         let center = world * s.center;
         if self.object.box_distance(&center) > s.bound + tol {
@@ -606,31 +768,39 @@ impl Checker {
                 self.segment_hit(a, b, radius, sd)
             }
             Core::Convex => {
-                if !exact
-                    && sd >= 0.0
-                    && !query::intersection_test(&Pose::IDENTITY, mesh, &pose(world), s.shape.as_ref())
-                        .ok()?
-                        .intersecting
-                {
-                    return None;
-                }
-                let d = query::distance(&Pose::IDENTITY, mesh, &pose(world), s.shape.as_ref()).ok()?.distance;
-                if d > 0.0 {
-                    return if sd >= 0.0 {
-                        Some(Hit { depth: -d, surface, inside: false })
-                    } else {
-                        Some(Hit { depth: -sd + s.inner, surface, inside: true })
+                let at_pose = pose(world);
+                // How far the shape is from the surface: a report's exact distance; for a
+                // check only whether it meets the surface at all ([`Self::touches`]).
+                let clearance = if exact {
+                    query::distance(&Pose::IDENTITY, mesh, &at_pose, s.shape.as_ref()).ok()?.distance
+                } else if self.touches(s, &at_pose)? {
+                    0.0
+                } else {
+                    f64::INFINITY
+                };
+                if clearance > 0.0 {
+                    return match (sd >= 0.0, exact) {
+                        (false, _) => Some(Hit { depth: -sd + s.inner, surface, inside: true }),
+                        (true, false) => None,
+                        (true, true) => Some(Hit { depth: -clearance, surface, inside: false }),
                     };
                 }
-                let (mut depth, mut at) = self.deepest_probe(s, world);
-                // A yes/no check needs no deeper point than one beyond every allowance.
-                if !exact && depth > self.config.pad_allowance.max(tol) {
+                // A check needs no deeper point than one beyond every allowance; a yes/no
+                // check stops at the first one found.
+                let beyond = self.config.pad_allowance.max(tol);
+                let enough = (want == Depth::None).then_some(beyond);
+                let (mut depth, mut at) = self.deepest_probe(s, world, (sd, center), enough);
+                if !exact && depth > beyond {
                     return crossing((depth, at));
                 }
-                if let Ok(Some(c)) = query::contact(&Pose::IDENTITY, mesh, &pose(world), s.shape.as_ref(), 0.0)
-                    && -c.dist > depth
-                {
-                    (depth, at) = (-c.dist, back(c.point1));
+                if exact {
+                    if let Ok(Some(c)) = query::contact(&Pose::IDENTITY, mesh, &at_pose, s.shape.as_ref(), 0.0)
+                        && -c.dist > depth
+                    {
+                        (depth, at) = (-c.dist, back(c.point1));
+                    }
+                } else if let Some(deeper) = self.deepest_triangle(s, world, &at_pose, depth.max(tol), enough) {
+                    (depth, at) = deeper;
                 }
                 crossing((depth, at))
             }
@@ -797,10 +967,10 @@ impl Checker {
         if let Core::Capsule { half, radius } = s.core {
             let contacts = self.allowance(s.link, grasp, configuration);
             let (allowed, collision) = self.capsule_verdict(s, world, (half, radius), &contacts, want != Depth::None);
-            let depth = if exact { self.shape_hit(s, world, true).map_or(far, |h| h.depth) } else { far };
+            let depth = if exact { self.shape_hit(s, world, Depth::Report).map_or(far, |h| h.depth) } else { far };
             return (depth, allowed, collision);
         }
-        match self.shape_hit(s, world, exact) {
+        match self.shape_hit(s, world, want) {
             Some(hit) => {
                 let (allowed, collision) = self.judge(s, hit, grasp, configuration);
                 (hit.depth, allowed, collision)

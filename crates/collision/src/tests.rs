@@ -355,3 +355,98 @@ proptest::proptest! {
         proptest::prop_assert_eq!(report[0].collision.clone(), verdict.err());
     }
 }
+
+/// A finger-like link mesh: a capsule of radius 9 mm and 58 mm long, revolved with 24
+/// segments (hundreds of hull vertices, as a scanned link), written to a temporary OBJ.
+fn finger_mesh() -> std::path::PathBuf {
+    let (r, h) = (0.009, 0.02);
+    let mut profile = Vec::new();
+    for i in 0..=8 {
+        let a = std::f64::consts::FRAC_PI_2 * i as f64 / 8.0;
+        profile.push((r * a.sin(), -h - r * a.cos()));
+    }
+    for i in 0..=8 {
+        let a = std::f64::consts::FRAC_PI_2 * i as f64 / 8.0;
+        profile.push((r * a.cos(), h + r * a.sin()));
+    }
+    let mesh = object::primitives::revolve(&profile, 24);
+    let path = std::env::temp_dir().join(format!("collision-finger-{}.obj", std::process::id()));
+    std::fs::write(&path, mesh.to_obj_string("test finger")).unwrap();
+    path
+}
+
+/// The sphere primitive without its bottom cap: an open mesh.
+fn open_sphere() -> object::Mesh {
+    let mesh = object::primitives::sphere().mesh;
+    let keep: Vec<[u32; 3]> =
+        mesh.triangles().iter().copied().filter(|t| t.iter().any(|&v| mesh.vertices()[v as usize].z > 0.005)).collect();
+    object::Mesh::new(mesh.vertices().to_vec(), keep).unwrap()
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(96))]
+
+    /// A mesh link (a convex hull of hundreds of vertices): the checks, which skip what
+    /// cannot change the verdict (climbing support points, Lipschitz-skipped probes,
+    /// triangles bounded by separating axes), give the verdict of the report, which runs
+    /// parry's queries over the whole mesh and every probe.
+    #[test]
+    fn mesh_link_checks_agree_with_the_full_report(
+        object in 0usize..3,
+        lift in -0.005..0.001f64,
+        turn in (-3.2..3.2f64, -3.2..3.2f64, -3.2..3.2f64),
+        offset in (-0.01..0.01f64, -0.01..0.01f64),
+        contact_shift in (-0.02..0.02f64, -0.02..0.02f64),
+    ) {
+        let path = finger_mesh();
+        let geometry = format!(r#"<mesh filename="{}" scale="1 0.8 0.6"/>"#, path.display());
+        let mesh = match object {
+            0 => object::primitives::cube().mesh,
+            1 => object::primitives::sphere().mesh,
+            _ => open_sphere(),
+        };
+        let checker = Checker::from_mesh(probe_hand(&geometry), &mesh).unwrap();
+        let top = if object == 0 { Point3::new(0.0, 0.0, 0.06) } else { Point3::new(0.0, 0.0, 0.08) };
+        let rotation = UnitQuaternion::from_scaled_axis(Vector3::new(turn.0, turn.1, turn.2));
+        // The link's lowest point `lift` above the top of the object.
+        let lowest = object::Mesh::load(&path, object::LoadOptions::default())
+            .unwrap()
+            .vertices()
+            .iter()
+            .map(|v| (rotation * Vector3::new(v.x, 0.8 * v.y, 0.6 * v.z)).z)
+            .fold(f64::INFINITY, f64::min);
+        let centre = top + Vector3::new(offset.0, offset.1, lift - lowest);
+        let config = HandConfiguration { assignment: vec![0], ..at(centre.coords.into(), rotation) };
+        let c = top + Vector3::new(contact_shift.0, contact_shift.1, 0.0);
+        let grasp = Grasp::new(vec![Contact::new(c.coords.into(), [0.0, 0.0, 1.0]).unwrap()]).unwrap();
+        let verdict = checker.check(&grasp, &config);
+        let clear = checker.is_clear_on(&grasp, &config, &[true]).unwrap();
+        let report = checker.report(&grasp, &config).unwrap();
+        std::fs::remove_file(&path).ok();
+        // The deepest probe, skipping probes by the Lipschitz bound, against every probe.
+        let shape = &checker.shapes[0];
+        let world = checker.shape_pose(&checker.poses(&config).unwrap(), &config.object_from_palm, shape);
+        let centre = world * shape.center;
+        let deepest = checker.deepest_probe(shape, &world, (checker.object().signed_distance(&centre), centre), None);
+        let every = shape
+            .probes
+            .iter()
+            .map(|p| p.radius - checker.object().signed_distance(&(world * p.local)))
+            .fold(f64::NEG_INFINITY, f64::max);
+        proptest::prop_assert_eq!(deepest.0, every);
+        proptest::prop_assert_eq!(clear, verdict.is_ok());
+        proptest::prop_assert_eq!(report[0].collision.is_some(), verdict.is_err(), "{:?} against {:?}", report[0], verdict);
+        if let (Err(check), Some(full)) = (&verdict, &report[0].collision) {
+            proptest::prop_assert_eq!(&check.kind, &full.kind);
+            // A check stops at a probe beyond every allowance; below that its depth is the
+            // report's (to rounding: a bound and EPA may round a touching triangle apart).
+            let beyond = checker.config().pad_allowance.max(checker.config().penetration_tolerance);
+            let rounding = 1e-12;
+            proptest::prop_assert!(check.depth <= full.depth + rounding);
+            proptest::prop_assert!(
+                check.depth > beyond || (check.depth - full.depth).abs() <= rounding,
+                "{} against {}", check.depth, full.depth
+            );
+        }
+    }
+}
