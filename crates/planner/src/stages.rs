@@ -46,7 +46,8 @@ impl ContactGenerator for SurfaceContacts {
 /// the hand. The thumb's contact is uniform on the surface; a random joint vector and the
 /// best of [`ROLLS`] random rolls about the surface normal pose the palm so that the
 /// thumb's pad lies on it, facing in, with the palm outside (a rounded tip touches with a
-/// random point of its cone). Each other finger then moves its own joints in
+/// random point of its cone; a spherical tip, which has no facing, pushes along the
+/// normal toward the other fingertips, so that they reach round the object). Each other finger then moves its own joints in
 /// [`CLOSE_STEPS`] steps along a straight line in joint space between two random joint
 /// vectors, ordered so that every flexing joint closes ([`closing_directions`]), up to
 /// `finger_tries` such lines, until its pad is within `snap` of the
@@ -542,7 +543,16 @@ impl ContactGenerator for HandContacts {
             let poses = model.forward(&q).map_err(|e| e.to_string())?;
             let tip = thumb.tip_in_root(&poses);
             // The thumb's direction in the palm frame; a rounded tip touches with a random
-            // point of its cone (uniform by area for a small cone).
+            // point of its cone (uniform by area for a small cone); a sphere pushes toward
+            // the other fingertips, so that they reach round the object.
+            let toward_others = || {
+                let others: Vector3<f64> = (0..k)
+                    .filter(|&f| f != self.thumb)
+                    .map(|f| self.hand.fingers[f].tip_in_root(&poses).coords)
+                    .sum::<Vector3<f64>>()
+                    / (k - 1).max(1) as f64;
+                (others - tip.coords).try_normalize(1e-9)
+            };
             let aim = thumb.direction().map(|d| {
                 let a = poses[thumb.link].rotation * d;
                 match thumb.spec.tip {
@@ -556,6 +566,7 @@ impl ContactGenerator for HandContacts {
                     _ => a,
                 }
             });
+            let aim = aim.or_else(|| if k > 1 { toward_others() } else { None });
             let target = s.point + n0 * thumb.tip_offset();
             let place = |roll: f64| -> Isometry3<f64> {
                 let roll = UnitQuaternion::from_scaled_axis(n0 * roll);

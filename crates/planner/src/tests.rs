@@ -483,3 +483,28 @@ fn a_hand_with_one_joint_per_finger_slides_its_pads_onto_the_cube() {
     let plan = s.planner().unwrap().plan(&config(1, 5_000, 2)).unwrap();
     assert!(!plan.grasps.is_empty(), "{:?}", plan.diagnosis());
 }
+
+/// A hand whose fingertips are plain spheres (as a user writes for a URDF without
+/// fingertip frames) gives the generator no pad direction to put on the thumb's contact.
+/// The thumb then pushes toward the other fingertips, which reach round the object: the
+/// DLR Hand II with sphere tips grasps the sphere within a few hundred candidates (with
+/// the palm merely turned to the contact's normal, none of 264 candidates had every
+/// fingertip on the surface).
+#[test]
+fn a_sphere_tipped_thumb_pushes_toward_the_other_fingers() {
+    let dir = std::env::temp_dir().join(format!("planner-sphere-tips-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let dlr = root().join("hands/dlr_hand_ii");
+    let toml = std::fs::read_to_string(dlr.join("hand.toml")).unwrap();
+    let rounded = r#"tip = { kind = "rounded", center = [0, 0, -0.009], radius = 0.009, normal = [1, 0, 1], cone = 0.7853981634 }"#;
+    assert_eq!(toml.matches(rounded).count(), 4, "the DLR sidecar's tips changed");
+    let toml = toml.replace(rounded, r#"tip = { kind = "sphere", center = [0, 0, -0.009], radius = 0.009 }"#).replace(
+        r#"urdf = "dlr_hand_ii.urdf""#,
+        &format!("urdf = {:?}", dlr.join("dlr_hand_ii.urdf").display().to_string()),
+    );
+    std::fs::write(dir.join("hand.toml"), toml).unwrap();
+    let s = Setup::load(&dir, &root().join("objects/sphere.obj"), SetupOptions::default()).unwrap();
+    let plan = s.planner().unwrap().plan(&config(1, 300, 2)).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(!plan.grasps.is_empty(), "{:?}", plan.diagnosis());
+}
