@@ -1,34 +1,79 @@
 //! The planner with the real hands of `../shared/data/hands` (sidecars written here,
-//! spherical fingertips, since the URDFs carry none) on the real objects of
-//! `../shared/data/objects`. It either finds grasps, which pass the collision and
-//! quality re-checks, or says why not. The chapter's uniform contact generator is used:
-//! the hand-driven one needs pads facing the surface, and these sidecars have spheres. Skips, saying why, when the folder is absent.
+//! spherical fingertips placed at the ends of the distal links' meshes, since the URDFs
+//! carry no fingertip frames) on the real objects of `../shared/data/objects`, with the
+//! default, hand-driven contact generator. The three- and four-fingered hands find a
+//! grasp within a fixed candidate budget, which passes the collision and quality
+//! re-checks; the parallel jaw cannot (two point contacts lie on a line) and says so.
+//! Skips, saying why, when the folder is absent.
 
 use hand_kinematics::{Constraints, Sidecar, Tip};
-use planner::{Error, Generator, PlanConfig, Setup, SetupOptions, TaskSpace};
+use planner::{Error, PlanConfig, Setup, SetupOptions, TaskSpace};
 use std::time::Duration;
 
-/// (folder, URDF, fingertip links with the thumb first).
-const HANDS: &[(&str, &str, &[&str])] = &[
-    ("barrett_bh282_robotnik", "bh282.urdf", &["bh_finger_33_link", "bh_finger_13_link", "bh_finger_23_link"]),
-    (
-        "allegro_right_dexurdf",
-        "allegro_hand_right.urdf",
-        &["link_15.0_tip", "link_3.0_tip", "link_7.0_tip", "link_11.0_tip"],
-    ),
-    ("schunk_sdh_ipa320", "schunk_sdh.urdf", &["sdh_thumb_3_link", "sdh_finger_13_link", "sdh_finger_23_link"]),
-    ("robotiq_2f85_rosindustrial", "robotiq_arg2f_85_model.urdf", &["left_inner_finger_pad", "right_inner_finger_pad"]),
+/// A real hand as the suite uses it.
+struct RealHand {
+    folder: &'static str,
+    urdf: &'static str,
+    /// Fingertip links, the thumb first.
+    tips: &'static [&'static str],
+    /// The fingertip sphere's centre in the tip link's frame (m) and its radius (m), read
+    /// off the distal link's mesh: the Barrett's distal links bend 42° toward the palm and
+    /// end about (−40, 32, 0) mm from their joint; the SDH's run 68.5 mm along z, 28 mm
+    /// wide; the Allegro's tip frames are at the fingertip spheres' centres.
+    centre: [f64; 3],
+    radius: f64,
+    /// Whether a precision grasp with point contacts exists for it.
+    grasps: bool,
+}
+
+const HANDS: &[RealHand] = &[
+    RealHand {
+        folder: "barrett_bh282_robotnik",
+        urdf: "bh282.urdf",
+        tips: &["bh_finger_33_link", "bh_finger_13_link", "bh_finger_23_link"],
+        centre: [-0.040, 0.032, 0.0],
+        radius: 0.008,
+        grasps: true,
+    },
+    RealHand {
+        folder: "allegro_right_dexurdf",
+        urdf: "allegro_hand_right.urdf",
+        tips: &["link_15.0_tip", "link_3.0_tip", "link_7.0_tip", "link_11.0_tip"],
+        centre: [0.0; 3],
+        radius: 0.012,
+        grasps: true,
+    },
+    RealHand {
+        folder: "schunk_sdh_ipa320",
+        urdf: "schunk_sdh.urdf",
+        tips: &["sdh_thumb_3_link", "sdh_finger_13_link", "sdh_finger_23_link"],
+        centre: [0.0, 0.0, 0.055],
+        radius: 0.013,
+        grasps: true,
+    },
+    RealHand {
+        folder: "robotiq_2f85_rosindustrial",
+        urdf: "robotiq_arg2f_85_model.urdf",
+        tips: &["left_inner_finger_pad", "right_inner_finger_pad"],
+        centre: [0.0; 3],
+        radius: 0.008,
+        grasps: false,
+    },
 ];
 
 const OBJECTS: &[&str] = &["ycb_006_mustard_bottle.obj", "ycb_003_cracker_box.obj"];
 
-fn sidecar(dir: &std::path::Path, folder: &str, urdf: &str, tips: &[&str]) -> std::path::PathBuf {
-    let out = std::env::temp_dir().join(format!("grasp-shared-{}-{folder}", std::process::id()));
+/// Candidates each hand may draw per object (the generator places a whole hand per
+/// candidate, so this is a few seconds).
+const BUDGET: u64 = 300;
+
+fn sidecar(dir: &std::path::Path, hand: &RealHand) -> std::path::PathBuf {
+    let out = std::env::temp_dir().join(format!("grasp-shared-{}-{}", std::process::id(), hand.folder));
     std::fs::create_dir_all(&out).unwrap();
     let sidecar = Sidecar {
-        name: folder.into(),
-        urdf: dir.join(folder).join(urdf).display().to_string(),
-        fingers: crate::fingers(tips, Tip::Sphere { center: [0.0; 3], radius: 0.008 }),
+        name: hand.folder.into(),
+        urdf: dir.join(hand.folder).join(hand.urdf).display().to_string(),
+        fingers: crate::fingers(hand.tips, Tip::Sphere { center: hand.centre, radius: hand.radius }),
         constraints: Constraints { min_contact_distance: 0.01, max_contact_distance: 0.3 },
     };
     std::fs::write(out.join("hand.toml"), toml_text(&sidecar)).unwrap();
@@ -38,9 +83,9 @@ fn sidecar(dir: &std::path::Path, folder: &str, urdf: &str, tips: &[&str]) -> st
 fn toml_text(s: &Sidecar) -> String {
     let mut t = format!("name = {:?}\nurdf = {:?}\n", s.name, s.urdf);
     for f in &s.fingers {
-        let Tip::Sphere { radius, .. } = f.tip else { unreachable!() };
+        let Tip::Sphere { center: [x, y, z], radius } = f.tip else { unreachable!() };
         t += &format!(
-            "[[fingers]]\nname = {:?}\ntip_link = {:?}\nthumb = {}\nmax_force = {}\ntip = {{ kind = \"sphere\", center = [0, 0, 0], radius = {radius} }}\n",
+            "[[fingers]]\nname = {:?}\ntip_link = {:?}\nthumb = {}\nmax_force = {}\ntip = {{ kind = \"sphere\", center = [{x}, {y}, {z}], radius = {radius} }}\n",
             f.name, f.tip_link, f.thumb, f.max_force
         );
     }
@@ -54,7 +99,8 @@ fn toml_text(s: &Sidecar) -> String {
 #[test]
 fn real_hands_plan_on_real_objects_or_say_why_not() {
     let Some(data) = tests::shared_data("") else { return };
-    for &(folder, urdf, tips) in HANDS {
+    for hand in HANDS {
+        let folder = hand.folder;
         // Without a sidecar the planner refuses the hand by name.
         match Setup::load(
             &data.join("hands").join(folder),
@@ -64,31 +110,44 @@ fn real_hands_plan_on_real_objects_or_say_why_not() {
             Err(Error::NoSidecar { .. }) => {}
             other => panic!("{folder} without a sidecar: {:?}", other.err()),
         }
-        let hand = sidecar(&data.join("hands"), folder, urdf, tips);
+        let dir = sidecar(&data.join("hands"), hand);
         for object in OBJECTS {
             let path = data.join("objects").join(object);
-            let options = || SetupOptions { generator: Generator::Uniform, ..SetupOptions::default() };
-            let setup = match Setup::load(&hand, &path, options()) {
+            let setup = match Setup::load(&dir, &path, SetupOptions::default()) {
                 Ok(s) => s,
                 Err(e @ Error::NotClosed { .. }) => {
                     println!("{folder} / {object}: {e}; planning with the sphere TWS");
-                    Setup::load(&hand, &path, SetupOptions { tws: TaskSpace::Sphere, ..options() })
+                    Setup::load(&dir, &path, SetupOptions { tws: TaskSpace::Sphere, ..SetupOptions::default() })
                         .unwrap_or_else(|e| panic!("{folder} / {object}: {e}"))
                 }
                 Err(e) => panic!("{folder} / {object}: {e}"),
             };
-            let config = PlanConfig { grasps: 1, time_limit: Duration::from_secs(3), ..PlanConfig::default() };
+            // A candidate budget, not a time limit, so that the outcome does not depend
+            // on the machine; the time limit is only a guard.
+            let config = PlanConfig {
+                grasps: 1,
+                time_limit: Duration::from_secs(300),
+                max_candidates: BUDGET,
+                ..PlanConfig::default()
+            };
             let plan = setup.planner().unwrap().plan(&config).unwrap();
-            match plan.diagnosis() {
-                Some(why) => {
+            match (plan.diagnosis(), hand.grasps) {
+                (Some(why), false) => {
                     println!("{folder} / {object}: {why}");
                     assert!(why.contains("stage") && why.contains("candidates"), "{why}");
                 }
-                None => {
+                (Some(why), true) => panic!("{folder} / {object}: {why}"),
+                (None, expected) => {
+                    assert!(expected, "{folder} / {object}: a grasp with two point contacts");
                     let g = &plan.grasps[0];
+                    let contacts = &plan.stages[0];
                     println!(
-                        "{folder} / {object}: Q in [{:.4}, {:.4}] after {:?}",
-                        g.quality.lower, g.quality.upper, plan.time_to_first
+                        "{folder} / {object}: Q in [{:.4}, {:.4}] at candidate {} after {:?} ({:.1} ms per candidate placed)",
+                        g.quality.lower,
+                        g.quality.upper,
+                        g.candidate,
+                        plan.time_to_first,
+                        1e3 * contacts.seconds / contacts.tried.max(1) as f64
                     );
                     let checker = setup.checker.as_ref().unwrap();
                     for link in checker.report(&g.grasp, &g.configuration).unwrap() {
@@ -98,6 +157,6 @@ fn real_hands_plan_on_real_objects_or_say_why_not() {
                 }
             }
         }
-        std::fs::remove_dir_all(&hand).ok();
+        std::fs::remove_dir_all(&dir).ok();
     }
 }
