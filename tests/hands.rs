@@ -40,3 +40,40 @@ fn a_bare_urdf_names_its_leaf_links() {
     assert_eq!(info.leaf_links, ["left_pad", "right_pad"]);
     assert!(info.warnings.iter().any(|w| w.contains("sidecar")));
 }
+
+/// `hand info` gives where each fingertip link's finger ends (its collision geometry's
+/// farthest point from the nearest movable joint) and warns when a spherical or rounded
+/// tip lies far from that end, as a tip left at a URDF link's frame (the joint) does.
+#[test]
+fn a_sphere_tip_far_from_its_fingers_end_is_warned() {
+    let dlr = tests::workspace_root().join("hands/dlr_hand_ii");
+    let toml = std::fs::read_to_string(dlr.join("hand.toml")).unwrap();
+    let rounded = r#"tip = { kind = "rounded", center = [0, 0, -0.009], radius = 0.009, normal = [1, 0, 1], cone = 0.7853981634 }"#;
+    assert_eq!(toml.matches(rounded).count(), 4, "the DLR sidecar's tips changed");
+    let urdf = format!("urdf = {:?}", dlr.join("dlr_hand_ii.urdf").display().to_string());
+    let write = |centre_z: f64| {
+        let dir = std::env::temp_dir().join(format!("hands-far-end-{}-{centre_z}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let tip = format!(r#"tip = {{ kind = "sphere", center = [0, 0, {centre_z}], radius = 0.009 }}"#);
+        let text = toml.replace(rounded, &tip).replace(r#"urdf = "dlr_hand_ii.urdf""#, &urdf);
+        std::fs::write(dir.join("hand.toml"), text).unwrap();
+        dir
+    };
+    // The DLR's distal capsules end at the tip frames.
+    let at_end = write(-0.009);
+    let info = HandInfo::new(&LoadedHand::load(at_end.to_str().unwrap()).unwrap());
+    assert_eq!(info.far_ends.len(), 4);
+    for (link, end) in &info.far_ends {
+        assert!(nalgebra::Vector3::from(*end).norm() < 1e-9, "{link}: {end:?}");
+    }
+    assert!(info.warnings.is_empty(), "{:?}", info.warnings);
+    // 50 mm back along the finger: 41 mm from the end beyond the radius, over the slack.
+    let back = write(-0.05);
+    let info = HandInfo::new(&LoadedHand::load(back.to_str().unwrap()).unwrap());
+    assert_eq!(info.warnings.len(), 4, "{:?}", info.warnings);
+    assert!(info.warnings[0].contains("finger thumb") && info.warnings[0].contains("50 mm from the far end"));
+    assert!(info.text().contains("thumb_tip ends at [0.0, 0.0, 0.0] mm"), "{}", info.text());
+    for dir in [at_end, back] {
+        std::fs::remove_dir_all(dir).ok();
+    }
+}

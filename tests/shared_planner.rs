@@ -111,6 +111,11 @@ fn real_hands_plan_on_real_objects_or_say_why_not() {
             other => panic!("{folder} without a sidecar: {:?}", other.err()),
         }
         let dir = sidecar(&data.join("hands"), hand);
+        // The tips sit at the ends of the fingers, by `hand info`'s reckoning too (the
+        // parallel jaw's spheres stand in at its pads' centres, which `hand info` rightly
+        // flags: two point contacts cannot grasp either way).
+        let info = cli::HandInfo::new(&cli::LoadedHand::load(dir.to_str().unwrap()).unwrap());
+        assert_eq!(info.warnings.is_empty(), hand.grasps, "{folder}: {:?}", info.warnings);
         for object in OBJECTS {
             let path = data.join("objects").join(object);
             let setup = match Setup::load(&dir, &path, SetupOptions::default()) {

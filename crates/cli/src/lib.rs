@@ -830,8 +830,94 @@ pub struct HandInfo {
     pub fingertips: Vec<(String, String, bool, f64, String)>,
     /// Leaf links: fingertip candidates when there is no sidecar.
     pub leaf_links: Vec<String>,
-    /// Problems worth knowing: missing meshes, zero-range joints, no sidecar.
+    /// For each fingertip link (each leaf link without a sidecar) with collision
+    /// geometry: the point of that geometry farthest from the link's origin, in the link
+    /// frame, in m. A URDF's link frame is at the joint, so this is where the finger ends:
+    /// where a sidecar's fingertip belongs.
+    #[serde(default)]
+    pub far_ends: Vec<(String, [f64; 3])>,
+    /// Problems worth knowing: missing meshes, zero-range joints, no sidecar, a fingertip
+    /// far from the end of its link's geometry.
     pub warnings: Vec<String>,
+}
+
+/// How much farther than its own radius a spherical or rounded fingertip's centre may lie
+/// from the far end of its link's collision geometry before `hand info` warns that it is
+/// not at the fingertip, in m.
+pub const TIP_END_SLACK: f64 = 0.01;
+
+/// Points of a collision shape's surface in its link's frame: a mesh's vertices, a
+/// primitive's extreme points along its axes (and a cylinder's rim every 45°). `None`
+/// when a mesh does not load (its warning comes from the missing-mesh check).
+fn shape_points(shape: &hand_kinematics::Shape) -> Option<Vec<nalgebra::Point3<f64>>> {
+    use hand_kinematics::Geometry;
+    use nalgebra::Point3;
+    let local: Vec<Point3<f64>> = match &shape.geometry {
+        Geometry::Mesh { path, scale } => object::Mesh::load(path, object::LoadOptions::default())
+            .ok()?
+            .vertices()
+            .iter()
+            .map(|v| Point3::new(v.x * scale[0], v.y * scale[1], v.z * scale[2]))
+            .collect(),
+        Geometry::Box { size } => (0..8)
+            .map(|i| {
+                let sign = |bit: usize| if i & bit == 0 { -0.5 } else { 0.5 };
+                Point3::new(sign(1) * size[0], sign(2) * size[1], sign(4) * size[2])
+            })
+            .collect(),
+        Geometry::Sphere { radius } => {
+            let r = *radius;
+            vec![
+                Point3::new(r, 0.0, 0.0),
+                Point3::new(-r, 0.0, 0.0),
+                Point3::new(0.0, r, 0.0),
+                Point3::new(0.0, -r, 0.0),
+                Point3::new(0.0, 0.0, r),
+                Point3::new(0.0, 0.0, -r),
+            ]
+        }
+        Geometry::Cylinder { radius, length } | Geometry::Capsule { radius, length } => {
+            let cap = if matches!(shape.geometry, Geometry::Capsule { .. }) { *radius } else { 0.0 };
+            let h = 0.5 * length;
+            let mut points = vec![Point3::new(0.0, 0.0, h + cap), Point3::new(0.0, 0.0, -h - cap)];
+            for k in 0..8 {
+                let a = std::f64::consts::FRAC_PI_4 * k as f64;
+                for z in [-h, h] {
+                    points.push(Point3::new(radius * a.cos(), radius * a.sin(), z));
+                }
+            }
+            points
+        }
+    };
+    Some(local.iter().map(|p| shape.origin * p).collect())
+}
+
+/// Where the finger that ends in link `link` ends, in that link's frame: the point of
+/// the collision geometry, on `link` and on the links fixed to it up to the nearest
+/// movable joint, farthest from that joint's frame (a URDF link frame sits at its joint);
+/// `None` without collision geometry.
+fn far_end(model: &hand_kinematics::HandModel, link: usize) -> Option<[f64; 3]> {
+    use hand_kinematics::JointKind;
+    // `link_from_at` takes points from the frame of link `at`, on the way up through
+    // fixed joints, to `link`'s.
+    let mut link_from_at = nalgebra::Isometry3::identity();
+    let mut at = link;
+    let mut points = Vec::new();
+    loop {
+        let l = &model.links()[at];
+        points.extend(l.collision.iter().filter_map(shape_points).flatten().map(|p| link_from_at * p));
+        match l.parent_joint.map(|j| &model.joints()[j]) {
+            Some(j) if j.kind == JointKind::Fixed => {
+                // A joint's origin takes its child's frame to its parent's.
+                link_from_at *= j.origin.inverse();
+                at = j.parent;
+            }
+            _ => break,
+        }
+    }
+    // The movable joint's frame (the top link's origin), in `link`'s frame.
+    let joint = link_from_at * nalgebra::Point3::origin();
+    points.iter().max_by(|a, b| (*a - joint).norm().total_cmp(&(*b - joint).norm())).map(|p| [p.x, p.y, p.z])
 }
 
 impl HandInfo {
@@ -871,6 +957,40 @@ impl HandInfo {
         if h.hand.is_none() {
             warnings.push("no hand.toml sidecar: the leaf links are fingertip candidates".into());
         }
+        let tip_links: Vec<usize> = match &h.hand {
+            Some(hand) => hand.fingers.iter().map(|f| f.link).collect(),
+            None => m.leaf_links(),
+        };
+        let mut far_ends = Vec::new();
+        for &l in &tip_links {
+            if far_ends.iter().any(|(name, _)| name == &m.links()[l].name) {
+                continue;
+            }
+            if let Some(end) = far_end(m, l) {
+                far_ends.push((m.links()[l].name.clone(), end));
+            }
+        }
+        // A spherical or rounded fingertip models the finger's end (a pad may lie anywhere
+        // along the phalanx).
+        for f in h.hand.iter().flat_map(|hand| &hand.fingers) {
+            if matches!(f.spec.tip, hand_kinematics::Tip::Pad { .. }) {
+                continue;
+            }
+            let Some((_, end)) = far_ends.iter().find(|(name, _)| name == &f.spec.tip_link) else { continue };
+            let gap = (nalgebra::Vector3::from(*end) - f.tip_point()).norm();
+            if gap > f.tip_offset() + TIP_END_SLACK {
+                let mm = |a: [f64; 3]| format!("[{:.1}, {:.1}, {:.1}] mm", a[0] * 1e3, a[1] * 1e3, a[2] * 1e3);
+                warnings.push(format!(
+                    "finger {}: its tip at {} is {:.0} mm from the far end of link {}'s collision geometry ({}); \
+                     a URDF link frame is at its joint, so the fingertip may belong nearer that end",
+                    f.spec.name,
+                    mm(f.tip_point().into()),
+                    gap * 1e3,
+                    f.spec.tip_link,
+                    mm(*end)
+                ));
+            }
+        }
         Self {
             name: h.hand.as_ref().map_or_else(|| m.name().to_string(), |x| x.name.clone()),
             links: m.links().len(),
@@ -887,6 +1007,7 @@ impl HandInfo {
                     .collect()
             }),
             leaf_links: m.leaf_links().into_iter().map(name_of).collect(),
+            far_ends,
             warnings,
         }
     }
@@ -907,6 +1028,14 @@ impl HandInfo {
             s += &format!("  finger {f:10} tip {l}{} max {force} N, {tip}\n", if *thumb { " (thumb)" } else { "" });
         }
         s += &format!("  leaf links: {}\n", self.leaf_links.join(", "));
+        for (link, e) in &self.far_ends {
+            s += &format!(
+                "  link {link} ends at [{:.1}, {:.1}, {:.1}] mm (its collision geometry's farthest point from the link frame)\n",
+                e[0] * 1e3,
+                e[1] * 1e3,
+                e[2] * 1e3
+            );
+        }
         for w in &self.warnings {
             s += &format!("  warning: {w}\n");
         }
