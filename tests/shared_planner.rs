@@ -2,7 +2,7 @@
 //! spherical fingertips placed at the ends of the distal links' meshes, since the URDFs
 //! carry no fingertip frames) on the real objects of `../shared/data/objects`, with the
 //! default, hand-driven contact generator. The three- and four-fingered hands find a
-//! grasp within a fixed candidate budget, which passes the collision and quality
+//! grasp on every object within a fixed candidate budget, which passes the collision and quality
 //! re-checks; the parallel jaw cannot (two point contacts lie on a line) and says so.
 //! Skips, saying why, when the folder is absent.
 
@@ -61,11 +61,23 @@ const HANDS: &[RealHand] = &[
     },
 ];
 
-const OBJECTS: &[&str] = &["ycb_006_mustard_bottle.obj", "ycb_003_cracker_box.obj"];
+/// Every object of `../shared/data/objects`: scans, an artist's glass, a convex
+/// decomposition (six bodies) and two open CAD mugs (planned with the sphere TWS, since
+/// the OWS needs a closed volume's centre of mass).
+const OBJECTS: &[&str] = &[
+    "ycb_006_mustard_bottle.obj",
+    "ycb_003_cracker_box.obj",
+    "ycb_011_banana.obj",
+    "ycb_011_banana_vhacd.obj",
+    "wine_glass.obj",
+    "pybullet_mug.obj",
+    "pybullet_mug_col.obj",
+];
 
 /// Candidates each hand may draw per object (the generator places a whole hand per
-/// candidate, so this is a few seconds).
+/// candidate, so this is a few seconds); a hand that cannot grasp shows why in fewer.
 const BUDGET: u64 = 300;
+const BUDGET_WITHOUT_GRASPS: u64 = 60;
 
 fn sidecar(dir: &std::path::Path, hand: &RealHand) -> std::path::PathBuf {
     let out = std::env::temp_dir().join(format!("grasp-shared-{}-{}", std::process::id(), hand.folder));
@@ -132,7 +144,7 @@ fn real_hands_plan_on_real_objects_or_say_why_not() {
             let config = PlanConfig {
                 grasps: 1,
                 time_limit: Duration::from_secs(300),
-                max_candidates: BUDGET,
+                max_candidates: if hand.grasps { BUDGET } else { BUDGET_WITHOUT_GRASPS },
                 ..PlanConfig::default()
             };
             let plan = setup.planner().unwrap().plan(&config).unwrap();
