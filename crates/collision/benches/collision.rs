@@ -128,6 +128,23 @@ fn mesh_finger() -> (Hand, Vec<(Grasp, HandConfiguration)>, std::path::PathBuf) 
     (hand, poses, path)
 }
 
+/// Benches `f` over `cases` in turn, one case per iteration.
+fn cycle<T>(
+    c: &mut Criterion,
+    name: &str,
+    cases: &[(Grasp, HandConfiguration)],
+    f: impl Fn(&Grasp, &HandConfiguration) -> T,
+) {
+    let mut i = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            let (g, conf) = &cases[i % cases.len()];
+            i += 1;
+            black_box(f(g, conf))
+        })
+    });
+}
+
 fn bench(c: &mut Criterion) {
     let mesh = object();
     assert_eq!(mesh.triangles().len(), 2 * 128 * 61 + 2 * 128);
@@ -151,51 +168,16 @@ fn bench(c: &mut Criterion) {
     }
     let clear = cases.iter().filter(|(g, conf)| checker.check(g, conf).is_ok()).count();
     eprintln!("{} triangles, {} configurations near the surface, {clear} clear", mesh.triangles().len(), cases.len());
-    let mut i = 0;
-    c.bench_function("check/dlr_hand_ii/16k_triangles", |b| {
-        b.iter(|| {
-            let (g, conf) = &cases[i % cases.len()];
-            i += 1;
-            black_box(checker.check(g, conf).is_ok())
-        })
-    });
-    let mut i = 0;
-    c.bench_function("report/dlr_hand_ii/16k_triangles", |b| {
-        b.iter(|| {
-            let (g, conf) = &cases[i % cases.len()];
-            i += 1;
-            black_box(checker.report(g, conf).unwrap().len())
-        })
-    });
+    cycle(c, "check/dlr_hand_ii/16k_triangles", &cases, |g, conf| checker.check(g, conf).is_ok());
+    cycle(c, "report/dlr_hand_ii/16k_triangles", &cases, |g, conf| checker.report(g, conf).unwrap().len());
     let (finger, poses, path) = mesh_finger();
     let fingers = Checker::from_mesh(finger, &mesh).unwrap();
     std::fs::remove_file(&path).ok();
     let clear = poses.iter().filter(|(g, conf)| fingers.check(g, conf).is_ok()).count();
     eprintln!("mesh finger: {} poses, {clear} clear", poses.len());
-    let mut i = 0;
-    c.bench_function("check/mesh_finger/16k_triangles", |b| {
-        b.iter(|| {
-            let (g, conf) = &poses[i % poses.len()];
-            i += 1;
-            black_box(fingers.check(g, conf).is_ok())
-        })
-    });
-    let mut i = 0;
-    c.bench_function("is_clear_on/mesh_finger/16k_triangles", |b| {
-        b.iter(|| {
-            let (g, conf) = &poses[i % poses.len()];
-            i += 1;
-            black_box(fingers.is_clear_on(g, conf, &[true]).unwrap())
-        })
-    });
-    let mut i = 0;
-    c.bench_function("report/mesh_finger/16k_triangles", |b| {
-        b.iter(|| {
-            let (g, conf) = &poses[i % poses.len()];
-            i += 1;
-            black_box(fingers.report(g, conf).unwrap().len())
-        })
-    });
+    cycle(c, "check/mesh_finger/16k_triangles", &poses, |g, conf| fingers.check(g, conf).is_ok());
+    cycle(c, "is_clear_on/mesh_finger/16k_triangles", &poses, |g, conf| fingers.is_clear_on(g, conf, &[true]).unwrap());
+    cycle(c, "report/mesh_finger/16k_triangles", &poses, |g, conf| fingers.report(g, conf).unwrap().len());
     c.bench_function("build/object_collider/16k_triangles", |b| {
         b.iter(|| black_box(collision::ObjectCollider::new(&mesh).unwrap().is_closed()))
     });
