@@ -300,24 +300,12 @@ fn any_finite_grasp_gets_a_consistent_ows_answer_or_a_typed_error() {
     let e = OwsEllipsoid::new(&ows, None).unwrap();
     let sampled = SampledOws::new(&ows).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(77);
-    let wide = |rng: &mut ChaCha8Rng, spread: i32| -> f64 {
-        match rng.random_range(0..8) {
-            0 => 0.0,
-            _ => rng.random_range(-1.0..1.0) * 10f64.powi(rng.random_range(-spread..=spread)),
-        }
-    };
     let (mut errors, mut nfc, mut fc, mut refused, mut unresisted) = (0, 0, 0, 0, 0);
     for case in 0..600 {
         let (scale, spread) =
             if rng.random_bool(0.8) { (0.05, 0) } else { (10f64.powi(rng.random_range(-300..=300)), 4) };
         let k = rng.random_range(1..=6);
-        let contacts: Result<Vec<Contact>, _> = (0..k)
-            .map(|_| {
-                let point: [f64; 3] = std::array::from_fn(|_| (wide(&mut rng, spread) * scale).clamp(-1e300, 1e300));
-                let normal: [f64; 3] = std::array::from_fn(|_| wide(&mut rng, if spread > 0 { 300 } else { 1 }));
-                Contact::new(point, normal)
-            })
-            .collect();
+        let contacts = wrench::testing::wild_contacts(&mut rng, k, scale, spread, if spread > 0 { 300 } else { 1 });
         let Ok(contacts) = contacts else {
             refused += 1;
             continue;

@@ -25,6 +25,8 @@ pub mod closure;
 pub mod cone;
 pub mod gws;
 pub mod quality;
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;
 
 pub use cone::{ConeSupport, ContactCone, EdgeConvention, ProjectionCase, tangent_basis};
 pub use gws::{

@@ -1029,25 +1029,13 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
     // its rounding allowance. A NaN or infinity inside the computation would break one
     // of these.
     let mut rng = ChaCha8Rng::seed_from_u64(2026);
-    let wide = |rng: &mut ChaCha8Rng, spread: i32| -> f64 {
-        match rng.random_range(0..8) {
-            0 => 0.0,
-            _ => rng.random_range(-1.0..1.0) * 10f64.powi(rng.random_range(-spread..=spread)),
-        }
-    };
     let (mut errors, mut nfc, mut fc, mut undecided, mut refused, mut tasks_checked) = (0, 0, 0, 0, 0, 0);
     let mut unresisted = 0;
     for case in 0..3000 {
         let scale = 10f64.powi(rng.random_range(-300..=300));
         let spread = if rng.random_bool(0.9) { rng.random_range(0..=4) } else { 300 };
         let k = rng.random_range(1..=6);
-        let contacts: Result<Vec<Contact>, _> = (0..k)
-            .map(|_| {
-                let point: [f64; 3] = std::array::from_fn(|_| (wide(&mut rng, spread) * scale).clamp(-1e300, 1e300));
-                let normal: [f64; 3] = std::array::from_fn(|_| wide(&mut rng, if spread > 4 { 300 } else { 1 }));
-                Contact::new(point, normal)
-            })
-            .collect();
+        let contacts = crate::testing::wild_contacts(&mut rng, k, scale, spread, if spread > 4 { 300 } else { 1 });
         // A normal that cannot be normalised is refused by the type, with a typed error.
         let Ok(contacts) = contacts else {
             refused += 1;
@@ -1068,8 +1056,9 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
         let mut task_verdict = None;
         if method == Method::Exact && rng.random_bool(0.3) {
             // The task measure on the same grasp, as `grasp quality --tws wrenches` runs it.
-            let tasks: Vec<Wrench> =
-                (0..rng.random_range(1..=3)).map(|_| Wrench::from_fn(|_, _| wide(&mut rng, spread))).collect();
+            let tasks: Vec<Wrench> = (0..rng.random_range(1..=3))
+                .map(|_| Wrench::from_fn(|_, _| crate::testing::wide(&mut rng, spread)))
+                .collect();
             let gws = GraspWrenchSpace::new(&grasp, friction, &reference);
             let result = gws.check_scale().and_then(|()| {
                 let initial = gws.initial_wrenches();
