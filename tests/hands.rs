@@ -77,3 +77,47 @@ fn a_sphere_tip_far_from_its_fingers_end_is_warned() {
         std::fs::remove_dir_all(dir).ok();
     }
 }
+
+/// Writes `text` as `hand.toml` in a fresh temporary folder named after `tag`, with its
+/// `urdf = "…"` line pointing at `urdf`.
+fn write_sidecar(tag: &str, text: &str, urdf: &std::path::Path) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("hands-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let name = urdf.file_name().unwrap().to_str().unwrap();
+    let text = text.replace(&format!("urdf = {name:?}"), &format!("urdf = {:?}", urdf.display().to_string()));
+    std::fs::write(dir.join("hand.toml"), text).unwrap();
+    dir
+}
+
+/// `grasp hand sidecar` drafts the DLR Hand II's sidecar from its URDF alone: the thumb,
+/// and spheres of the distal capsules' radius one radius short of the finger ends, which
+/// is where the hand-written sidecar's rounded tips have their centres.
+#[test]
+fn a_drafted_sidecar_finds_the_dlr_thumb_and_fingertips() {
+    let urdf = tests::workspace_root().join("hands/dlr_hand_ii/dlr_hand_ii.urdf");
+    let model = hand_kinematics::HandModel::from_urdf_file(&urdf).unwrap();
+    let draft = cli::draft_sidecar(&model, "dlr_hand_ii.urdf").unwrap();
+    let dir = write_sidecar("draft-dlr", &draft, &urdf);
+    let hand = hand_kinematics::Hand::load(dir.join("hand.toml")).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    let written = hand_kinematics::Hand::load(tests::workspace_root().join("hands/dlr_hand_ii/hand.toml")).unwrap();
+    assert_eq!(hand.fingers.len(), 4);
+    let thumb: Vec<&str> = hand.fingers.iter().filter(|f| f.spec.thumb).map(|f| f.spec.tip_link.as_str()).collect();
+    assert_eq!(thumb, ["thumb_tip"]);
+    for f in &hand.fingers {
+        let hand_written = written.fingers.iter().find(|w| w.spec.tip_link == f.spec.tip_link).unwrap();
+        let hand_kinematics::Tip::Sphere { center, radius } = f.spec.tip else { panic!("{:?}", f.spec.tip) };
+        assert!((nalgebra::Vector3::from(center) - hand_written.tip_point()).norm() < 1e-6, "{center:?}");
+        assert!((radius - hand_written.tip_offset()).abs() < 1e-6, "{radius}");
+    }
+    assert!((hand.constraints.min_contact_distance - 0.018).abs() < 1e-6);
+    assert!(hand.constraints.max_contact_distance > 0.1);
+}
+
+#[test]
+fn a_urdf_without_fingers_gets_no_draft() {
+    let urdf = r#"<robot name="block"><link name="base"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link></robot>"#;
+    let model = hand_kinematics::HandModel::from_urdf_str(urdf, std::path::Path::new(".")).unwrap();
+    let e = cli::draft_sidecar(&model, "block.urdf").unwrap_err();
+    assert!(e.to_string().contains("robot block") && e.to_string().contains("movable joint"), "{e}");
+}

@@ -177,3 +177,41 @@ fn real_hands_plan_on_real_objects_or_say_why_not() {
         std::fs::remove_dir_all(&dir).ok();
     }
 }
+
+/// The sidecars that `grasp hand sidecar` drafts from the real URDFs alone: the right
+/// thumb, tips that `hand info` does not flag, and grasps on real objects within the
+/// candidate budget.
+#[test]
+fn drafted_sidecars_plan_on_real_objects() {
+    let Some(data) = tests::shared_data("") else { return };
+    for hand in HANDS.iter().filter(|h| h.grasps) {
+        let urdf = data.join("hands").join(hand.folder).join(hand.urdf);
+        let model = hand_kinematics::HandModel::from_urdf_file(&urdf).unwrap();
+        let draft = cli::draft_sidecar(&model, hand.urdf).unwrap();
+        let dir = std::env::temp_dir().join(format!("grasp-draft-{}-{}", std::process::id(), hand.folder));
+        std::fs::create_dir_all(&dir).unwrap();
+        let text =
+            draft.replace(&format!("urdf = {:?}", hand.urdf), &format!("urdf = {:?}", urdf.display().to_string()));
+        std::fs::write(dir.join("hand.toml"), text).unwrap();
+        let loaded = cli::LoadedHand::load(dir.to_str().unwrap()).unwrap();
+        let sidecar = loaded.hand.as_ref().unwrap();
+        let thumb: Vec<&str> =
+            sidecar.fingers.iter().filter(|f| f.spec.thumb).map(|f| f.spec.tip_link.as_str()).collect();
+        assert_eq!(thumb, [hand.tips[0]], "{}", hand.folder);
+        let info = cli::HandInfo::new(&loaded);
+        assert!(info.warnings.is_empty(), "{}: {:?}", hand.folder, info.warnings);
+        for object in ["ycb_006_mustard_bottle.obj", "ycb_011_banana.obj"] {
+            let setup = Setup::load(&dir, &data.join("objects").join(object), SetupOptions::default()).unwrap();
+            let config = PlanConfig {
+                grasps: 1,
+                time_limit: Duration::from_secs(300),
+                max_candidates: BUDGET,
+                ..PlanConfig::default()
+            };
+            let plan = setup.planner().unwrap().plan(&config).unwrap();
+            assert!(plan.diagnosis().is_none(), "{} / {object}: {:?}", hand.folder, plan.diagnosis());
+            println!("drafted {} / {object}: first grasp at candidate {}", hand.folder, plan.grasps[0].candidate);
+        }
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}

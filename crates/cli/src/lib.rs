@@ -759,21 +759,25 @@ impl LoadedHand {
             let hand = hand_kinematics::Hand::load(&sidecar)?;
             return Ok(Self { model: hand.model.clone(), hand: Some(hand) });
         }
-        let urdf = if p.is_dir() {
-            let mut found: Vec<_> = std::fs::read_dir(p)
-                .map_err(|source| hand_kinematics::Error::Io { path: path.to_string(), source })?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|f| f.extension().is_some_and(|e| e == "urdf"))
-                .collect();
-            found.sort();
-            match found.len() {
-                1 => found.remove(0),
-                n => return Err(HandError::NoUrdf { path: path.to_string(), found: n }),
-            }
-        } else {
-            p.to_path_buf()
-        };
-        Ok(Self { model: hand_kinematics::HandModel::from_urdf_file(urdf)?, hand: None })
+        Ok(Self { model: hand_kinematics::HandModel::from_urdf_file(urdf_path(path)?)?, hand: None })
+    }
+}
+
+/// The URDF at `path`: the file itself, or the one `.urdf` file in a folder.
+pub fn urdf_path(path: &str) -> Result<std::path::PathBuf, HandError> {
+    let p = std::path::Path::new(path);
+    if !p.is_dir() {
+        return Ok(p.to_path_buf());
+    }
+    let mut found: Vec<_> = std::fs::read_dir(p)
+        .map_err(|source| hand_kinematics::Error::Io { path: path.to_string(), source })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|f| f.extension().is_some_and(|e| e == "urdf"))
+        .collect();
+    found.sort();
+    match found.len() {
+        1 => Ok(found.remove(0)),
+        n => Err(HandError::NoUrdf { path: path.to_string(), found: n }),
     }
 }
 
@@ -792,6 +796,10 @@ pub enum HandError {
     /// A `--joints` entry that does not parse.
     #[error("--joints: {message}")]
     Joints { message: String },
+    /// No leaf link with a movable joint above it and collision geometry: nothing to
+    /// draft a finger from.
+    #[error("robot {robot}: no leaf link with a movable joint above it and collision geometry to make a finger of")]
+    NoFingers { robot: String },
 }
 
 /// One joint in `grasp hand info`.
@@ -892,11 +900,13 @@ fn shape_points(shape: &hand_kinematics::Shape) -> Option<Vec<nalgebra::Point3<f
     Some(local.iter().map(|p| shape.origin * p).collect())
 }
 
-/// Where the finger that ends in link `link` ends, in that link's frame: the point of
-/// the collision geometry, on `link` and on the links fixed to it up to the nearest
-/// movable joint, farthest from that joint's frame (a URDF link frame sits at its joint);
-/// `None` without collision geometry.
-fn far_end(model: &hand_kinematics::HandModel, link: usize) -> Option<[f64; 3]> {
+/// The finger that ends in link `link`, in that link's frame: the points of the collision
+/// geometry on `link` and on the links fixed to it up to the nearest movable joint, and
+/// that joint's frame's origin (a URDF link frame sits at its joint).
+fn finger_geometry(
+    model: &hand_kinematics::HandModel,
+    link: usize,
+) -> (Vec<nalgebra::Point3<f64>>, nalgebra::Point3<f64>) {
     use hand_kinematics::JointKind;
     // `link_from_at` takes points from the frame of link `at`, on the way up through
     // fixed joints, to `link`'s.
@@ -915,9 +925,168 @@ fn far_end(model: &hand_kinematics::HandModel, link: usize) -> Option<[f64; 3]> 
             _ => break,
         }
     }
-    // The movable joint's frame (the top link's origin), in `link`'s frame.
-    let joint = link_from_at * nalgebra::Point3::origin();
+    (points, link_from_at * nalgebra::Point3::origin())
+}
+
+/// Where the finger that ends in link `link` ends, in that link's frame: the point of
+/// its geometry ([`finger_geometry`]) farthest from the nearest movable joint; `None`
+/// without collision geometry.
+fn far_end(model: &hand_kinematics::HandModel, link: usize) -> Option<[f64; 3]> {
+    let (points, joint) = finger_geometry(model, link);
     points.iter().max_by(|a, b| (*a - joint).norm().total_cmp(&(*b - joint).norm())).map(|p| [p.x, p.y, p.z])
+}
+
+/// The length of a finger's end that [`draft_sidecar`] measures the fingertip's
+/// thickness over, in m.
+pub const TIP_SECTION: f64 = 0.015;
+
+/// The range [`draft_sidecar`] keeps a fingertip sphere's radius within, in m.
+pub const TIP_RADIUS_RANGE: (f64, f64) = (0.003, 0.015);
+
+/// A draft `hand.toml` for a bare URDF (`urdf` is the path written into it), as TOML
+/// text with comments. Every leaf link with a movable joint on its way to the root is a
+/// finger, with a spherical tip at the finger's end: the point of its collision geometry
+/// farthest from its last movable joint, one radius short of it along the
+/// finger's axis (joint to end) and on the centre line of the geometry's last
+/// [`TIP_SECTION`]; the radius is half that section's thinner extent across the axis (on
+/// its principal axes), within [`TIP_RADIUS_RANGE`]. The
+/// thumb is the one finger not coupled to another by a mimic joint when all the others
+/// are (a Barrett's or an SDH's spread), and otherwise the finger whose tip lies farthest
+/// from the other tips' centroid on average over 256 random configurations. Fingertip forces are 10 N; the contact
+/// distances run from the largest tip diameter to the largest tip distance over 256
+/// random configurations. A starting point to check (`grasp hand info`, `grasp hand fk`),
+/// not a verified model.
+pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<String, HandError> {
+    use hand_kinematics::JointKind;
+    use nalgebra::{Point3, Vector3};
+    let movable_above = |mut l: usize| loop {
+        match model.links()[l].parent_joint.map(|j| &model.joints()[j]) {
+            Some(j) if j.kind != JointKind::Fixed => return true,
+            Some(j) => l = j.parent,
+            None => return false,
+        }
+    };
+    // (link, tip centre in its frame, radius).
+    let mut tips: Vec<(usize, Point3<f64>, f64)> = Vec::new();
+    for l in model.leaf_links().into_iter().filter(|&l| movable_above(l)) {
+        let (points, joint) = finger_geometry(model, l);
+        let Some(end) = points.iter().copied().max_by(|a, b| (a - joint).norm().total_cmp(&(b - joint).norm())) else {
+            continue;
+        };
+        let Some(axis) = (end - joint).try_normalize(1e-9) else { continue };
+        // The section's points across the axis, on its principal axes: the thinner
+        // extent is the tip's diameter.
+        let side = if axis.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+        let e1 = axis.cross(&side).normalize();
+        let e2 = axis.cross(&e1);
+        let across: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| (end - *p).dot(&axis) <= TIP_SECTION)
+            .map(|p| ((p - joint).dot(&e1), (p - joint).dot(&e2)))
+            .collect();
+        let n = across.len().max(1) as f64;
+        let (m1, m2) = across.iter().fold((0.0, 0.0), |(a, b), &(x, y)| (a + x / n, b + y / n));
+        let (sxx, sxy, syy) = across.iter().fold((0.0, 0.0, 0.0), |(a, b, c), &(x, y)| {
+            (a + (x - m1) * (x - m1), b + (x - m1) * (y - m2), c + (y - m2) * (y - m2))
+        });
+        let angle = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+        let (c, s) = (angle.cos(), angle.sin());
+        // The section's extent along a unit direction (u₁, u₂) across the axis.
+        let range = |u: (f64, f64)| {
+            across.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &(x, y)| {
+                let v = u.0 * x + u.1 * y;
+                (lo.min(v), hi.max(v))
+            })
+        };
+        let (r1, r2) = (range((c, s)), range((-s, c)));
+        let radius = (0.5 * (r1.1 - r1.0).min(r2.1 - r2.0)).clamp(TIP_RADIUS_RANGE.0, TIP_RADIUS_RANGE.1);
+        // On the section's centre line, a radius short of the end.
+        let (mid1, mid2) = (0.5 * (r1.0 + r1.1), 0.5 * (r2.0 + r2.1));
+        let across_centre = (e1 * c + e2 * s) * mid1 + (e2 * c - e1 * s) * mid2;
+        let along = (end - joint).dot(&axis) - radius;
+        tips.push((l, joint + axis * along + across_centre, radius));
+    }
+    if tips.is_empty() {
+        return Err(HandError::NoFingers { robot: model.name().to_string() });
+    }
+    let at = |poses: &[nalgebra::Isometry3<f64>], (l, c, _): &(usize, Point3<f64>, f64)| poses[*l] * c;
+    // Over random configurations: the largest tip distance, and each tip's mean distance
+    // from the other tips' centroid.
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x7369_6465);
+    let mut span = 0.0f64;
+    let mut apart = vec![0.0f64; tips.len()];
+    for _ in 0..256 {
+        let q = model.random_configuration(&mut rng);
+        let Ok(poses) = model.forward(&q) else { continue };
+        let c: Vec<Point3<f64>> = tips.iter().map(|t| at(&poses, t)).collect();
+        let sum: Vector3<f64> = c.iter().map(|p| p.coords).sum();
+        for (i, a) in c.iter().enumerate() {
+            for b in &c[i + 1..] {
+                span = span.max((a - b).norm());
+            }
+            if c.len() > 1 {
+                apart[i] += (a.coords - (sum - a.coords) / (c.len() - 1) as f64).norm();
+            }
+        }
+    }
+    // A hand whose fingers but one are coupled to another finger (a Barrett's or an SDH's
+    // spread, one joint mimicking one on another finger's chain) has that one as its
+    // thumb; otherwise the tip that lies apart is.
+    let chain = |mut l: usize| {
+        let mut joints = Vec::new();
+        while let Some(j) = model.links()[l].parent_joint {
+            joints.push(j);
+            l = model.joints()[j].parent;
+        }
+        joints
+    };
+    let chains: Vec<Vec<usize>> = tips.iter().map(|t| chain(t.0)).collect();
+    let leader = |j: usize| model.joints()[j].mimic.map_or(j, |m| m.joint);
+    let own = |x: usize, y: usize| -> Vec<usize> {
+        chains[x].iter().copied().filter(|j| !chains[y].contains(j)).map(leader).collect()
+    };
+    let coupled = |a: usize, b: usize| {
+        let theirs = own(b, a);
+        own(a, b).iter().any(|j| theirs.contains(j))
+    };
+    let alone: Vec<usize> = (0..tips.len()).filter(|&a| !(0..tips.len()).any(|b| b != a && coupled(a, b))).collect();
+    let thumb = match alone[..] {
+        [one] if tips.len() >= 3 => one,
+        _ => (0..tips.len()).max_by(|&a, &b| apart[a].total_cmp(&apart[b])).unwrap_or(0),
+    };
+    let widest = tips.iter().map(|t| t.2).fold(0.0, f64::max);
+    let mm = |v: f64| v * 1e3;
+    let mut t = format!(
+        "# Draft sidecar for {urdf}, written by `grasp hand sidecar`: check every value.\n\
+         # Each finger is a leaf link with a movable joint above it; its tip is a sphere at\n\
+         # the end of the link's collision geometry. The thumb is the one finger no mimic\n\
+         # joint couples to another, or else the one whose tip lies apart from the others.\n\
+         name = {:?}\nurdf = {urdf:?}\n",
+        model.name()
+    );
+    for (k, (l, c, r)) in tips.iter().enumerate() {
+        let name = &model.links()[*l].name;
+        t += &format!(
+            "\n[[fingers]]\nname = {name:?}\ntip_link = {name:?}\nthumb = {}\nmax_force = 10.0   # N\n\
+             # the sphere's centre {:.1} mm from the end of the link's geometry, in the link frame (m)\n\
+             tip = {{ kind = \"sphere\", center = [{:.4}, {:.4}, {:.4}], radius = {:.4} }}\n",
+            k == thumb,
+            mm(*r),
+            c.x,
+            c.y,
+            c.z,
+            r
+        );
+    }
+    t += &format!(
+        "\n[constraints]\n\
+         min_contact_distance = {:.4}   # m: two tips' diameters\n\
+         max_contact_distance = {:.4}   # m: the largest tip distance over 256 random configurations\n",
+        2.0 * widest,
+        span
+    );
+    Ok(t)
 }
 
 impl HandInfo {

@@ -220,6 +220,13 @@ enum HandCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Prints a draft hand.toml for a bare URDF: a spherical tip at the end of each leaf
+    /// link, a guessed thumb, 10 N per finger and contact distances from the hand's
+    /// reach. Check it before use.
+    Sidecar {
+        /// A URDF, or a folder holding exactly one.
+        path: String,
+    },
     /// Prints the fingertip poses (the leaf links' without a sidecar) for joint values.
     Fk {
         /// A hand folder (with hand.toml), a sidecar, or a URDF.
@@ -346,6 +353,14 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             } else {
                 print!("{}", info.text());
             }
+            Ok(())
+        }
+        Command::Hand { command: HandCommand::Sidecar { path } } => {
+            let urdf = cli::urdf_path(&path)?;
+            let model = hand_kinematics::HandModel::from_urdf_file(&urdf)?;
+            // The sidecar goes next to the URDF, which it names by file name.
+            let name = urdf.file_name().map_or_else(|| urdf.display().to_string(), |f| f.to_string_lossy().into());
+            print!("{}", cli::draft_sidecar(&model, &name)?);
             Ok(())
         }
         Command::Hand { command: HandCommand::Fk { path, joints } } => {
