@@ -26,7 +26,7 @@ const TASKS: &[(&str, &str)] = &[
         "fingertip IK time per grasp on the bundled hands, from random starts (docs/benchmarks.md)",
     ),
     (
-        "bench-plan [--seeds N] [--time-limit S] [--objects a,b] [--hand NAME]",
+        "bench-plan [--seeds N] [--time-limit S] [--objects a,b|PATHS] [--hand NAME|PATH]",
         "the planner with the DLR Hand II on each bundled object: median time to the first and the 10th grasp, stage rejection rates (docs/benchmarks.md)",
     ),
     (
@@ -697,8 +697,13 @@ fn bench_plan(args: &[String]) -> Result<(), String> {
     let limit = option(args, "--time-limit", 8)?;
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let hand = match args.iter().position(|a| a == "--hand") {
-        Some(i) => args.get(i + 1).ok_or("--hand needs a folder name under hands/")?.clone(),
+        Some(i) => args.get(i + 1).ok_or("--hand needs a folder name under hands/ or a hand folder")?.clone(),
         None => "dlr_hand_ii".to_string(),
+    };
+    // A bundled hand by name, or any hand folder (or sidecar) by path.
+    let hand_path = match root.join("hands").join(&hand) {
+        p if p.is_dir() => p,
+        _ => std::path::PathBuf::from(&hand),
     };
     let all = ["glass", "bottle", "cylinder", "cube", "sphere", "cone", "cone2", "torus", "mug"];
     let objects: Vec<String> = match args.iter().position(|a| a == "--objects") {
@@ -706,9 +711,10 @@ fn bench_plan(args: &[String]) -> Result<(), String> {
         None => all.iter().map(|s| s.to_string()).collect(),
     };
     println!(
-        "`grasp plan` defaults (hand-driven contacts, Q_BF(OWS) > 0, edges 5 mm, IK, collision), hands/{hand}, seeds 1–{seeds}, \
+        "`grasp plan` defaults (hand-driven contacts, Q_BF(OWS) > 0, edges 5 mm, IK, collision), {}, seeds 1–{seeds}, \
          10 grasps or {limit} s per run, all cores. Times are wall clock from the start of planning (setup not included); \
-         a median is `> {limit} s` when half the runs or more did not get there. Rejection rates are over all runs' candidates.\n"
+         a median is `> {limit} s` when half the runs or more did not get there. Rejection rates are over all runs' candidates.\n",
+        hand_path.display()
     );
     print!("| object | setup ms | first grasp, median ms | 10 grasps, median s | runs with ≥ 1 / 10 grasps |");
     for s in STAGE_NAMES {
@@ -716,10 +722,26 @@ fn bench_plan(args: &[String]) -> Result<(), String> {
     }
     println!(" IK µs per try |");
     println!("|---|---|---|---|---|{}", "---|".repeat(STAGE_NAMES.len() + 1));
-    for name in &objects {
-        let object = root.join(format!("objects/{name}.obj"));
-        let setup = Setup::load(&root.join("hands").join(&hand), &object, SetupOptions::default())
-            .map_err(|e| e.to_string())?;
+    for object_arg in &objects {
+        // A bundled object by name, or any mesh by path (labelled by its file stem); an
+        // open mesh is planned with the sphere TWS, since the OWS needs a closed volume.
+        let object = match root.join(format!("objects/{object_arg}.obj")) {
+            p if p.is_file() => p,
+            _ => std::path::PathBuf::from(object_arg),
+        };
+        let name = object.file_stem().map_or_else(|| object_arg.clone(), |s| s.to_string_lossy().into_owned());
+        let setup = match Setup::load(&hand_path, &object, SetupOptions::default()) {
+            Err(planner::Error::NotClosed { .. }) => {
+                eprintln!("{name}: not a closed solid; planning with the sphere TWS");
+                Setup::load(
+                    &hand_path,
+                    &object,
+                    SetupOptions { tws: planner::TaskSpace::Sphere, ..SetupOptions::default() },
+                )
+            }
+            other => other,
+        }
+        .map_err(|e| e.to_string())?;
         let planner = setup.planner().map_err(|e| e.to_string())?;
         let (mut first, mut tenth) = (Vec::new(), Vec::new());
         let mut tried = vec![0u64; STAGE_NAMES.len()];

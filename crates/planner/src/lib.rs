@@ -53,7 +53,7 @@ pub enum Error {
     Missing { what: &'static str, path: PathBuf },
     /// A hand given without its `hand.toml`.
     #[error(
-        "hand {path} has no sidecar (hand.toml): the planner needs the fingertips, their pads and the gripper constraints (see hands/README.md)"
+        "hand {path} has no sidecar (hand.toml): the planner needs the fingertips, their pads and the gripper constraints (see hands/README.md; `grasp hand sidecar` drafts one from the URDF)"
     )]
     NoSidecar { path: PathBuf },
     /// The hand could not be loaded.
