@@ -979,7 +979,14 @@ impl Checker {
         }
     }
 
+    /// The links' poses; a palm pose with a NaN or an infinity is an error (every
+    /// distance to it would be NaN, which compares as clear).
     fn poses(&self, configuration: &HandConfiguration) -> Result<Vec<Isometry3<f64>>, Error> {
+        let palm = &configuration.object_from_palm;
+        if let Some(&value) = palm.translation.vector.iter().chain(palm.rotation.coords.iter()).find(|x| !x.is_finite())
+        {
+            return Err(hand_kinematics::Error::NonFinite { what: "palm pose".into(), value }.into());
+        }
         Ok(self.hand.model.forward(&configuration.joints)?)
     }
 

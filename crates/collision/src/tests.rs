@@ -450,3 +450,29 @@ proptest::proptest! {
         }
     }
 }
+
+/// A palm pose with a NaN or an infinity is a typed error (a collision of kind
+/// `InvalidConfiguration` from `check`), not a verdict: every distance to it is NaN, and
+/// NaN compares as clear.
+#[test]
+fn a_non_finite_palm_pose_is_a_typed_error() {
+    let path = finger_mesh();
+    let mesh = format!(r#"<mesh filename="{}" scale="1 0.8 0.6"/>"#, path.display());
+    for geometry in [mesh.as_str(), r#"<capsule radius="0.009" length="0.04"/>"#, r#"<box size="0.02 0.02 0.04"/>"#] {
+        let checker = Checker::from_mesh(probe_hand(geometry), &object::primitives::cube().mesh).unwrap();
+        for bad in [f64::NAN, f64::INFINITY] {
+            let mut config = at([0.0, 0.0, 0.07], UnitQuaternion::identity());
+            config.object_from_palm.translation.vector.x = bad;
+            let c = checker.check(&far_grasp(), &config).unwrap_err();
+            assert!(matches!(c.kind, grasp::CollisionKind::InvalidConfiguration { .. }), "{geometry}: {c:?}");
+            assert!(c.to_string().contains("palm"), "{c}");
+            assert!(checker.is_clear_on(&far_grasp(), &config, &[true]).is_err());
+            assert!(checker.report(&far_grasp(), &config).is_err());
+            let mut turned = at([0.0, 0.0, 0.07], UnitQuaternion::identity());
+            turned.object_from_palm.rotation =
+                UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(bad, 0.0, 0.0, 0.0));
+            assert!(checker.check(&far_grasp(), &turned).is_err(), "{geometry}: rotation {bad}");
+        }
+    }
+    std::fs::remove_file(&path).ok();
+}
