@@ -24,7 +24,7 @@
 //! the verdict that [`Checker::report`] gives with parry's queries over the whole mesh,
 //! but skips what cannot change it: triangles outside one of the hull's face planes,
 //! vertex probes that cannot be the deepest by the Lipschitz bound of the signed
-//! distance (closed meshes), and triangles that a separating axis shows sink no deeper
+//! distance (one closed surface), and triangles that a separating axis shows sink no deeper
 //! than the deepest point found (they need no EPA). On the Barrett BH282's meshes this
 //! made the hand-driven generator 28× faster per candidate (`docs/benchmarks.md`).
 //!
@@ -148,6 +148,10 @@ pub struct ObjectCollider {
     mesh: std::sync::Arc<TriMesh>,
     aabb: Aabb,
     closed: bool,
+    /// Closed and one connected surface, so that the signed distance is 1-Lipschitz (a
+    /// mesh of several closed bodies, such as a convex decomposition, may overlap them,
+    /// and its sign then jumps where the nearest body changes).
+    lipschitz: bool,
 }
 
 impl std::fmt::Debug for ObjectCollider {
@@ -166,6 +170,7 @@ impl ObjectCollider {
         let mut mesh = mesh.clone();
         let report = mesh.report();
         let closed = report.is_watertight();
+        let lipschitz = closed && report.components == 1;
         if closed {
             mesh.orient();
         }
@@ -174,7 +179,7 @@ impl ObjectCollider {
         let tri = TriMesh::with_flags(vertices, mesh.triangles().to_vec(), flags)
             .map_err(|e| Error::ObjectMesh { message: format!("{e:?}") })?;
         let aabb = tri.local_aabb();
-        Ok(Self { mesh: std::sync::Arc::new(tri), aabb, closed })
+        Ok(Self { mesh: std::sync::Arc::new(tri), aabb, closed, lipschitz })
     }
 
     /// Whether the mesh is closed (watertight), so that "inside" is the solid.
@@ -565,12 +570,13 @@ impl Checker {
         enough: Option<f64>,
     ) -> (f64, Point3<f64>) {
         let mut best = (f64::NEG_INFINITY, Point3::origin());
-        // On a closed mesh the signed distance is 1-Lipschitz, so a probe within `d` of a
-        // point whose signed distance `d₀` is known has `d ≥ d₀ − |p − p₀|`: when even
+        // On one closed surface the signed distance is 1-Lipschitz, so a probe within `d`
+        // of a point whose signed distance `d₀` is known has `d ≥ d₀ − |p − p₀|`: when even
         // that cannot beat the deepest probe so far, the probe is skipped (the last probe
-        // asked about and the shape's centre are the known points). On an open mesh the
-        // sign can flip away from the surface, and every probe is asked about.
-        let lipschitz = self.object.closed;
+        // asked about and the shape's centre are the known points). On an open mesh, or
+        // one of several bodies that may overlap, the sign can flip away from the
+        // surface, and every probe is asked about.
+        let lipschitz = self.object.lipschitz;
         let (mut last_d, mut last_p) = known;
         let (center_d, center) = known;
         for p in &s.probes {

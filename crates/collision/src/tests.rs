@@ -375,6 +375,16 @@ fn finger_mesh() -> std::path::PathBuf {
     path
 }
 
+/// The cube and the sphere primitives as one mesh of two closed, overlapping bodies (the
+/// cube's top face lies inside the sphere), as a convex decomposition gives.
+fn overlapping_bodies() -> object::Mesh {
+    let (a, b) = (object::primitives::cube().mesh, object::primitives::sphere().mesh);
+    let offset = a.vertices().len() as u32;
+    let vertices = a.vertices().iter().chain(b.vertices()).copied().collect();
+    let triangles = a.triangles().iter().copied().chain(b.triangles().iter().map(|t| t.map(|v| v + offset))).collect();
+    object::Mesh::new(vertices, triangles).unwrap()
+}
+
 /// The sphere primitive without its bottom cap: an open mesh.
 fn open_sphere() -> object::Mesh {
     let mesh = object::primitives::sphere().mesh;
@@ -384,15 +394,16 @@ fn open_sphere() -> object::Mesh {
 }
 
 proptest::proptest! {
-    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(96))]
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(128))]
 
     /// A mesh link (a convex hull of hundreds of vertices): the checks, which skip what
     /// cannot change the verdict (climbing support points, Lipschitz-skipped probes,
     /// triangles bounded by separating axes), give the verdict of the report, which runs
-    /// parry's queries over the whole mesh and every probe.
+    /// parry's queries over the whole mesh and every probe: on the cube, the sphere, an
+    /// open sphere and two overlapping bodies.
     #[test]
     fn mesh_link_checks_agree_with_the_full_report(
-        object in 0usize..3,
+        object in 0usize..4,
         lift in -0.005..0.001f64,
         turn in (-3.2..3.2f64, -3.2..3.2f64, -3.2..3.2f64),
         offset in (-0.01..0.01f64, -0.01..0.01f64),
@@ -403,7 +414,8 @@ proptest::proptest! {
         let mesh = match object {
             0 => object::primitives::cube().mesh,
             1 => object::primitives::sphere().mesh,
-            _ => open_sphere(),
+            2 => open_sphere(),
+            _ => overlapping_bodies(),
         };
         let checker = Checker::from_mesh(probe_hand(&geometry), &mesh).unwrap();
         let top = if object == 0 { Point3::new(0.0, 0.0, 0.06) } else { Point3::new(0.0, 0.0, 0.08) };
