@@ -1081,7 +1081,7 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
     }
     t += &format!(
         "\n[constraints]\n\
-         min_contact_distance = {:.4}   # m: two tips' diameters\n\
+         min_contact_distance = {:.4}   # m: the widest tip's diameter (two tips side by side)\n\
          max_contact_distance = {:.4}   # m: the largest tip distance over 256 random configurations\n",
         2.0 * widest,
         span
