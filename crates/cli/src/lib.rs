@@ -1033,15 +1033,7 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
     // A hand whose fingers but one are coupled to another finger (a Barrett's or an SDH's
     // spread, one joint mimicking one on another finger's chain) has that one as its
     // thumb; otherwise the tip that lies apart is.
-    let chain = |mut l: usize| {
-        let mut joints = Vec::new();
-        while let Some(j) = model.links()[l].parent_joint {
-            joints.push(j);
-            l = model.joints()[j].parent;
-        }
-        joints
-    };
-    let chains: Vec<Vec<usize>> = tips.iter().map(|t| chain(t.0)).collect();
+    let chains: Vec<Vec<usize>> = tips.iter().map(|t| model.joints_above(t.0)).collect();
     let leader = |j: usize| model.joints()[j].mimic.map_or(j, |m| m.joint);
     let own = |x: usize, y: usize| -> Vec<usize> {
         chains[x].iter().copied().filter(|j| !chains[y].contains(j)).map(leader).collect()

@@ -378,6 +378,16 @@ impl HandModel {
         self.dofs.len()
     }
 
+    /// The joints between `link` and the root, `link`'s own parent joint first.
+    pub fn joints_above(&self, mut link: usize) -> Vec<usize> {
+        let mut joints = Vec::new();
+        while let Some(j) = self.links.get(link).and_then(|l| l.parent_joint) {
+            joints.push(j);
+            link = self.joints[j].parent;
+        }
+        joints
+    }
+
     /// Links without children: fingertip candidates.
     pub fn leaf_links(&self) -> Vec<usize> {
         (0..self.links.len()).filter(|&l| !self.joints.iter().any(|j| j.parent == l)).collect()

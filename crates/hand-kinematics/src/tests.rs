@@ -63,6 +63,27 @@ fn dlr_forward_kinematics_by_hand() {
     close(tip(&h, "thumb", &q), [0.03, -0.03 - 0.155, 0.03], "thumb turned");
 }
 
+/// `joints_above` walks from a link to the root: each joint's child is the link below it,
+/// and the last one's parent is the root.
+#[test]
+fn joints_above_lead_from_a_fingertip_to_the_root() {
+    let h = hand("barrett_bh8_like");
+    let m = &h.model;
+    for f in &h.fingers {
+        let joints = m.joints_above(f.link);
+        let mut below = f.link;
+        for &j in &joints {
+            assert_eq!(m.joints()[j].child, below, "{}", f.spec.name);
+            below = m.joints()[j].parent;
+        }
+        assert_eq!(below, m.root(), "{}", f.spec.name);
+        // F1: tip, distal, proximal and spread joints (the sidecar's tip frame is fixed).
+        assert!(joints.len() >= 3, "{}: {joints:?}", f.spec.name);
+    }
+    assert!(m.joints_above(m.root()).is_empty());
+    assert!(m.joints_above(usize::MAX).is_empty(), "an index past the links has none");
+}
+
 #[test]
 fn barrett_forward_kinematics_by_hand() {
     let h = hand("barrett_bh8_like");

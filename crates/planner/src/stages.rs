@@ -176,15 +176,7 @@ pub fn link_owners(hand: &Hand) -> (Vec<Vec<bool>>, Vec<bool>) {
 /// no other finger's.
 pub fn finger_chains(hand: &Hand) -> Vec<Vec<usize>> {
     let model = &hand.model;
-    let path = |mut l: usize| {
-        let mut joints = Vec::new();
-        while let Some(j) = model.links()[l].parent_joint {
-            joints.push(j);
-            l = model.joints()[j].parent;
-        }
-        joints
-    };
-    let paths: Vec<Vec<usize>> = hand.fingers.iter().map(|f| path(f.link)).collect();
+    let paths: Vec<Vec<usize>> = hand.fingers.iter().map(|f| model.joints_above(f.link)).collect();
     let leader = |j: usize| model.joints()[j].mimic.map_or(j, |m| m.joint);
     paths
         .iter()
