@@ -26,7 +26,8 @@
 //! vertex probes that cannot be the deepest by the Lipschitz bound of the signed
 //! distance (one closed surface), and triangles that a separating axis shows sink no deeper
 //! than the deepest point found (they need no EPA). On the Barrett BH282's meshes this
-//! made the hand-driven generator 27× faster per candidate (569 → 21 ms on the wine glass) (`docs/benchmarks.md`).
+//! made the hand-driven generator 27× faster per candidate (569 → 21 ms on the wine
+//! glass, `docs/benchmarks.md`).
 //!
 //! The object's acceleration structure (parry's BVH over the triangles, and the
 //! pseudo-normals) is built once in [`ObjectCollider::new`] and shared by every check.
