@@ -153,6 +153,10 @@ struct PlanArgs {
     /// Skip the collision stage.
     #[arg(long)]
     no_collision: bool,
+    /// The object stands on a table that no link may reach below: at its lowest point,
+    /// or at this height in m (object frame, after --scale).
+    #[arg(long, num_args = 0..=1, default_missing_value = "base")]
+    table: Option<String>,
     /// Write the plan as JSON here.
     #[arg(long)]
     output: Option<String>,
@@ -291,6 +295,13 @@ fn plan(a: &PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
             GeneratorArg::Uniform => planner::Generator::Uniform,
         },
         no_collision: a.no_collision,
+        table: match a.table.as_deref() {
+            None => planner::Table::None,
+            Some("base") => planner::Table::Base,
+            Some(z) => {
+                planner::Table::At(z.parse().map_err(|_| format!("--table takes a height in m or nothing, got {z:?}"))?)
+            }
+        },
         ..planner::SetupOptions::default()
     };
     let config = planner::PlanConfig {

@@ -39,6 +39,8 @@ fn options_that_cannot_apply_exit_with_a_message() {
             "--density set, but only --tws ows+gravity uses the gravity options",
         ),
         (vec!["object", "info", &cube, "--gravity-weight", "2"], "--gravity-weight set, but object info"),
+        (vec!["plan", "--object", &cube, "--table", "x"], r#"--table takes a height in m or nothing, got "x""#),
+        (vec!["plan", "--object", &cube, "--table", "inf"], "table height must be finite, got inf m"),
     ] {
         let out = grasp().args(&args).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);

@@ -79,6 +79,9 @@ pub enum Error {
     /// A tolerance that must be non-negative and finite.
     #[error("collision tolerance {what} must be non-negative and finite, got {value} m")]
     Tolerance { what: &'static str, value: f64 },
+    /// A table height that is not a finite number.
+    #[error("table height must be finite, got {value} m")]
+    Table { value: f64 },
     /// The hand model refused the configuration.
     #[error(transparent)]
     Kinematics(#[from] hand_kinematics::Error),
@@ -102,11 +105,15 @@ pub struct CollisionConfig {
     pub pad_reach: f64,
     /// Also test non-adjacent links against each other (default off).
     pub self_collision: bool,
+    /// The height of a table the object stands on, in m in the object frame: no link may
+    /// reach below the plane `z = table` by more than `penetration_tolerance` (default
+    /// none: the object floats, and the hand may approach from anywhere).
+    pub table: Option<f64>,
 }
 
 impl Default for CollisionConfig {
     fn default() -> Self {
-        Self { penetration_tolerance: 5e-4, pad_allowance: 3e-3, pad_reach: 0.015, self_collision: false }
+        Self { penetration_tolerance: 5e-4, pad_allowance: 3e-3, pad_reach: 0.015, self_collision: false, table: None }
     }
 }
 
@@ -121,7 +128,10 @@ impl CollisionConfig {
                 return Err(Error::Tolerance { what, value });
             }
         }
-        Ok(())
+        match self.table {
+            Some(value) if !value.is_finite() => Err(Error::Table { value }),
+            _ => Ok(()),
+        }
     }
 }
 
@@ -971,19 +981,38 @@ impl Checker {
     ) -> (f64, f64, Option<Collision>) {
         let far = f64::NEG_INFINITY;
         let exact = want == Depth::Report;
-        if let Core::Capsule { half, radius } = s.core {
+        let (depth, allowed, collision) = if let Core::Capsule { half, radius } = s.core {
             let contacts = self.allowance(s.link, grasp, configuration);
             let (allowed, collision) = self.capsule_verdict(s, world, (half, radius), &contacts, want != Depth::None);
             let depth = if exact { self.shape_hit(s, world, Depth::Report).map_or(far, |h| h.depth) } else { far };
-            return (depth, allowed, collision);
-        }
-        match self.shape_hit(s, world, want) {
-            Some(hit) => {
-                let (allowed, collision) = self.judge(s, hit, grasp, configuration);
-                (hit.depth, allowed, collision)
+            (depth, allowed, collision)
+        } else {
+            match self.shape_hit(s, world, want) {
+                Some(hit) => {
+                    let (allowed, collision) = self.judge(s, hit, grasp, configuration);
+                    (hit.depth, allowed, collision)
+                }
+                None => (far, self.config.penetration_tolerance, None),
             }
-            None => (far, self.config.penetration_tolerance, None),
+        };
+        match (collision, self.below_table(s, world)) {
+            (None, Some(below)) => {
+                let link = self.hand.model.links()[s.link].name.clone();
+                let tol = self.config.penetration_tolerance;
+                (depth, tol, Some(Collision { link, depth: below, kind: CollisionKind::BelowTable }))
+            }
+            (collision, _) => (depth, allowed, collision),
         }
+    }
+
+    /// How far a posed shape reaches below the table, when by more than the penetration
+    /// tolerance: the table height less the lowest point of the shape (its support point
+    /// along −z).
+    fn below_table(&self, s: &LinkShape, world: &Isometry3<f64>) -> Option<f64> {
+        let table = self.config.table?;
+        let lowest = s.shape.as_support_map()?.support_point(&pose(world), -Vector::Z).z;
+        let below = table - lowest;
+        (below > self.config.penetration_tolerance).then_some(below)
     }
 
     /// The links' poses; a palm pose with a NaN or an infinity is an error (every

@@ -488,3 +488,33 @@ fn a_non_finite_palm_pose_is_a_typed_error() {
     }
     std::fs::remove_file(&path).ok();
 }
+
+/// With a table, a link reaching below it is a collision of its own kind, with the depth
+/// of its lowest point (a ball's centre less its radius) below the table; a table height
+/// that is not finite is a typed error.
+#[test]
+fn a_link_below_the_table_collides() {
+    let hand = || probe_hand(r#"<sphere radius="0.009"/>"#);
+    let cube = object::primitives::cube().mesh;
+    // Beside the cube (its faces at x = ±0.03), the ball's centre 4 mm above the floor.
+    let config = at([0.06, 0.0, 0.004], UnitQuaternion::identity());
+    let floating = Checker::from_mesh(hand(), &cube).unwrap();
+    assert!(floating.check(&far_grasp(), &config).is_ok());
+    let on_table = |table| {
+        let config = CollisionConfig { table: Some(table), ..Default::default() };
+        Checker::new(hand(), ObjectCollider::new(&cube).unwrap(), config)
+    };
+    let checker = on_table(0.0).unwrap();
+    let c = checker.check(&far_grasp(), &config).unwrap_err();
+    assert_eq!(c.kind, CollisionKind::BelowTable);
+    assert!((c.depth - 0.005).abs() < 1e-12, "{c}");
+    assert!(c.to_string().contains("below the table"), "{c}");
+    assert!(!checker.is_clear_on(&far_grasp(), &config, &[true]).unwrap());
+    assert_eq!(checker.report(&far_grasp(), &config).unwrap()[0].collision, Some(c));
+    // Within the penetration tolerance, and above it, it is clear.
+    assert!(on_table(-0.0045).unwrap().check(&far_grasp(), &config).is_ok());
+    assert!(checker.check(&far_grasp(), &at([0.06, 0.0, 0.01], UnitQuaternion::identity())).is_ok());
+    for bad in [f64::NAN, f64::INFINITY] {
+        assert!(matches!(on_table(bad), Err(Error::Table { .. })), "{bad}");
+    }
+}

@@ -14,6 +14,8 @@ pub enum CollisionKind {
         /// The other link's name.
         other: String,
     },
+    /// The link reaches below the table the object stands on (a horizontal plane).
+    BelowTable,
     /// The configuration could not be posed (e.g. a joint vector of the wrong length).
     InvalidConfiguration {
         /// What was wrong.
@@ -42,6 +44,7 @@ impl std::fmt::Display for Collision {
             CollisionKind::SelfCollision { other } => {
                 write!(f, "link {} overlaps link {other} by {mm:.2} mm", self.link)
             }
+            CollisionKind::BelowTable => write!(f, "link {} reaches {mm:.2} mm below the table", self.link),
             CollisionKind::InvalidConfiguration { detail } => write!(f, "link {}: {detail}", self.link),
         }
     }

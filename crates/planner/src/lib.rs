@@ -39,7 +39,7 @@ pub use pipeline::{
 };
 pub use setup::{
     Generator, HumanReference, MinQuality, SCREEN_REL_TOL, Setup, SetupOptions, TOO_LARGE_SPANS, TOO_SMALL_SPANS,
-    TaskSpace, load_hand, load_object, size_warning,
+    Table, TaskSpace, load_hand, load_object, size_warning,
 };
 
 use std::path::PathBuf;

@@ -121,6 +121,9 @@ pub struct PlanFile {
     pub seed: u64,
     /// The quality threshold of stage 4.
     pub min_quality: f64,
+    /// The height of the table under the object, in m, when there was one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table: Option<f64>,
     /// The accepted grasps, best first.
     pub grasps: Vec<GraspOut>,
     /// Per-stage counters.
@@ -185,6 +188,7 @@ impl PlanFile {
             mu: setup.friction.mu(),
             seed,
             min_quality: setup.min_quality,
+            table: setup.options.collision.table,
             grasps,
             stages: plan.stages.clone(),
             candidates: plan.candidates,

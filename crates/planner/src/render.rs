@@ -203,7 +203,28 @@ impl Scene {
     pub fn of_grasp(setup: &Setup, g: &PlannedGrasp) -> Result<Self, Error> {
         let c = &g.configuration;
         let contacts: Vec<_> = g.grasp.contacts().iter().zip(&c.assignment).map(|(x, &f)| (*x, Some(f))).collect();
-        Self::new(&setup.mesh, &setup.hand, &c.joints, &c.object_from_palm, &contacts, setup.friction.mu())
+        let mut scene =
+            Self::new(&setup.mesh, &setup.hand, &c.joints, &c.object_from_palm, &contacts, setup.friction.mu())?;
+        if let Some(z) = setup.options.collision.table {
+            scene.add_table(z);
+        }
+        Ok(scene)
+    }
+
+    /// Adds a table at height `z`: a square a fifth wider than the scene on each side,
+    /// drawn from both faces.
+    pub fn add_table(&mut self, z: f64) {
+        let (lo, hi) = self.bounds();
+        let margin = 0.2 * (hi.x - lo.x).max(hi.y - lo.y);
+        let corner = |x: f64, y: f64| Point3::new(x, y, z);
+        let (x0, x1, y0, y1) = (lo.x - margin, hi.x + margin, lo.y - margin, hi.y + margin);
+        let (a, b, c, d) = (corner(x0, y0), corner(x1, y0), corner(x1, y1), corner(x0, y1));
+        self.parts.push(Part {
+            name: "table".into(),
+            color: [0.62, 0.52, 0.40],
+            triangles: vec![[a, b, c], [a, c, d], [a, c, b], [a, d, c]],
+            overlay: false,
+        });
     }
 
     /// The bounding box of every part.

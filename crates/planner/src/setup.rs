@@ -86,6 +86,20 @@ pub struct SetupOptions {
     pub collision: CollisionConfig,
     /// Skip the collision stage.
     pub no_collision: bool,
+    /// A table the object stands on, which no link may reach below.
+    pub table: Table,
+}
+
+/// A horizontal table under the object (see [`collision::CollisionConfig::table`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Table {
+    /// None: the hand may approach from anywhere.
+    #[default]
+    None,
+    /// At the object's lowest point (its bounding box's bottom): the object rests on it.
+    Base,
+    /// At this height in the object frame, in m (after `scale`).
+    At(f64),
 }
 
 impl Default for SetupOptions {
@@ -104,6 +118,7 @@ impl Default for SetupOptions {
             ik: IkConfig { restarts: 8, ..IkConfig::default() },
             collision: CollisionConfig::default(),
             no_collision: false,
+            table: Table::None,
         }
     }
 }
@@ -275,6 +290,12 @@ impl Setup {
         };
         let edges = Arc::new(SharpEdges::new(&mesh, options.sharp_angle));
         let collider = ObjectCollider::new(&mesh)?;
+        let mut options = options;
+        options.collision.table = match options.table {
+            Table::None => options.collision.table,
+            Table::Base => Some(mesh.bounding_box().0.z),
+            Table::At(z) => Some(z),
+        };
         let checker = if options.no_collision {
             None
         } else {

@@ -508,3 +508,22 @@ fn a_sphere_tipped_thumb_pushes_toward_the_other_fingers() {
     std::fs::remove_dir_all(&dir).ok();
     assert!(!plan.grasps.is_empty(), "{:?}", plan.diagnosis());
 }
+
+/// On a table under the cube (`Table::Base`), no grasp touches the bottom face or comes
+/// so close to the floor that a fingertip (radius 9 mm) would reach below it; the same
+/// seeds without the table give a grasp on the bottom face.
+#[test]
+fn grasps_of_an_object_on_a_table_stay_above_it() {
+    let lowest = |table| {
+        let options = SetupOptions { table, ..SetupOptions::default() };
+        let s = Setup::load(&root().join("hands/dlr_hand_ii"), &root().join("objects/cube.obj"), options).unwrap();
+        let plan = s.planner().unwrap().plan(&config(10, 2_000, 2)).unwrap();
+        assert_eq!(plan.grasps.len(), 10, "{:?}", plan.diagnosis());
+        plan.grasps.iter().flat_map(|g| g.grasp.contacts().iter().map(|c| c.point().z)).fold(f64::INFINITY, f64::min)
+    };
+    let floating = lowest(Table::None);
+    assert!(floating < 1e-9, "without a table a grasp uses the bottom face: lowest contact {floating} m");
+    let standing = lowest(Table::Base);
+    let (radius, tolerance) = (0.009, collision::CollisionConfig::default().penetration_tolerance);
+    assert!(standing >= radius - tolerance, "lowest contact {standing} m");
+}
