@@ -179,8 +179,8 @@ fn real_hands_plan_on_real_objects_or_say_why_not() {
 }
 
 /// The sidecars that `grasp hand sidecar` drafts from the real URDFs alone: the right
-/// thumb, tips that `hand info` does not flag, and grasps on real objects within the
-/// candidate budget.
+/// thumb, tips that `hand info` does not flag, and grasps on real objects standing on a
+/// table (`Table::Base`) within the candidate budget, every link above it.
 #[test]
 fn drafted_sidecars_plan_on_real_objects() {
     let Some(data) = tests::shared_data("") else { return };
@@ -201,7 +201,8 @@ fn drafted_sidecars_plan_on_real_objects() {
         let info = cli::HandInfo::new(&loaded);
         assert!(info.warnings.is_empty(), "{}: {:?}", hand.folder, info.warnings);
         for object in ["ycb_006_mustard_bottle.obj", "ycb_011_banana.obj"] {
-            let setup = Setup::load(&dir, &data.join("objects").join(object), SetupOptions::default()).unwrap();
+            let options = SetupOptions { table: planner::Table::Base, ..SetupOptions::default() };
+            let setup = Setup::load(&dir, &data.join("objects").join(object), options).unwrap();
             let config = PlanConfig {
                 grasps: 1,
                 time_limit: Duration::from_secs(300),
@@ -210,7 +211,22 @@ fn drafted_sidecars_plan_on_real_objects() {
             };
             let plan = setup.planner().unwrap().plan(&config).unwrap();
             assert!(plan.diagnosis().is_none(), "{} / {object}: {:?}", hand.folder, plan.diagnosis());
-            println!("drafted {} / {object}: first grasp at candidate {}", hand.folder, plan.grasps[0].candidate);
+            let g = &plan.grasps[0];
+            println!("drafted {} / {object} on a table: first grasp at candidate {}", hand.folder, g.candidate);
+            // Every link above the table: each posed collision shape's vertices or
+            // primitive extremes (the links' geometry as `hand info` samples it).
+            let table = setup.mesh.bounding_box().0.z;
+            let poses = sidecar.model.forward(&g.configuration.joints).unwrap();
+            for (l, link) in sidecar.model.links().iter().enumerate() {
+                for shape in &link.collision {
+                    let lowest = cli::shape_points(shape)
+                        .unwrap()
+                        .iter()
+                        .map(|p| (g.configuration.object_from_palm * poses[l] * p).z)
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(lowest >= table - 5e-4 - 1e-9, "{} / {object}: {} at {lowest} m", hand.folder, link.name);
+                }
+            }
         }
         std::fs::remove_dir_all(&dir).ok();
     }

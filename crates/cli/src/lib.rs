@@ -857,7 +857,7 @@ pub const TIP_END_SLACK: f64 = 0.01;
 /// Points of a collision shape's surface in its link's frame: a mesh's vertices, a
 /// primitive's extreme points along its axes (and a cylinder's rim every 45°). `None`
 /// when a mesh does not load (its warning comes from the missing-mesh check).
-fn shape_points(shape: &hand_kinematics::Shape) -> Option<Vec<nalgebra::Point3<f64>>> {
+pub fn shape_points(shape: &hand_kinematics::Shape) -> Option<Vec<nalgebra::Point3<f64>>> {
     use hand_kinematics::Geometry;
     use nalgebra::Point3;
     let local: Vec<Point3<f64>> = match &shape.geometry {
