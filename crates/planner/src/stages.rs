@@ -80,7 +80,7 @@ pub struct HandContacts {
     /// Largest distance of a pad from the surface to snap it there, in m.
     pub snap: f64,
     /// Largest angle between a pad's normal and the inward surface normal, in rad (a
-    /// rounded tip uses its own cone).
+    /// rounded tip uses its own cone; default [`SNAP_ANGLE`]).
     pub snap_angle: f64,
     /// Palm poses tried per candidate.
     pub pose_tries: usize,
@@ -287,7 +287,7 @@ impl HandContacts {
             thumb,
             checker: None,
             snap: 0.01,
-            snap_angle: 30f64.to_radians(),
+            snap_angle: SNAP_ANGLE,
             pose_tries: 24,
             finger_tries: 48,
             close_steps: CLOSE_STEPS,
@@ -490,6 +490,14 @@ impl HandContacts {
 /// leaves them off it by about the square of the last round's slide over the radius of
 /// curvature.
 pub const SLIDE_ROUNDS: usize = 4;
+
+/// The default largest angle between a pad's normal and the inward surface normal for the
+/// generator to snap the pad to the surface, in rad (45°). A pad placed more obliquely
+/// than the IK accepts (15°) is then slid onto the surface
+/// ([`hand_kinematics::IkSolver::slide`]). With 30°, the Barrett-like hand found a grasp on
+/// the cone in 1 of 10 seeds (5 s each) and with 45° in 8; its first-grasp medians fell
+/// on seven of the nine bundled objects (`docs/benchmarks.md`).
+pub const SNAP_ANGLE: f64 = std::f64::consts::FRAC_PI_4;
 
 /// Beyond this distance from the surface a pad counts as far, in m.
 pub const FAR: f64 = 0.03;
