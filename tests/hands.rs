@@ -50,14 +50,9 @@ fn a_sphere_tip_far_from_its_fingers_end_is_warned() {
     let toml = std::fs::read_to_string(dlr.join("hand.toml")).unwrap();
     let rounded = r#"tip = { kind = "rounded", center = [0, 0, -0.009], radius = 0.009, normal = [1, 0, 1], cone = 0.7853981634 }"#;
     assert_eq!(toml.matches(rounded).count(), 4, "the DLR sidecar's tips changed");
-    let urdf = format!("urdf = {:?}", dlr.join("dlr_hand_ii.urdf").display().to_string());
     let write = |centre_z: f64| {
-        let dir = std::env::temp_dir().join(format!("hands-far-end-{}-{centre_z}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
         let tip = format!(r#"tip = {{ kind = "sphere", center = [0, 0, {centre_z}], radius = 0.009 }}"#);
-        let text = toml.replace(rounded, &tip).replace(r#"urdf = "dlr_hand_ii.urdf""#, &urdf);
-        std::fs::write(dir.join("hand.toml"), text).unwrap();
-        dir
+        write_sidecar(&format!("far-end-{centre_z}"), &toml.replace(rounded, &tip), &dlr.join("dlr_hand_ii.urdf"))
     };
     // The DLR's distal capsules end at the tip frames.
     let at_end = write(-0.009);
