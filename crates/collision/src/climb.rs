@@ -292,11 +292,15 @@ mod tests {
         }
     }
 
+    /// A zero direction (every vertex a maximiser) and a NaN one (every comparison false)
+    /// end the climb at once on a hull vertex: no endless loop, no index out of range.
     #[test]
-    fn a_zero_direction_gives_a_hull_vertex() {
+    fn a_zero_or_nan_direction_gives_a_hull_vertex() {
         let hull = ConvexPolyhedron::from_convex_hull(&cloud(1, 100)).unwrap();
         let climbing = ClimbingHull::new(hull.clone());
-        let p = climbing.local_support_point(Vector::ZERO);
-        assert!(hull.points().contains(&p));
+        for dir in [Vector::ZERO, Vector::new(f64::NAN, 1.0, 0.0), Vector::splat(f64::NAN)] {
+            let p = climbing.local_support_point(dir);
+            assert!(hull.points().contains(&p), "{dir:?}: {p:?}");
+        }
     }
 }

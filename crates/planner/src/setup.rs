@@ -90,7 +90,9 @@ pub struct SetupOptions {
     pub table: Table,
 }
 
-/// A horizontal table under the object (see [`collision::CollisionConfig::table`]).
+/// A horizontal table under the object (see [`collision::CollisionConfig::table`]):
+/// `Setup::load` resolves it into `SetupOptions::collision.table`, which `Table::None`
+/// leaves as given.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Table {
     /// None: the hand may approach from anywhere.

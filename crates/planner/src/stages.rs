@@ -47,8 +47,8 @@ impl ContactGenerator for SurfaceContacts {
 /// best of [`ROLLS`] random rolls about the surface normal pose the palm so that the
 /// thumb's pad lies on it, facing in, with the palm outside (a rounded tip touches with a
 /// random point of its cone; a spherical tip, which has no facing, pushes along the
-/// normal toward the other fingertips, so that they reach round the object). Each other finger then moves its own joints in
-/// [`CLOSE_STEPS`] steps along a straight line in joint space between two random joint
+/// normal toward the other fingertips, so that they reach round the object). Each other
+/// finger then moves its own joints in [`CLOSE_STEPS`] steps along a straight line in joint space between two random joint
 /// vectors, ordered so that every flexing joint closes ([`closing_directions`]), up to
 /// `finger_tries` such lines, until its pad is within `snap` of the
 /// surface and faces it within `snap_angle` (a rounded tip: within its cone); its contact
