@@ -400,10 +400,12 @@ proptest::proptest! {
     /// cannot change the verdict (climbing support points, Lipschitz-skipped probes,
     /// triangles bounded by separating axes), give the verdict of the report, which runs
     /// parry's queries over the whole mesh and every probe: on the cube, the sphere, an
-    /// open sphere and two overlapping bodies.
+    /// open sphere and two overlapping bodies, at the top of the ball and inside it above
+    /// the cube's top face (where the nearest face, and with it the sign, changes between
+    /// the bodies: there the probes cannot be skipped by the Lipschitz bound).
     #[test]
     fn mesh_link_checks_agree_with_the_full_report(
-        object in 0usize..4,
+        object in 0usize..5,
         lift in -0.005..0.001f64,
         turn in (-3.2..3.2f64, -3.2..3.2f64, -3.2..3.2f64),
         offset in (-0.01..0.01f64, -0.01..0.01f64),
@@ -418,7 +420,11 @@ proptest::proptest! {
             _ => overlapping_bodies(),
         };
         let checker = Checker::from_mesh(probe_hand(&geometry), &mesh).unwrap();
-        let top = if object == 0 { Point3::new(0.0, 0.0, 0.06) } else { Point3::new(0.0, 0.0, 0.08) };
+        let top = match object {
+            0 => Point3::new(0.0, 0.0, 0.06),
+            4 => Point3::new(0.0, 0.0, 0.064),
+            _ => Point3::new(0.0, 0.0, 0.08),
+        };
         let rotation = UnitQuaternion::from_scaled_axis(Vector3::new(turn.0, turn.1, turn.2));
         // The link's lowest point `lift` above the top of the object.
         let lowest = object::Mesh::load(&path, object::LoadOptions::default())
