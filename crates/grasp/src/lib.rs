@@ -48,6 +48,9 @@ pub enum Error {
     /// The friction coefficient must be positive.
     #[error("friction coefficient must be positive and finite, got {mu}")]
     Friction { mu: f64 },
+    /// The torsional friction length of a soft finger must be finite and not negative.
+    #[error("torsional friction must be finite and at least 0 m, got {torsion} m")]
+    Torsion { torsion: f64 },
     /// A normal too short to have a direction.
     #[error("normal {normal:?} has length {norm:e}, below {min:e}")]
     ZeroNormal { normal: [f64; 3], norm: f64, min: f64 },
@@ -66,24 +69,61 @@ fn finite3(what: &'static str, v: [f64; 3]) -> Result<(), Error> {
     }
 }
 
-/// A friction coefficient μ > 0 (Coulomb, eq. 6.1).
+/// A friction coefficient μ > 0 (Coulomb, eq. 6.1), and for a soft finger a torsional
+/// friction length γ ≥ 0 (m).
+///
+/// A point contact with friction (the chapter's model, eq. 6.1) has γ = 0. A soft finger
+/// (Murray, Li and Sastry, *A Mathematical Introduction to Robotic Manipulation*, §5.2)
+/// also resists a moment about the contact normal of at most `γ·f_n` (N·m), `f_n` being
+/// the normal force, independently of the tangential force: a pad's grip against
+/// twisting. Two opposed soft fingers, as a parallel-jaw gripper's pads, can hold an
+/// object that two point contacts cannot (it would spin about the line between them).
+///
+/// ```
+/// use grasp::Friction;
+/// let point = Friction::new(0.5)?;
+/// assert_eq!(point.torsion(), 0.0);
+/// let pad = Friction::soft(0.5, 0.005)?;
+/// assert_eq!((pad.mu(), pad.torsion()), (0.5, 0.005));
+/// assert!(Friction::soft(0.5, -1e-3).is_err() && Friction::soft(0.5, f64::NAN).is_err());
+/// # Ok::<(), grasp::Error>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
-pub struct Friction(f64);
+pub struct Friction {
+    mu: f64,
+    torsion: f64,
+}
 
 impl Friction {
-    /// Checks that `mu` is finite and positive.
+    /// A point contact with friction: checks that `mu` is finite and positive.
     pub fn new(mu: f64) -> Result<Self, Error> {
-        if mu.is_finite() && mu > 0.0 { Ok(Self(mu)) } else { Err(Error::Friction { mu }) }
+        if mu.is_finite() && mu > 0.0 { Ok(Self { mu, torsion: 0.0 }) } else { Err(Error::Friction { mu }) }
+    }
+
+    /// A soft finger: Coulomb friction `mu` and a moment about the normal of at most
+    /// `torsion · f_n`, `torsion` in m (finite, ≥ 0; 0 is the point contact).
+    pub fn soft(mu: f64, torsion: f64) -> Result<Self, Error> {
+        let point = Self::new(mu)?;
+        if torsion.is_finite() && torsion >= 0.0 {
+            Ok(Self { torsion, ..point })
+        } else {
+            Err(Error::Torsion { torsion })
+        }
     }
 
     /// The coefficient μ (dimensionless).
     pub fn mu(self) -> f64 {
-        self.0
+        self.mu
+    }
+
+    /// The torsional friction length γ (m): 0 for a point contact.
+    pub fn torsion(self) -> f64 {
+        self.torsion
     }
 
     /// Half-angle of the friction cone, `atan μ`, in rad.
     pub fn half_angle(self) -> f64 {
-        self.0.atan()
+        self.mu.atan()
     }
 }
 

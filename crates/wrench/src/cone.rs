@@ -1,6 +1,12 @@
 //! One contact's friction cone and cone wrench space: the contact wrench map
 //! (eqs. 6.13–6.15), the exact support of the CWS (eq. 6.2) with the four cases of
 //! fig. 6.8, and the m-edge linearised cones of fig. 6.4.
+//!
+//! A soft finger ([`grasp::Friction::soft`]) adds a moment about the normal of at most
+//! `γ·f_n`. Its CWS is `{(f, (c − r) × f / λ + t·a) : f ∈ K, ‖f‖ ≤ 1, |t| ≤ (γ/λ) f·a}`
+//! with `a = −n`, and its support in `u = (u_f, u_τ)` is still one projection: the
+//! best `t` is `(γ/λ)(f·a)` signed as `s = u_τ·a`, so `u·w = (f_min + (γ/λ)|s| a)·f`,
+//! the point-contact support of the direction `f_min` lifted along the axis.
 
 use grasp::{Contact, Friction, TorqueReference, Wrench};
 use nalgebra::{Unit, Vector3};
@@ -36,17 +42,24 @@ pub struct ConeSupport {
     /// The maximising force: a unit vector in the cone, or zero in cases A and B (in N,
     /// for a finger force bound of 1 N).
     pub force: Vector3<f64>,
+    /// A soft finger's moment about the cone axis, over λ (N), at the maximum: the
+    /// wrench's torque part is `(c − r) × f / λ + torsion · a`
+    /// ([`ContactCone::support_wrench`]). 0 for a point contact.
+    pub torsion: f64,
     /// The support value `max u·w` over the CWS, in N.
     pub value: f64,
 }
 
-/// A contact as seen by wrench computations: the lever `(c − r)/λ`, the cone axis `−n`
-/// and μ.
+/// A contact as seen by wrench computations: the lever `(c − r)/λ`, the cone axis `−n`,
+/// μ and a soft finger's torsion ratio `γ/λ`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactCone {
     lever: Vector3<f64>,
     axis: Unit<Vector3<f64>>,
     mu: f64,
+    /// `γ/λ` (dimensionless): the largest moment about the axis, over λ, per newton of
+    /// normal force; 0 for a point contact.
+    torsion: f64,
     /// `cos α = 1/√(1 + μ²)` and `sin α = μ/√(1 + μ²)` of the half angle `α = atan μ`,
     /// from `hypot`, which does not overflow for any finite μ (`1 + μ²` does above
     /// about 1.3·10¹⁵⁴, and a support of 0 then "proved" a grasp not force closure).
@@ -59,7 +72,19 @@ impl ContactCone {
     pub fn new(contact: &Contact, friction: Friction, reference: &TorqueReference) -> Self {
         let mu = friction.mu();
         let s = mu.hypot(1.0);
-        Self { lever: reference.lever(&contact.point()), axis: -contact.normal(), mu, cos: 1.0 / s, sin: mu / s }
+        Self {
+            lever: reference.lever(&contact.point()),
+            axis: -contact.normal(),
+            mu,
+            torsion: friction.torsion() / reference.length(),
+            cos: 1.0 / s,
+            sin: mu / s,
+        }
+    }
+
+    /// A soft finger's torsion ratio `γ/λ` (dimensionless; 0 for a point contact).
+    pub fn torsion(&self) -> f64 {
+        self.torsion
     }
 
     /// The dimensionless lever arm `(c − r)/λ`.
@@ -100,12 +125,55 @@ impl ContactCone {
     }
 
     /// The exact support of this contact's CWS (eq. 6.2, `‖f‖ ≤ 1`) in direction `u`:
-    /// the four cases of fig. 6.8.
+    /// the four cases of fig. 6.8. For a soft finger, the direction `f_min` is first
+    /// lifted by `(γ/λ)|u_τ·a|` along the axis (see the module documentation), and the
+    /// moment signed as `u_τ·a`.
     pub fn support(&self, u: &Wrench) -> ConeSupport {
-        self.support_force(&self.project(u))
+        let g = self.project(u);
+        if self.torsion == 0.0 {
+            return self.support_force(&g);
+        }
+        let spin = u[3] * self.axis[0] + u[4] * self.axis[1] + u[5] * self.axis[2];
+        let a = self.axis.into_inner();
+        let mut s = self.support_force(&(g + a * (self.torsion * spin.abs())));
+        s.torsion = self.torsion * s.force.dot(&a) * if spin < 0.0 { -1.0 } else { 1.0 };
+        s
     }
 
-    /// The support in the force domain: maximises `g·f` over `f ∈ K, ‖f‖ ≤ 1`.
+    /// The wrench of a support point: [`Self::wrench`] of its force, with a soft
+    /// finger's moment `torsion · a` added to the torque part.
+    pub fn support_wrench(&self, s: &ConeSupport) -> Wrench {
+        self.soft_wrench(&s.force, s.torsion)
+    }
+
+    /// The wrench of a force `f` with a moment `t·a` about the axis, over λ (N).
+    fn soft_wrench(&self, force: &Vector3<f64>, t: f64) -> Wrench {
+        let mut w = self.wrench(force);
+        for k in 0..3 {
+            w[3 + k] += t * self.axis[k];
+        }
+        w
+    }
+
+    /// Points of this contact's CWS for starting sets and linearisations: the wrench of
+    /// each force, and for a soft finger the two with the largest moment either way,
+    /// `±(γ/λ)(f·a)` (the soft cone's own edges when the forces are the cone's).
+    pub fn edge_wrenches(&self, forces: &[Vector3<f64>]) -> Vec<Wrench> {
+        if self.torsion == 0.0 {
+            return forces.iter().map(|f| self.wrench(f)).collect();
+        }
+        let a = self.axis.into_inner();
+        forces
+            .iter()
+            .flat_map(|f| {
+                let t = self.torsion * f.dot(&a);
+                [self.soft_wrench(f, t), self.soft_wrench(f, -t)]
+            })
+            .collect()
+    }
+
+    /// The support in the force domain: maximises `g·f` over `f ∈ K, ‖f‖ ≤ 1` (a point
+    /// contact's; `torsion` is 0).
     pub fn support_force(&self, g: &Vector3<f64>) -> ConeSupport {
         let a = self.axis.into_inner();
         let gn = g.dot(&a);
@@ -113,18 +181,18 @@ impl ContactCone {
         let t = gt.norm();
         let norm = g.norm();
         if norm == 0.0 {
-            return ConeSupport { case: ProjectionCase::Null, force: Vector3::zeros(), value: 0.0 };
+            return ConeSupport { case: ProjectionCase::Null, force: Vector3::zeros(), torsion: 0.0, value: 0.0 };
         }
         if t <= self.mu * gn {
-            return ConeSupport { case: ProjectionCase::Inside, force: g / norm, value: norm };
+            return ConeSupport { case: ProjectionCase::Inside, force: g / norm, torsion: 0.0, value: norm };
         }
         if self.mu * t <= -gn {
-            return ConeSupport { case: ProjectionCase::Polar, force: Vector3::zeros(), value: 0.0 };
+            return ConeSupport { case: ProjectionCase::Polar, force: Vector3::zeros(), torsion: 0.0, value: 0.0 };
         }
         // The boundary ray in the plane of the axis and g: d = (a + μ t̂) / √(1 + μ²).
         let d = a * self.cos + (gt / t) * self.sin;
         let value = gn * self.cos + t * self.sin;
-        ConeSupport { case: ProjectionCase::Boundary, force: d, value }
+        ConeSupport { case: ProjectionCase::Boundary, force: d, torsion: 0.0, value }
     }
 
     /// The `m` edge forces of the linearised cone (fig. 6.4), the first along the first
@@ -297,6 +365,74 @@ mod tests {
                 assert!(s.force.norm() <= 1.0 + 1e-12);
                 assert!((g.dot(&s.force) - s.value).abs() < 1e-12);
             }
+        }
+    }
+
+    /// A soft finger's support (the lifted projection) against brute force over its
+    /// CWS: a grid of unit forces in the cone, each with moments about the axis from
+    /// `−(γ/λ) f_n` to `+(γ/λ) f_n`, and the zero wrench, for directions with every part.
+    #[test]
+    fn soft_support_matches_brute_force_sampling() {
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        let contact = Contact::new([0.03, -0.01, 0.04], [0.3, -0.2, 1.0]).unwrap();
+        let reference = TorqueReference::new([0.005, 0.0, -0.01], 0.05).unwrap();
+        for &mu in &[0.3, 1.0] {
+            for &gamma in &[0.0025, 0.025, 0.1] {
+                let k = ContactCone::new(&contact, Friction::soft(mu, gamma).unwrap(), &reference);
+                let ratio = gamma / 0.05;
+                assert!((k.torsion() - ratio).abs() < 1e-15);
+                let a = k.axis.into_inner();
+                let (t1, t2) = tangent_basis(&k.axis);
+                let alpha = mu.atan();
+                let mut samples = vec![Wrench::zeros()];
+                for i in 0..=40 {
+                    let th = alpha * i as f64 / 40.0;
+                    for j in 0..90 {
+                        let ph = std::f64::consts::TAU * j as f64 / 90.0;
+                        let f = a * th.cos() + (t1 * ph.cos() + t2 * ph.sin()) * th.sin();
+                        for m in -4..=4 {
+                            let mut w = k.wrench(&f);
+                            let t = ratio * f.dot(&a) * m as f64 / 4.0;
+                            for c in 0..3 {
+                                w[3 + c] += t * a[c];
+                            }
+                            samples.push(w);
+                        }
+                    }
+                }
+                for _ in 0..200 {
+                    let u = Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
+                    let s = k.support(&u);
+                    let best = samples.iter().map(|w| u.dot(w)).fold(f64::NEG_INFINITY, f64::max);
+                    assert!(best <= s.value + 1e-12, "μ {mu} γ {gamma}: sampled {best} above support {}", s.value);
+                    let lifted = (k.project(&u) + a * ratio * (u[3] * a[0] + u[4] * a[1] + u[5] * a[2]).abs()).norm();
+                    assert!(s.value - best <= 3e-3 * lifted, "μ {mu} γ {gamma}: support {} far above {best}", s.value);
+                    // The support point is in the CWS and attains the value.
+                    assert!(k.contains_force(&s.force, 1e-12) && s.force.norm() <= 1.0 + 1e-12);
+                    assert!(s.torsion.abs() <= ratio * s.force.dot(&a) + 1e-15, "{s:?}");
+                    assert!((u.dot(&k.support_wrench(&s)) - s.value).abs() < 1e-12);
+                }
+            }
+        }
+    }
+
+    /// With no torsion, a soft finger is the point contact, and its edge wrenches are the
+    /// point contact's; with torsion every edge comes with the largest moment either way.
+    #[test]
+    fn soft_edges_carry_the_largest_moments() {
+        let c = Contact::new([0.0, 0.0, 0.02], [0.0, 0.0, 1.0]).unwrap();
+        let r = TorqueReference::new([0.0; 3], 0.05).unwrap();
+        let point = ContactCone::new(&c, Friction::new(0.5).unwrap(), &r);
+        assert_eq!(ContactCone::new(&c, Friction::soft(0.5, 0.0).unwrap(), &r), point);
+        let soft = ContactCone::new(&c, Friction::soft(0.5, 0.01).unwrap(), &r);
+        let forces = point.edges(6, EdgeConvention::UnitNorm);
+        let (p, s) = (point.edge_wrenches(&forces), soft.edge_wrenches(&forces));
+        assert_eq!((p.len(), s.len()), (6, 12));
+        for (j, f) in forces.iter().enumerate() {
+            // The axis is −z: a moment ±0.2 f_n about it.
+            let t = 0.2 * f.dot(&soft.axis);
+            assert!((s[2 * j] - p[j] - Wrench::new(0.0, 0.0, 0.0, 0.0, 0.0, -t)).norm() < 1e-15);
+            assert!((s[2 * j + 1] - p[j] - Wrench::new(0.0, 0.0, 0.0, 0.0, 0.0, t)).norm() < 1e-15);
         }
     }
 

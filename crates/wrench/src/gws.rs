@@ -58,7 +58,8 @@ impl GraspWrenchSpace {
     /// Checks that forces and torques/λ can be resolved together: the largest lever
     /// ratio `‖c − r‖/λ` over the contacts must lie in
     /// [[`MIN_LEVER_RATIO`], [`MAX_LEVER_RATIO`]], or be 0 (every contact at `r`, with
-    /// torques exactly zero). Outside, one block of the wrenches is more than 10⁶ times
+    /// torques exactly zero), and a soft finger's `γ/λ` must not exceed
+    /// [`MAX_LEVER_RATIO`]. Outside, one block of the wrenches is more than 10⁶ times
     /// the other. The measures build their hulls on balanced coordinates, but beyond
     /// about 10⁷ to 10¹⁰ the support sums themselves lose the small block's digits
     /// (`docs/quality.md`). The sphere, task and OWS measures all check this.
@@ -77,17 +78,21 @@ impl GraspWrenchSpace {
             })
             .enumerate()
             .fold((0, 0.0f64), |best, (i, r)| if r > best.1 { (i, r) } else { best });
-        if ratio == 0.0 || (MIN_LEVER_RATIO..=MAX_LEVER_RATIO).contains(&ratio) {
-            Ok(())
-        } else {
-            Err(Error::LeverRatio { contact, ratio })
+        if !(ratio == 0.0 || (MIN_LEVER_RATIO..=MAX_LEVER_RATIO).contains(&ratio)) {
+            return Err(Error::LeverRatio { contact, ratio });
+        }
+        // A soft finger's moment over λ is a lever of its own (a small one is only a
+        // small contribution).
+        match self.cones.iter().position(|c| !(c.torsion() <= MAX_LEVER_RATIO)) {
+            Some(contact) => Err(Error::TorsionRatio { contact, ratio: self.cones[contact].torsion() }),
+            None => Ok(()),
         }
     }
 
     /// The union of `m` edge wrenches per contact: points of the GWS (the other fingers
     /// push with zero force).
     pub fn edge_wrenches(&self, m: usize, convention: EdgeConvention) -> Vec<Wrench> {
-        self.cones.iter().flat_map(|k| k.edges(m, convention).into_iter().map(|f| k.wrench(&f))).collect()
+        self.cones.iter().flat_map(|k| k.edge_wrenches(&k.edges(m, convention))).collect()
     }
 
     /// The starting points of the exact algorithm (§6.3.3, step 1): the
@@ -102,7 +107,7 @@ impl GraspWrenchSpace {
     pub fn initial_wrenches(&self) -> Vec<Wrench> {
         self.cones
             .iter()
-            .flat_map(|k| k.edges_within(crate::INITIAL_EDGES, MAX_INITIAL_ANGLE).into_iter().map(|f| k.wrench(&f)))
+            .flat_map(|k| k.edge_wrenches(&k.edges_within(crate::INITIAL_EDGES, MAX_INITIAL_ANGLE)))
             .collect()
     }
 }
@@ -117,7 +122,7 @@ impl Support for GraspWrenchSpace {
             let s = k.support(u);
             if s.value > 0.0 {
                 value += s.value;
-                point += k.wrench(&s.force);
+                point += k.support_wrench(&s);
             }
         }
         (value, point)
@@ -137,7 +142,7 @@ impl LinearizedGws {
     pub fn new(gws: &GraspWrenchSpace, m: usize, convention: EdgeConvention) -> Result<Self, Error> {
         check_edges(m)?;
         Ok(Self {
-            edges: gws.cones.iter().map(|k| k.edges(m, convention).iter().map(|f| k.wrench(f)).collect()).collect(),
+            edges: gws.cones.iter().map(|k| k.edge_wrenches(&k.edges(m, convention))).collect(),
         })
     }
 
@@ -252,18 +257,22 @@ pub const MAX_MINKOWSKI_POINTS: usize = 2_000_000;
 
 /// The point set of DGWS_Q2 (eq. 6.10) with the zero force allowed per finger
 /// (eq. 6.7): every sum of one element of `{0, w_i1 … w_im}` per contact,
-/// `(m + 1)^k` points.
+/// `(m + 1)^k` points (`(2m + 1)` per soft finger, whose edges come with either moment).
 pub fn minkowski_points(gws: &GraspWrenchSpace, m: usize, convention: EdgeConvention) -> Result<Vec<Wrench>, Error> {
     let lin = LinearizedGws::new(gws, m, convention)?;
-    let k = lin.edges.len() as u32;
-    let count = (m as u64 + 1).checked_pow(k).filter(|&c| c <= MAX_MINKOWSKI_POINTS as u64);
+    let k = lin.edges.len();
+    let count = lin
+        .edges
+        .iter()
+        .try_fold(1u64, |n, e| n.checked_mul(e.len() as u64 + 1))
+        .filter(|&c| c <= MAX_MINKOWSKI_POINTS as u64);
     let Some(count) = count else {
-        return Err(Error::TooManyPoints { edges: m, contacts: k as usize, limit: MAX_MINKOWSKI_POINTS });
+        return Err(Error::TooManyPoints { edges: m, contacts: k, limit: MAX_MINKOWSKI_POINTS });
     };
     let mut points = vec![Wrench::zeros()];
     points.reserve(count as usize);
     for edges in &lin.edges {
-        let mut next = Vec::with_capacity(points.len() * (m + 1));
+        let mut next = Vec::with_capacity(points.len() * (edges.len() + 1));
         for p in &points {
             next.push(*p);
             next.extend(edges.iter().map(|w| p + w));

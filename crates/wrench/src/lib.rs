@@ -79,6 +79,13 @@ pub enum Error {
         max = gws::MAX_LEVER_RATIO
     )]
     LeverRatio { contact: usize, ratio: f64 },
+    /// A soft finger's torsional friction length is out of scale with the torque length.
+    #[error(
+        "contact {contact}'s torsional friction is {ratio:.3e} torque lengths; γ/λ must not exceed {max:e} for \
+         forces and torques/λ to be resolved together: choose λ near the grasp's size",
+        max = gws::MAX_LEVER_RATIO
+    )]
+    TorsionRatio { contact: usize, ratio: f64 },
     /// The wrench space is thinner than the hull's tolerance in some direction, yet its
     /// support does not show it flat there: neither verdict can be proved at this scale.
     #[error(

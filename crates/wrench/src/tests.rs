@@ -1565,3 +1565,128 @@ proptest! {
         }
     }
 }
+
+// Soft fingers (`Friction::soft`): a moment about the normal of at most γ·f_n.
+
+/// Two antipodal contacts 2d apart along z, as a parallel-jaw gripper's pads.
+fn pinch(d: f64) -> Grasp {
+    Grasp::new(vec![c([0.0, 0.0, d], [0.0, 0.0, 1.0]), c([0.0, 0.0, -d], [0.0, 0.0, -1.0])]).unwrap()
+}
+
+/// Two point contacts on a line cannot stop the object spinning about it; two soft
+/// fingers can, by their torsional friction, and the weakest direction's support is at
+/// most the pure twist's, 2γ/λ. The bounds bracket the independent references: a dense
+/// DGWS_Q2 of the soft edges (each with either moment) from below, sampled exact
+/// supports from above.
+#[test]
+fn two_soft_fingers_hold_what_two_point_contacts_cannot() {
+    let grasp = pinch(0.03);
+    let point = exact(&grasp, mu(0.5), reference());
+    let Quality::NotForceClosure(w) = point.quality else { panic!("{point:?}") };
+    // The witness is the spin about the line between the contacts.
+    assert!(w.direction[5].abs() > 1.0 - 1e-9, "{w:?}");
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for gamma in [0.001, 0.005, 0.02] {
+        let soft = Friction::soft(0.5, gamma).unwrap();
+        let report = exact(&grasp, soft, reference());
+        let Quality::ForceClosure(b) = report.quality else { panic!("γ {gamma}: {report:?}") };
+        assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-12, "γ {gamma}: {b:?}");
+        assert!(b.upper <= 2.0 * gamma / RADIUS * (1.0 + 1e-9), "γ {gamma}: {b:?}");
+        let gws = GraspWrenchSpace::new(&grasp, soft, &reference());
+        let points = minkowski_points(&gws, 24, EdgeConvention::UnitNorm).unwrap();
+        assert_eq!(points.len(), 49 * 49);
+        let below = full_hull_quality(&points, &QualityConfig::default()).unwrap().quality.bounds().lower;
+        assert!(below > 0.0 && below <= b.upper * (1.0 + 1e-9), "γ {gamma}: dense Q2 {below} against {b:?}");
+        let above = sampled_upper(&gws, &mut rng, 20000);
+        assert!(b.lower <= above * (1.0 + 1e-9), "γ {gamma}: lower {} above sampled {above}", b.lower);
+        // The sampling closes in on the value from above; the dense polytope from below to
+        // within the spherical cap it misses (up to 1 − cos(atan μ) = 10.6 %, as for point
+        // contacts, `docs/benchmarks.md`).
+        assert!(below >= 0.88 * b.lower && above <= 1.01 * b.upper, "γ {gamma}: {below} {b:?} {above}");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, rng_seed: proptest::test_runner::RngSeed::Fixed(24), ..ProptestConfig::default() })]
+
+    /// More torsional friction never lowers the exact Q (the soft CWS are nested, the
+    /// point contact, γ = 0, innermost), and never turns a force-closure grasp into one
+    /// that is not.
+    #[test]
+    fn more_torsion_never_lowers(seed in any::<u64>(), k in 2usize..5, g1 in 0.0f64..0.02, dg in 0.0f64..0.02) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, k);
+        let qualities = [0.0, g1, g1 + dg].map(|g| exact(&grasp, Friction::soft(0.5, g).unwrap(), reference()).quality);
+        for pair in qualities.windows(2) {
+            let (a, b) = (&pair[0], &pair[1]);
+            prop_assert!(a.bounds().lower <= b.bounds().upper * (1.0 + 1e-9) + 1e-12, "{:?} -> {:?}", a, b);
+            prop_assert!(!(a.is_force_closure() && matches!(b, Quality::NotForceClosure(_))), "{:?} -> {:?}", a, b);
+        }
+    }
+
+    /// The soft support point is a point of the soft GWS: each force in its cone with
+    /// norm at most 1, each moment within γ/λ times its normal force, and the value the
+    /// point's projection; the certified bounds bracket the dense soft DGWS_Q2 from below
+    /// and the sampled supports from above, as for point contacts.
+    #[test]
+    fn soft_bounds_bracket_independent_references(seed in any::<u64>(), gamma in 0.0005f64..0.02, mu_v in 0.2f64..1.5) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, 3);
+        let f = Friction::soft(mu_v, gamma).unwrap();
+        let gws = GraspWrenchSpace::new(&grasp, f, &reference());
+        let u = Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
+        let (h, w) = gws.support(&u);
+        prop_assert!((u.dot(&w) - h).abs() < 1e-12);
+        let mut sum = Wrench::zeros();
+        for cone in gws.cones() {
+            let s = cone.support(&u);
+            prop_assert!(cone.contains_force(&s.force, 1e-12) && s.force.norm() <= 1.0 + 1e-12);
+            prop_assert!(s.torsion.abs() <= gamma / RADIUS * s.force.dot(&cone.axis()) + 1e-15);
+            sum += cone.support_wrench(&s);
+        }
+        prop_assert!((sum - w).norm() < 1e-12);
+        let report = exact(&grasp, f, reference());
+        prop_assume!(report.quality.is_force_closure());
+        let b = report.quality.bounds();
+        let points = minkowski_points(&gws, 8, EdgeConvention::UnitNorm).unwrap();
+        let below = full_hull_quality(&points, &QualityConfig::default()).unwrap().quality.bounds().lower;
+        prop_assert!(below <= b.upper * (1.0 + 1e-9), "dense Q2 {} above upper {}", below, b.upper);
+        let above = sampled_upper(&gws, &mut rng, 5000);
+        prop_assert!(b.lower <= above * (1.0 + 1e-9), "lower {} above sampled {}", b.lower, above);
+        prop_assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9);
+    }
+}
+
+/// The linearised baselines take a soft finger's moments too: Q1(m) ≤ Q2(m) ≤ exact Q
+/// with unit-norm edges, each edge with either moment; the pinch is force closure in
+/// all three.
+#[test]
+fn soft_baselines_stay_below_the_exact_measure() {
+    let soft = Friction::soft(0.5, 0.005).unwrap();
+    let grasp = pinch(0.03);
+    let conv = EdgeConvention::UnitNorm;
+    let q1 = value(Method::L1 { edges: 8, convention: conv }, &grasp, soft);
+    let q2 = value(Method::Linf { edges: 8, convention: conv }, &grasp, soft);
+    let q = exact(&grasp, soft, reference()).quality.bounds();
+    assert!(0.0 < q1 && q1 <= q2 * (1.0 + 1e-9) && q2 <= q.upper * (1.0 + 1e-9), "{q1} {q2} {q:?}");
+}
+
+/// Torsional friction that is negative, NaN or infinite is a typed error naming it, and
+/// one out of scale with λ (γ/λ above 10⁶) is refused by the measures, naming the
+/// contact and the ratio.
+#[test]
+fn bad_torsion_is_a_typed_error() {
+    for bad in [-1e-3, f64::NAN, f64::INFINITY] {
+        let e = Friction::soft(0.5, bad).unwrap_err();
+        assert!(matches!(e, grasp::Error::Torsion { .. }), "{bad}: {e:?}");
+        assert!(e.to_string().contains(&format!("{bad}")), "{e}");
+    }
+    assert!(matches!(Friction::soft(0.0, 0.01), Err(grasp::Error::Friction { .. })));
+    let huge = Friction::soft(0.5, RADIUS * 2e6).unwrap();
+    let e = SphereEvaluator::new(huge, reference(), Method::Exact).unwrap().try_quality(&pinch(0.03)).unwrap_err();
+    let Error::TorsionRatio { contact: 0, ratio } = e else { panic!("{e:?}") };
+    assert!((ratio - 2e6).abs() < 1e-3, "{ratio}");
+    assert!(e.to_string().contains("torsional friction"), "{e}");
+    let fine = Friction::soft(0.5, RADIUS * 0.9e6).unwrap();
+    assert!(SphereEvaluator::new(fine, reference(), Method::Exact).unwrap().try_quality(&pinch(0.03)).is_ok());
+}
