@@ -175,6 +175,11 @@ fn bad_files_name_the_grasp_and_field() {
     check(r#"{"mu":0.5,"grasps":[]}"#, &["no grasps"]);
     check(r#"{"mu":0.5,"grasps":[{"contacts":[{"point":[0,0],"normal":[0,0,1]}]}]}"#, &["parse"]);
     check(r#"{"mu":0.5,"grasps":[{"contacts":[{"point":[0,0,1e999],"normal":[0,0,1]}]}]}"#, &["parse"]);
+    check(&format!(r#"{{"mu":0.5,"torsion":-0.01,"grasps":[{{"contacts":[{ok}]}}]}}"#), &["grasp 0", "torsion", "-0.01"]);
+    check(
+        &format!(r#"{{"mu":0.5,"grasps":[{{"contacts":[{ok}]}},{{"torsion":1e300,"contacts":[{ok}]}}]}}"#),
+        &["grasp 1", "contact 0", "torsional friction", "torque lengths"],
+    );
     // A torque length nine orders of magnitude below the grasp: the ratio is named.
     check(
         &format!(r#"{{"mu":0.5,"torque_length":1e-9,"grasps":[{{"contacts":[{ok}]}},{{"contacts":[{ok}]}}]}}"#),
@@ -277,4 +282,26 @@ fn a_pinch_lifts_its_closed_form_against_gravity() {
     assert!(l.force_closure && l.converged && l.lower <= exact && exact <= l.upper, "{l:?}");
     let sphere = evaluate(&input, &QualityOptions::default()).unwrap();
     assert_eq!(sphere[0].verdict, cli::Verdict::NotForceClosure);
+}
+
+/// Soft fingers from the file: a pinch between two opposed pads is not force closure
+/// with point contacts, and is with the file's torsional friction or a grasp's own; the
+/// value is the library's for the same friction.
+#[test]
+fn a_files_torsion_makes_the_fingers_soft() {
+    let pinch = r#"{"contacts":[{"point":[0,0,0.03],"normal":[0,0,1]},{"point":[0,0,-0.03],"normal":[0,0,-1]}]}"#;
+    let own = r#"{"torsion":0.004,"contacts":[{"point":[0,0,0.03],"normal":[0,0,1]},{"point":[0,0,-0.03],"normal":[0,0,-1]}]}"#;
+    let text = |torsion: &str| format!(r#"{{"mu":0.5,"torque_length":0.05,{torsion}"grasps":[{pinch},{own}]}}"#);
+    let point = evaluate(&QualityInput::parse(&text("")).unwrap(), &QualityOptions::default()).unwrap();
+    assert!(!point[0].force_closure && point[1].force_closure, "{point:?}");
+    let input = QualityInput::parse(&text(r#""torsion":0.002,"#)).unwrap();
+    let soft = evaluate(&input, &QualityOptions::default()).unwrap();
+    assert!(soft[0].force_closure && soft[1].force_closure, "{soft:?}");
+    // More torsion, more quality; each at most the pure twist's support 2γ/λ.
+    assert!(soft[0].upper < soft[1].lower, "{soft:?}");
+    assert!(soft[0].upper <= 2.0 * 0.002 / 0.05 * (1.0 + 1e-9) && soft[1].upper <= 2.0 * 0.004 / 0.05 * (1.0 + 1e-9));
+    let p = cli::prepare(&input, 1).unwrap();
+    assert_eq!(p.friction, grasp::Friction::soft(0.5, 0.004).unwrap());
+    let library = wrench::SphereEvaluator::new(p.friction, p.reference, Method::Exact).unwrap().try_quality(&p.grasp);
+    assert_eq!(library.unwrap().quality.bounds().lower, soft[1].lower);
 }

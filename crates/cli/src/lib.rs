@@ -78,6 +78,10 @@ pub struct GraspSpec {
     /// Friction coefficient for this grasp.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mu: Option<f64>,
+    /// Torsional friction length γ of soft fingers for this grasp, in m (a moment about
+    /// the normal of at most γ·f_n; 0 is a point contact).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torsion: Option<f64>,
     /// Torque length λ for this grasp, in m.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub torque_length: Option<f64>,
@@ -93,6 +97,10 @@ pub struct QualityInput {
     /// Friction coefficient for every grasp that does not set its own.
     #[serde(default)]
     pub mu: Option<f64>,
+    /// Torsional friction length γ in m for every grasp that does not set its own: soft
+    /// fingers ([`grasp::Friction::soft`]); point contacts (0) when absent.
+    #[serde(default)]
+    pub torsion: Option<f64>,
     /// Torque length λ in m; 1 m when absent.
     #[serde(default)]
     pub torque_length: Option<f64>,
@@ -136,6 +144,8 @@ pub fn prepare(input: &QualityInput, index: usize) -> Result<Prepared, Error> {
     let value = |field: String| move |source| Error::Value { grasp: index, field, source };
     let mu = spec.mu.or(input.mu).ok_or(Error::MissingMu { grasp: index })?;
     let friction = Friction::new(mu).map_err(value("mu".into()))?;
+    let torsion = spec.torsion.or(input.torsion).unwrap_or(0.0);
+    let friction = Friction::soft(friction.mu(), torsion).map_err(value("torsion".into()))?;
     let length = spec.torque_length.or(input.torque_length).unwrap_or(1.0);
     let origin = spec.reference.or(input.reference).unwrap_or([0.0; 3]);
     let reference = TorqueReference::new(origin, length).map_err(value("reference/torque_length".into()))?;
