@@ -175,7 +175,10 @@ fn bad_files_name_the_grasp_and_field() {
     check(r#"{"mu":0.5,"grasps":[]}"#, &["no grasps"]);
     check(r#"{"mu":0.5,"grasps":[{"contacts":[{"point":[0,0],"normal":[0,0,1]}]}]}"#, &["parse"]);
     check(r#"{"mu":0.5,"grasps":[{"contacts":[{"point":[0,0,1e999],"normal":[0,0,1]}]}]}"#, &["parse"]);
-    check(&format!(r#"{{"mu":0.5,"torsion":-0.01,"grasps":[{{"contacts":[{ok}]}}]}}"#), &["grasp 0", "torsion", "-0.01"]);
+    check(
+        &format!(r#"{{"mu":0.5,"torsion":-0.01,"grasps":[{{"contacts":[{ok}]}}]}}"#),
+        &["grasp 0", "torsion", "-0.01"],
+    );
     check(
         &format!(r#"{{"mu":0.5,"grasps":[{{"contacts":[{ok}]}},{{"torsion":1e300,"contacts":[{ok}]}}]}}"#),
         &["grasp 1", "contact 0", "torsional friction", "torque lengths"],

@@ -33,6 +33,7 @@ fn hand(dir: &std::path::Path, folder: &str, file: &str, tip: &str) -> Hand {
             max_force: 10.0,
         }],
         constraints: Constraints { min_contact_distance: 0.0, max_contact_distance: 1.0 },
+        torsion: 0.0,
     };
     Hand::new(model, sidecar, dir.join(folder)).unwrap()
 }

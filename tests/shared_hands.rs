@@ -76,6 +76,7 @@ fn ik_round_trip_on_real_hands() {
             urdf: file.into(),
             fingers: crate::fingers(tips, Tip::Pad { point: [0.0; 3], normal: [1.0, 0.0, 0.0], radius: 0.01 }),
             constraints: Constraints { min_contact_distance: 0.0, max_contact_distance: 1.0 },
+            torsion: 0.0,
         };
         let hand = Hand::new(model, sidecar, dir.join(folder)).unwrap();
         let solver = IkSolver::new(hand.clone(), IkConfig::default());

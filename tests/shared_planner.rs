@@ -3,7 +3,8 @@
 //! carry no fingertip frames) on the real objects of `../shared/data/objects`, with the
 //! default, hand-driven contact generator. The three- and four-fingered hands find a
 //! grasp on every object within a fixed candidate budget, which passes the collision and quality
-//! re-checks; the parallel jaw cannot (two point contacts lie on a line) and says so.
+//! re-checks; the parallel jaw cannot with point contacts (they lie on a line) and says so,
+//! and the Robotiq and Franka jaws can with soft pads.
 //! Skips, saying why, when the folder is absent.
 
 use hand_kinematics::{Constraints, Sidecar, Tip};
@@ -78,6 +79,8 @@ const OBJECTS: &[&str] = &[
 /// candidate, so this is a few seconds); a hand that cannot grasp shows why in fewer.
 const BUDGET: u64 = 300;
 const BUDGET_WITHOUT_GRASPS: u64 = 60;
+/// Candidates for a parallel jaw on an object wider than its opening every way.
+const BUDGET_OVERSIZE: u64 = 3000;
 
 fn sidecar(dir: &std::path::Path, hand: &RealHand) -> std::path::PathBuf {
     let out = std::env::temp_dir().join(format!("grasp-shared-{}-{}", std::process::id(), hand.folder));
@@ -87,6 +90,7 @@ fn sidecar(dir: &std::path::Path, hand: &RealHand) -> std::path::PathBuf {
         urdf: dir.join(hand.folder).join(hand.urdf).display().to_string(),
         fingers: crate::fingers(hand.tips, Tip::Sphere { center: hand.centre, radius: hand.radius }),
         constraints: Constraints { min_contact_distance: 0.01, max_contact_distance: 0.3 },
+        torsion: 0.0,
     };
     std::fs::write(out.join("hand.toml"), toml_text(&sidecar)).unwrap();
     out
@@ -227,6 +231,125 @@ fn drafted_sidecars_plan_on_real_objects() {
                     assert!(lowest >= table - 5e-4 - 1e-9, "{} / {object}: {} at {lowest} m", hand.folder, link.name);
                 }
             }
+        }
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
+
+/// A real parallel-jaw gripper as the soft-pad suite uses it: each jaw's pad (the
+/// contact point on its inner face, the face's outward normal and a radius, in the pad
+/// link's frame) and the largest opening.
+struct RealJaw {
+    folder: &'static str,
+    urdf: &'static str,
+    /// `(link, point, normal)` per jaw.
+    pads: [(&'static str, [f64; 3], [f64; 3]); 2],
+    radius: f64,
+    opening: f64,
+}
+
+/// The Robotiq 2F-85's pads are 22 × 6.35 × 37.5 mm boxes facing −y in their frames
+/// (85 mm apart when open); the Franka hand's fingers have their inner faces at y = 0 of
+/// the finger frames, 9 mm from the fingertip, the right finger's mesh turned by π.
+const JAWS: &[RealJaw] = &[
+    RealJaw {
+        folder: "robotiq_2f85_rosindustrial",
+        urdf: "robotiq_arg2f_85_model.urdf",
+        pads: [
+            ("left_inner_finger_pad", [0.0, -0.003175, 0.0], [0.0, -1.0, 0.0]),
+            ("right_inner_finger_pad", [0.0, -0.003175, 0.0], [0.0, -1.0, 0.0]),
+        ],
+        radius: 0.011,
+        opening: 0.085,
+    },
+    RealJaw {
+        folder: "franka_panda_hand_pybullet",
+        urdf: "panda_hand.urdf",
+        pads: [
+            ("panda_leftfinger", [0.0, 0.0, 0.045], [0.0, -1.0, 0.0]),
+            ("panda_rightfinger", [0.0, 0.0, 0.045], [0.0, 1.0, 0.0]),
+        ],
+        radius: 0.008,
+        opening: 0.08,
+    },
+];
+
+/// Real parallel-jaw grippers with soft pads (γ = 2 mm) grasp every real object they
+/// can open around within the candidate budget: reachable, clear of the object by the
+/// full report, force closure with soft fingers and (recomputed with the same contacts)
+/// not with point contacts.
+#[test]
+fn real_parallel_jaws_grasp_with_soft_pads() {
+    let Some(data) = tests::shared_data("") else { return };
+    for jaw in JAWS {
+        let dir = std::env::temp_dir().join(format!("grasp-jaw-{}-{}", std::process::id(), jaw.folder));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fingers = jaw
+            .pads
+            .iter()
+            .enumerate()
+            .map(|(i, &(link, point, normal))| hand_kinematics::FingerSpec {
+                name: link.into(),
+                tip_link: link.into(),
+                tip: Tip::Pad { point, normal, radius: jaw.radius },
+                thumb: i == 0,
+                max_force: 50.0,
+            })
+            .collect();
+        let sidecar = Sidecar {
+            name: jaw.folder.into(),
+            urdf: data.join("hands").join(jaw.folder).join(jaw.urdf).display().to_string(),
+            fingers,
+            constraints: Constraints { min_contact_distance: 0.0, max_contact_distance: jaw.opening },
+            torsion: 0.002,
+        };
+        std::fs::write(dir.join("hand.toml"), toml::to_string(&sidecar).unwrap()).unwrap();
+        for object in OBJECTS {
+            let path = data.join("objects").join(object);
+            let setup = match Setup::load(&dir, &path, SetupOptions::default()) {
+                Ok(s) => s,
+                Err(Error::NotClosed { .. }) => {
+                    Setup::load(&dir, &path, SetupOptions { tws: TaskSpace::Sphere, ..SetupOptions::default() })
+                        .unwrap_or_else(|e| panic!("{} / {object}: {e}", jaw.folder))
+                }
+                Err(e) => panic!("{} / {object}: {e}", jaw.folder),
+            };
+            assert_eq!(setup.friction.torsion(), 0.002);
+            // An object wider than the opening every way (the Franka's 80 mm against the
+            // mugs' 82 mm bodies) can only be taken by a rim, a wall or the handle, which
+            // the jaws' pads meet far more rarely: the first grasp of the Franka on the
+            // collision mug (six solid bodies, no rim) came at candidate 1,176.
+            let (lo, hi) = setup.mesh.bounding_box();
+            let narrowest = (hi - lo).min();
+            let budget = if narrowest > jaw.opening { BUDGET_OVERSIZE } else { BUDGET };
+            let config = PlanConfig {
+                grasps: 1,
+                time_limit: Duration::from_secs(300),
+                max_candidates: budget,
+                ..PlanConfig::default()
+            };
+            let plan = setup.planner().unwrap().plan(&config).unwrap();
+            assert!(plan.diagnosis().is_none(), "{} / {object}: {:?}", jaw.folder, plan.diagnosis());
+            let g = &plan.grasps[0];
+            println!(
+                "{} / {object}: soft pads, Q in [{:.4}, {:.4}] at candidate {} (narrowest side {:.0} mm)",
+                jaw.folder,
+                g.quality.lower,
+                g.quality.upper,
+                g.candidate,
+                narrowest * 1e3
+            );
+            let checker = setup.checker.as_ref().unwrap();
+            for link in checker.report(&g.grasp, &g.configuration).unwrap() {
+                assert!(link.collision.is_none(), "{} / {object}: {:?}", jaw.folder, link.collision);
+            }
+            assert!(setup.measure(&g.grasp).is_force_closure());
+            let point = grasp::Friction::new(setup.friction.mu()).unwrap();
+            let q = wrench::SphereEvaluator::new(point, setup.reference, wrench::Method::Exact)
+                .unwrap()
+                .try_quality(&g.grasp)
+                .unwrap();
+            assert!(matches!(q.quality, grasp::Quality::NotForceClosure(_)), "{} / {object}: {q:?}", jaw.folder);
         }
         std::fs::remove_dir_all(&dir).ok();
     }

@@ -135,6 +135,10 @@ struct PlanArgs {
     /// Friction coefficient.
     #[arg(long, default_value_t = 0.5)]
     mu: f64,
+    /// Soft fingers: torsional friction length γ in m, a moment about each contact normal
+    /// of at most γ·f_n (default: the hand sidecar's `torsion`, else 0, point contacts).
+    #[arg(long)]
+    torsion: Option<f64>,
     /// The task wrench space of the quality stage.
     #[arg(long, value_enum, default_value = "ows")]
     tws: PlanTws,
@@ -283,6 +287,7 @@ fn plan(a: &PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
     };
     let options = planner::SetupOptions {
         mu: a.mu,
+        torsion: a.torsion,
         scale: a.scale,
         tws: match a.tws {
             PlanTws::Ows => planner::TaskSpace::Ows,

@@ -100,6 +100,7 @@ fn mesh_finger() -> (Hand, Vec<(Grasp, HandConfiguration)>, std::path::PathBuf) 
             max_force: 1.0,
         }],
         constraints: Constraints { min_contact_distance: 0.0, max_contact_distance: 1.0 },
+        torsion: 0.0,
     };
     let hand = Hand::new(model, sidecar, ".".into()).unwrap();
     // The link's axis (z) along the cylinder's or across it, its flatter side (y, 7.2 mm

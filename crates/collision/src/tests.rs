@@ -21,6 +21,7 @@ fn probe_hand(geometry: &str) -> Hand {
             max_force: 1.0,
         }],
         constraints: Constraints { min_contact_distance: 0.0, max_contact_distance: 1.0 },
+        torsion: 0.0,
     };
     Hand::new(model, sidecar, ".".into()).unwrap()
 }

@@ -56,6 +56,17 @@ pub struct Sidecar {
     pub fingers: Vec<FingerSpec>,
     /// The gripper constraints.
     pub constraints: Constraints,
+    /// The fingertips' torsional friction length γ in m: soft fingers, each of which can
+    /// twist the object about the contact normal with a moment of at most γ·f_n
+    /// ([`grasp::Friction::soft`]), as pads of rubber do. 0 (the default) is the
+    /// chapter's point contact; two opposed point contacts, a parallel-jaw gripper's,
+    /// are never force closure.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub torsion: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// A finger resolved against the model.
@@ -141,6 +152,8 @@ pub struct Hand {
     pub fingers: Vec<Finger>,
     /// The gripper constraints.
     pub constraints: Constraints,
+    /// The fingertips' torsional friction length γ in m ([`Sidecar::torsion`]).
+    pub torsion: f64,
     /// The sidecar's name for the hand.
     pub name: String,
     /// The folder the hand was loaded from.
@@ -227,6 +240,12 @@ impl Hand {
         }
         let c = sidecar.constraints;
         check_positive("max_contact_distance".into(), c.max_contact_distance)?;
+        if !(sidecar.torsion.is_finite() && sidecar.torsion >= 0.0) {
+            return Err(Error::Sidecar {
+                message: format!("torsion must be finite and at least 0 m, got {}", sidecar.torsion),
+            });
+        }
+        crate::model::length("torsion".into(), &[sidecar.torsion])?;
         if !(c.min_contact_distance >= 0.0 && c.min_contact_distance <= c.max_contact_distance) {
             return Err(Error::Sidecar {
                 message: format!(
@@ -286,6 +305,13 @@ impl Hand {
             }
             fingers.push(Finger { spec: f, link });
         }
-        Ok(Self { model, fingers, constraints: sidecar.constraints, name: sidecar.name, folder })
+        Ok(Self {
+            model,
+            fingers,
+            constraints: sidecar.constraints,
+            torsion: sidecar.torsion,
+            name: sidecar.name,
+            folder,
+        })
     }
 }

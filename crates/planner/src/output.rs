@@ -117,6 +117,10 @@ pub struct PlanFile {
     pub object: String,
     /// Friction coefficient (read by `grasp quality` as the file's μ).
     pub mu: f64,
+    /// Soft fingers' torsional friction length γ in m (read by `grasp quality` as the
+    /// file's `torsion`); absent for point contacts.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torsion: Option<f64>,
     /// The seed.
     pub seed: u64,
     /// The quality threshold of stage 4.
@@ -186,6 +190,7 @@ impl PlanFile {
             hand: setup.hand_path.display().to_string(),
             object: setup.object_path.display().to_string(),
             mu: setup.friction.mu(),
+            torsion: Some(setup.friction.torsion()).filter(|&t| t > 0.0),
             seed,
             min_quality: setup.min_quality,
             table: setup.options.collision.table,

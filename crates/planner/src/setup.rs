@@ -61,6 +61,9 @@ pub enum Generator {
 pub struct SetupOptions {
     /// Friction coefficient μ.
     pub mu: f64,
+    /// Torsional friction length γ of soft fingers, in m ([`grasp::Friction::soft`]);
+    /// `None` takes the hand sidecar's `torsion` (0, point contacts, by default).
+    pub torsion: Option<f64>,
     /// Scale of the mesh file (0.001 for mm).
     pub scale: f64,
     /// The task wrench space.
@@ -108,6 +111,7 @@ impl Default for SetupOptions {
     fn default() -> Self {
         Self {
             mu: 0.5,
+            torsion: None,
             scale: 1.0,
             tws: TaskSpace::Ows,
             min_quality: MinQuality::ForceClosure,
@@ -149,7 +153,7 @@ pub struct Setup {
     pub mesh: Arc<Mesh>,
     /// Its validation report.
     pub report: MeshReport,
-    /// The friction coefficient.
+    /// The friction coefficient, and the fingers' torsional friction when they are soft.
     pub friction: Friction,
     /// The torque reference of the quality stage.
     pub reference: TorqueReference,
@@ -266,6 +270,7 @@ impl Setup {
         }
         let friction = Friction::new(options.mu).map_err(Error::Grasp)?;
         let hand = load_hand(hand_path)?;
+        let friction = Friction::soft(friction.mu(), options.torsion.unwrap_or(hand.torsion)).map_err(Error::Grasp)?;
         let (mesh, report) = load_object(object_path, options.scale)?;
         if options.tws == TaskSpace::Ows && !report.is_closed_solid() {
             return Err(Error::NotClosed { path: object_path.to_path_buf(), report: format!("{report:?}") });

@@ -733,7 +733,8 @@ pub const COLLINEAR_TOLERANCE: f64 = 1e-6;
 /// Stage 3: a fast *necessary* test for force closure, in the spirit of the chapter's
 /// \[40\]. A grasp fails it only with a proof that it is not force closure:
 ///
-/// - all contact points on one line: no contact force has a torque about that line;
+/// - all contact points on one line: no contact force has a torque about that line
+///   (point contacts only: soft fingers twist about their normals);
 /// - a direction `u` with `n_i · u ≥ sin(atan μ)` for every outward normal: every force
 ///   in every friction cone then has `f · u ≤ 0`, so the grasp cannot push along `u`.
 ///   The directions tried are the normals' mean, each normal and each pair's bisector.
@@ -773,7 +774,8 @@ impl GraspFilter for ConeHeuristic {
                 (v - axis * v.dot(&axis)).norm() <= COLLINEAR_TOLERANCE
             }),
         };
-        if collinear {
+        // Soft fingers resist the twist about the line by their torsional friction.
+        if collinear && self.friction.torsion() == 0.0 {
             return Err(format!(
                 "the {} contact points lie on one line: no torque about it (point contacts need 3 off a line)",
                 c.len()

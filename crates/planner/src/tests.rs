@@ -164,18 +164,56 @@ fn the_same_seed_gives_the_same_plan_on_any_thread_count() {
     assert_ne!(key(&a).1, key(&c).1);
 }
 
+/// With point contacts (the sidecar's soft pads overridden by `torsion: 0`), a
+/// parallel jaw cannot grasp, and the planner says why.
 #[test]
-fn a_two_finger_gripper_is_told_why_it_finds_nothing() {
-    let s = Setup::load(
-        &root().join("hands/parallel_jaw"),
-        &root().join("objects/cube.obj"),
-        SetupOptions { generator: Generator::Uniform, ..SetupOptions::default() },
-    )
-    .unwrap();
-    let plan = s.planner().unwrap().plan(&config(1, 200, 0)).unwrap();
-    assert!(plan.grasps.is_empty());
-    let why = plan.diagnosis().unwrap();
-    assert!(why.contains("force_closure") && why.contains("one line"), "{why}");
+fn a_two_finger_gripper_with_point_contacts_is_told_why_it_finds_nothing() {
+    for generator in [Generator::Uniform, Generator::Hand] {
+        let s = Setup::load(
+            &root().join("hands/parallel_jaw"),
+            &root().join("objects/cube.obj"),
+            SetupOptions { generator, torsion: Some(0.0), ..SetupOptions::default() },
+        )
+        .unwrap();
+        assert_eq!(s.friction, grasp::Friction::new(0.5).unwrap());
+        let plan = s.planner().unwrap().plan(&config(1, 200, 0)).unwrap();
+        assert!(plan.grasps.is_empty());
+        let why = plan.diagnosis().unwrap();
+        assert!(why.contains("force_closure") && why.contains("one line"), "{generator:?}: {why}");
+    }
+}
+
+/// The bundled parallel jaw's soft pads (its sidecar's `torsion`, 2 mm) grasp the cube,
+/// the cylinder and the bottle: each grasp reachable and clear, force closure with soft
+/// fingers, and (recomputed here with the same contacts) not with point contacts.
+#[test]
+fn a_parallel_jaw_grasps_with_soft_pads() {
+    for object in ["cube", "cylinder", "bottle"] {
+        let s = Setup::load(
+            &root().join("hands/parallel_jaw"),
+            &root().join(format!("objects/{object}.obj")),
+            SetupOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(s.friction, grasp::Friction::soft(0.5, 0.002).unwrap(), "{object}");
+        let plan = s.planner().unwrap().plan(&config(3, 300, 2)).unwrap();
+        assert!(plan.grasps.len() == 3, "{object}: {:?}", plan.diagnosis());
+        let checker = s.checker.as_ref().unwrap();
+        for g in &plan.grasps {
+            assert_eq!(g.grasp.len(), 2);
+            assert!(g.quality.lower > 0.0, "{object}: {:?}", g.quality);
+            assert!(s.measure(&g.grasp).is_force_closure());
+            for link in checker.report(&g.grasp, &g.configuration).unwrap() {
+                assert!(link.collision.is_none(), "{object}: {:?}", link.collision);
+            }
+            let point =
+                wrench::SphereEvaluator::new(grasp::Friction::new(0.5).unwrap(), s.reference, wrench::Method::Exact)
+                    .unwrap()
+                    .try_quality(&g.grasp)
+                    .unwrap();
+            assert!(matches!(point.quality, grasp::Quality::NotForceClosure(_)), "{object}: {point:?}");
+        }
+    }
 }
 
 #[test]

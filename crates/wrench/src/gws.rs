@@ -141,9 +141,7 @@ impl LinearizedGws {
     /// The linearised GWS with `m ≥ 3` edges per cone.
     pub fn new(gws: &GraspWrenchSpace, m: usize, convention: EdgeConvention) -> Result<Self, Error> {
         check_edges(m)?;
-        Ok(Self {
-            edges: gws.cones.iter().map(|k| k.edge_wrenches(&k.edges(m, convention))).collect(),
-        })
+        Ok(Self { edges: gws.cones.iter().map(|k| k.edge_wrenches(&k.edges(m, convention))).collect() })
     }
 
     /// Each contact's edge wrenches.
