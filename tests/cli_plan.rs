@@ -5,39 +5,44 @@ use cli::plan::{human_file, parse_duration};
 use planner::{PlanConfig, PlanFile, Setup, SetupOptions};
 use std::time::Duration;
 
+/// Both for point contacts (the DLR Hand II) and for soft fingers (the parallel jaw's
+/// pads, whose γ the plan records as the file's `torsion`).
 #[test]
 fn a_plan_feeds_straight_back_into_grasp_quality() {
     let root = tests::workspace_root();
     let object = root.join("objects/bottle.obj");
-    let setup = Setup::load(&root.join("hands/dlr_hand_ii"), &object, SetupOptions::default()).unwrap();
-    let plan = setup
-        .planner()
-        .unwrap()
-        .plan(&PlanConfig {
-            grasps: 2,
-            max_candidates: 3000,
-            time_limit: Duration::from_secs(600),
-            ..PlanConfig::default()
-        })
-        .unwrap();
-    assert!(!plan.grasps.is_empty(), "{:?}", plan.diagnosis());
-    let text = serde_json::to_string_pretty(&PlanFile::new(&setup, &plan, 1)).unwrap();
-    // `grasp quality --input plan.json --object objects/bottle.obj --tws ows`
-    let input = cli::QualityInput::parse(&text).unwrap();
-    let ctx = cli::ObjectContext::load(object.to_str().unwrap(), &cli::ObjectOptions::default()).unwrap();
-    let options = cli::QualityOptions { tws: cli::Tws::Ows, ..cli::QualityOptions::default() };
-    let lines = cli::evaluate_with_object(&input, &options, Some(&ctx)).unwrap();
-    assert_eq!(lines.len(), plan.grasps.len());
-    for (line, g) in lines.iter().zip(&plan.grasps) {
-        assert!(line.force_closure);
-        assert!((line.lower - g.quality.lower).abs() <= 1e-9 * g.quality.lower, "{line:?} vs {:?}", g.quality);
-        assert!((line.upper - g.quality.upper).abs() <= 1e-9 * g.quality.upper, "{line:?} vs {:?}", g.quality);
+    for (hand, torsion, first) in [("dlr_hand_ii", None, "thumb"), ("parallel_jaw", Some(0.002), "left")] {
+        let setup = Setup::load(&root.join("hands").join(hand), &object, SetupOptions::default()).unwrap();
+        let plan = setup
+            .planner()
+            .unwrap()
+            .plan(&PlanConfig {
+                grasps: 2,
+                max_candidates: 3000,
+                time_limit: Duration::from_secs(600),
+                ..PlanConfig::default()
+            })
+            .unwrap();
+        assert!(!plan.grasps.is_empty(), "{hand}: {:?}", plan.diagnosis());
+        let text = serde_json::to_string_pretty(&PlanFile::new(&setup, &plan, 1)).unwrap();
+        // `grasp quality --input plan.json --object objects/bottle.obj --tws ows`
+        let input = cli::QualityInput::parse(&text).unwrap();
+        assert_eq!(input.torsion, torsion, "{hand}");
+        let ctx = cli::ObjectContext::load(object.to_str().unwrap(), &cli::ObjectOptions::default()).unwrap();
+        let options = cli::QualityOptions { tws: cli::Tws::Ows, ..cli::QualityOptions::default() };
+        let lines = cli::evaluate_with_object(&input, &options, Some(&ctx)).unwrap();
+        assert_eq!(lines.len(), plan.grasps.len());
+        for (line, g) in lines.iter().zip(&plan.grasps) {
+            assert!(line.force_closure, "{hand}: {line:?}");
+            assert!((line.lower - g.quality.lower).abs() <= 1e-9 * g.quality.lower, "{line:?} vs {:?}", g.quality);
+            assert!((line.upper - g.quality.upper).abs() <= 1e-9 * g.quality.upper, "{line:?} vs {:?}", g.quality);
+        }
+        // The fingers are named.
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["grasps"][0]["contacts"][0]["finger"], first);
+        assert_eq!(v["grasps"][0]["quality"]["tws"], "ows");
+        assert_eq!(v["stages"][5]["name"], "ik");
     }
-    // The fingers are named.
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    assert_eq!(v["grasps"][0]["contacts"][0]["finger"], "thumb");
-    assert_eq!(v["grasps"][0]["quality"]["tws"], "ows");
-    assert_eq!(v["stages"][5]["name"], "ik");
 }
 
 #[test]
