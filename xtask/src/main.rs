@@ -36,7 +36,7 @@ const TASKS: &[(&str, &str)] = &[
     ("primitives [--check]", "write the procedural test objects to objects/*.obj (or check that they are current)"),
     ("q2-error [--grasps N] [--seed S]", "error of Q1(m) and Q2(m) against the exact Q, m = 4…64 (docs/benchmarks.md)"),
     (
-        "bench-quality [--grasps N] [--seed S]",
+        "bench-quality [--grasps N] [--seed S] [--torsion G]",
         "per-grasp time of exact, L∞ and L1 quality, k = 3, 4, 5 (docs/benchmarks.md)",
     ),
     (
@@ -112,8 +112,13 @@ fn sphere_grasp(rng: &mut ChaCha8Rng, k: usize) -> Grasp {
 }
 
 fn evaluator(method: Method) -> SphereEvaluator {
+    soft_evaluator(method, 0.0)
+}
+
+/// [`evaluator`] with soft fingers of torsional friction length `torsion` (m).
+fn soft_evaluator(method: Method, torsion: f64) -> SphereEvaluator {
     let r = TorqueReference::new([0.0; 3], RADIUS).expect("valid");
-    SphereEvaluator::new(Friction::new(MU).expect("valid"), r, method).expect("valid")
+    SphereEvaluator::new(Friction::soft(MU, torsion).expect("valid"), r, method).expect("valid")
 }
 
 fn fc_grasps(rng: &mut ChaCha8Rng, k: usize, n: usize, exact: &SphereEvaluator) -> Vec<(Grasp, f64)> {
@@ -178,14 +183,25 @@ fn q2_error(args: &[String]) -> Result<(), String> {
 fn bench_quality(args: &[String]) -> Result<(), String> {
     let n = option(args, "--grasps", 1000)? as usize;
     let seed = option(args, "--seed", 1)?;
+    // Soft fingers (m); two of them can be force closure, so k starts at 2.
+    let torsion = match args.iter().position(|a| a == "--torsion") {
+        None => 0.0,
+        Some(i) => args
+            .get(i + 1)
+            .and_then(|v| v.parse::<f64>().ok())
+            .filter(|g| g.is_finite() && *g >= 0.0)
+            .ok_or("--torsion needs a length in m, at least 0")?,
+    };
+    let soft = if torsion > 0.0 { format!(", soft fingers γ = {torsion} m") } else { String::new() };
     println!(
-        "Per-grasp wall time in µs over {n} random force-closure grasps per k on a sphere of radius {RADIUS} m, μ = {MU}, λ = {RADIUS} m, seed {seed}; one thread.\n"
+        "Per-grasp wall time in µs over {n} random force-closure grasps per k on a sphere of radius {RADIUS} m, μ = {MU}, λ = {RADIUS} m{soft}, seed {seed}; one thread.\n"
     );
     println!("| method | k | median µs | p90 µs | mean iterations | mean facets |");
     println!("|---|---|---|---|---|---|");
-    let exact = evaluator(Method::Exact);
+    let exact = soft_evaluator(Method::Exact, torsion);
     let conv = EdgeConvention::UnitNorm;
-    for k in [3, 4, 5] {
+    let ks: &[usize] = if torsion > 0.0 { &[2, 3, 4, 5] } else { &[3, 4, 5] };
+    for &k in ks {
         let mut rng = ChaCha8Rng::seed_from_u64(seed + k as u64);
         let grasps = fc_grasps(&mut rng, k, n, &exact);
         let runs = [
@@ -196,7 +212,8 @@ fn bench_quality(args: &[String]) -> Result<(), String> {
             ("L1 m = 8", Method::L1 { edges: 8, convention: conv }, Goal::Value, 1e-3),
         ];
         for (name, method, goal, rel_tol) in runs {
-            let eval = evaluator(method).with_config(QualityConfig { goal, rel_tol, ..QualityConfig::default() });
+            let config = QualityConfig { goal, rel_tol, ..QualityConfig::default() };
+            let eval = soft_evaluator(method, torsion).with_config(config);
             let mut times = Vec::with_capacity(n);
             let (mut iterations, mut facets) = (0usize, 0usize);
             for (g, _) in &grasps {

@@ -155,7 +155,22 @@ impl ContactCone {
         w
     }
 
-    /// Points of this contact's CWS for starting sets and linearisations: the wrench of
+    /// Points of this contact's CWS, one per force of a ring (e.g. [`Self::edges`]): the
+    /// wrench of each, and for a soft finger with its largest moment, `+(γ/λ)(f·a)` and
+    /// `−(γ/λ)(f·a)` in turn round the ring (the starting set of the exact algorithm).
+    pub fn ring_wrenches(&self, forces: &[Vector3<f64>]) -> Vec<Wrench> {
+        let a = self.axis.into_inner();
+        forces
+            .iter()
+            .enumerate()
+            .map(|(j, f)| {
+                let t = self.torsion * f.dot(&a);
+                self.soft_wrench(f, if j % 2 == 0 { t } else { -t })
+            })
+            .collect()
+    }
+
+    /// Points of this contact's CWS for linearisations: the wrench of
     /// each force, and for a soft finger the two with the largest moment either way,
     /// `±(γ/λ)(f·a)` (the soft cone's own edges when the forces are the cone's).
     pub fn edge_wrenches(&self, forces: &[Vector3<f64>]) -> Vec<Wrench> {
@@ -428,6 +443,12 @@ mod tests {
         let forces = point.edges(6, EdgeConvention::UnitNorm);
         let (p, s) = (point.edge_wrenches(&forces), soft.edge_wrenches(&forces));
         assert_eq!((p.len(), s.len()), (6, 12));
+        // The starting ring: one moment per edge, alternating; a point contact's own edges.
+        let ring = soft.ring_wrenches(&forces);
+        assert_eq!(point.ring_wrenches(&forces), p);
+        for (j, w) in ring.iter().enumerate() {
+            assert_eq!(*w, s[2 * j + j % 2], "{j}");
+        }
         for (j, f) in forces.iter().enumerate() {
             // The axis is −z: a moment ±0.2 f_n about it.
             let t = 0.2 * f.dot(&soft.axis);

@@ -104,10 +104,15 @@ impl GraspWrenchSpace {
     /// components are 10⁻⁶, each contact's four edges two nearly opposite pairs, and the
     /// starting hull thinner than the hull's tolerance along the normal forces, although
     /// the GWS (half balls) is not thin at all.
+    ///
+    /// A soft finger's edges take its largest moment about the axis alternately one way
+    /// and the other round the ring ([`ContactCone::ring_wrenches`]), four points per
+    /// contact as for a point contact: both moments on every edge (eight) started the
+    /// benchmark grasps on larger hulls and took 1.6× as long (`docs/benchmarks.md`).
     pub fn initial_wrenches(&self) -> Vec<Wrench> {
         self.cones
             .iter()
-            .flat_map(|k| k.edge_wrenches(&k.edges_within(crate::INITIAL_EDGES, MAX_INITIAL_ANGLE)))
+            .flat_map(|k| k.ring_wrenches(&k.edges_within(crate::INITIAL_EDGES, MAX_INITIAL_ANGLE)))
             .collect()
     }
 }
