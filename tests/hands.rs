@@ -19,6 +19,29 @@ fn bundled_hands_load_with_sidecars() {
     }
 }
 
+/// The bundled parallel jaw's soft pads are shown; the same sidecar with point contacts
+/// (no `torsion`) is warned about, since two point contacts can never hold an object.
+#[test]
+fn hand_info_shows_soft_pads_and_warns_of_two_point_contacts() {
+    let info = HandInfo::new(&LoadedHand::load(&hand_path("parallel_jaw")).unwrap());
+    assert_eq!(info.torsion, 0.002);
+    assert!(info.text().contains("soft fingertips: torsional friction 2.0 mm"), "{}", info.text());
+    let dir = std::env::temp_dir().join(format!("grasp-point-jaw-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bundled = tests::workspace_root().join("hands/parallel_jaw");
+    let text = std::fs::read_to_string(bundled.join("hand.toml")).unwrap();
+    let point: String = text.lines().filter(|l| !l.starts_with("torsion")).map(|l| format!("{l}\n")).collect();
+    let urdf = bundled.join("parallel_jaw.urdf");
+    std::fs::write(dir.join("hand.toml"), point.replace("\"parallel_jaw.urdf\"", &format!("{:?}", urdf.display().to_string())))
+        .unwrap();
+    let info = HandInfo::new(&LoadedHand::load(dir.to_str().unwrap()).unwrap());
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(info.torsion, 0.0);
+    assert!(!info.text().contains("soft fingertips"));
+    assert_eq!(info.warnings.len(), 1, "{:?}", info.warnings);
+    assert!(info.warnings[0].contains("two fingers with point contacts") && info.warnings[0].contains("torsion"));
+}
+
 #[test]
 fn joint_arguments() {
     let h = LoadedHand::load(&hand_path("barrett_bh8_like")).unwrap();

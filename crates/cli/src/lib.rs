@@ -854,8 +854,12 @@ pub struct HandInfo {
     /// where a sidecar's fingertip belongs.
     #[serde(default)]
     pub far_ends: Vec<(String, [f64; 3])>,
+    /// The sidecar's torsional friction length γ of soft fingertips, in m (0: point
+    /// contacts, and without a sidecar).
+    #[serde(default)]
+    pub torsion: f64,
     /// Problems worth knowing: missing meshes, zero-range joints, no sidecar, a fingertip
-    /// far from the end of its link's geometry.
+    /// far from the end of its link's geometry, two fingers with point contacts.
     pub warnings: Vec<String>,
 }
 
@@ -1162,6 +1166,14 @@ impl HandInfo {
                 ));
             }
         }
+        // Two point contacts lie on a line, about which they exert no torque.
+        if h.hand.as_ref().is_some_and(|x| x.fingers.len() == 2 && x.torsion == 0.0) {
+            warnings.push(
+                "two fingers with point contacts can never hold an object (nothing resists a twist about the line \
+                 between them): set `torsion` (m) in hand.toml, or pass --torsion, for soft pads"
+                    .into(),
+            );
+        }
         Self {
             name: h.hand.as_ref().map_or_else(|| m.name().to_string(), |x| x.name.clone()),
             links: m.links().len(),
@@ -1179,6 +1191,7 @@ impl HandInfo {
             }),
             leaf_links: m.leaf_links().into_iter().map(name_of).collect(),
             far_ends,
+            torsion: h.hand.as_ref().map_or(0.0, |x| x.torsion),
             warnings,
         }
     }
@@ -1197,6 +1210,12 @@ impl HandInfo {
         }
         for (f, l, thumb, force, tip) in &self.fingertips {
             s += &format!("  finger {f:10} tip {l}{} max {force} N, {tip}\n", if *thumb { " (thumb)" } else { "" });
+        }
+        if self.torsion > 0.0 {
+            s += &format!(
+                "  soft fingertips: torsional friction {:.1} mm (a moment of at most γ·f_n about each contact normal)\n",
+                self.torsion * 1e3
+            );
         }
         s += &format!("  leaf links: {}\n", self.leaf_links.join(", "));
         for (link, e) in &self.far_ends {
