@@ -32,8 +32,11 @@ fn hand_info_shows_soft_pads_and_warns_of_two_point_contacts() {
     let text = std::fs::read_to_string(bundled.join("hand.toml")).unwrap();
     let point: String = text.lines().filter(|l| !l.starts_with("torsion")).map(|l| format!("{l}\n")).collect();
     let urdf = bundled.join("parallel_jaw.urdf");
-    std::fs::write(dir.join("hand.toml"), point.replace("\"parallel_jaw.urdf\"", &format!("{:?}", urdf.display().to_string())))
-        .unwrap();
+    std::fs::write(
+        dir.join("hand.toml"),
+        point.replace("\"parallel_jaw.urdf\"", &format!("{:?}", urdf.display().to_string())),
+    )
+    .unwrap();
     let info = HandInfo::new(&LoadedHand::load(dir.to_str().unwrap()).unwrap());
     std::fs::remove_dir_all(&dir).ok();
     assert_eq!(info.torsion, 0.0);

@@ -1606,6 +1606,33 @@ fn two_soft_fingers_hold_what_two_point_contacts_cannot() {
     }
 }
 
+/// Closed forms for the pinch of two soft fingers 60 mm apart along z. Nothing but the
+/// pads' torsion can twist the object about z (the contact forces act on that axis), so
+/// the pinch resists a task torque of 1 N·m about z up to the scale `2γ` exactly, and not
+/// at all with point contacts. For small γ the sphere's Q is just below the twist's
+/// support 2γ/λ: the other directions' supports are near 1 N (a push across the axis can
+/// use `2 sin(atan μ) = 0.89` N).
+#[test]
+fn a_soft_pinch_twists_by_its_torsion_alone() {
+    let grasp = pinch(0.03);
+    let twist = [Wrench::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0 / RADIUS)];
+    let config = QualityConfig::default();
+    let point = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
+    let q = task_quality_of(&point, Method::Exact, &twist, &config).unwrap();
+    assert!(q.unresisted.is_some() && q.bounds.upper <= 1e-9, "{q:?}");
+    for gamma in [0.0005, 0.001, 0.005] {
+        let gws = GraspWrenchSpace::new(&grasp, Friction::soft(0.5, gamma).unwrap(), &reference());
+        let t = task_quality_of(&gws, Method::Exact, &twist, &config).unwrap().bounds;
+        assert!(t.lower <= 2.0 * gamma * (1.0 + 1e-9) && t.upper >= 2.0 * gamma * (1.0 - 1e-9), "γ {gamma}: {t:?}");
+        assert!(t.upper - t.lower <= 1e-3 * t.upper, "γ {gamma}: {t:?}");
+        let b = exact(&grasp, Friction::soft(0.5, gamma).unwrap(), reference()).quality.bounds();
+        let q = 2.0 * gamma / RADIUS;
+        // The twist's support bounds Q; directions a little off it, mixing in a push or a
+        // turn, reach slightly less (5·10⁻⁵ relative at γ = 0.5 mm), not much less.
+        assert!(b.upper <= q * (1.0 + 1e-9) && b.lower >= 0.99 * q, "γ {gamma}: {b:?} against {q}");
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 12, rng_seed: proptest::test_runner::RngSeed::Fixed(24), ..ProptestConfig::default() })]
 
