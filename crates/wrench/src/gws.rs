@@ -83,7 +83,7 @@ impl GraspWrenchSpace {
         }
         // A soft finger's moment over λ is a lever of its own (a small one is only a
         // small contribution).
-        match self.cones.iter().position(|c| !(c.torsion() <= MAX_LEVER_RATIO)) {
+        match self.cones.iter().position(|c| c.torsion() > MAX_LEVER_RATIO) {
             Some(contact) => Err(Error::TorsionRatio { contact, ratio: self.cones[contact].torsion() }),
             None => Ok(()),
         }
