@@ -135,6 +135,61 @@ fn a_drafted_sidecar_finds_the_dlr_thumb_and_fingertips() {
     assert!(hand.constraints.max_contact_distance > 0.1);
 }
 
+/// A two-finger URDF is drafted as a parallel jaw: two pads on the fingers' inner
+/// faces, facing each other as the hand-written sidecar's do, soft (`DRAFT_TORSION`),
+/// closing on any thickness; the draft plans on the cube. A bar that moves with the left
+/// finger (a mimic joint along the same axis, as a four-bar's inner knuckle moves with
+/// its finger) is a linkage bar pinned to that finger, not a third finger.
+#[test]
+fn a_drafted_two_finger_sidecar_is_a_soft_parallel_jaw() {
+    let root = tests::workspace_root();
+    let urdf = root.join("hands/parallel_jaw/parallel_jaw.urdf");
+    let written = hand_kinematics::Hand::load(root.join("hands/parallel_jaw/hand.toml")).unwrap();
+    let text = std::fs::read_to_string(&urdf).unwrap();
+    let bar = r#"  <joint name="bar_slide" type="prismatic">
+    <parent link="base"/>
+    <child link="bar"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="0" upper="0.04" effort="30" velocity="1"/>
+    <mimic joint="left_slide" multiplier="1" offset="0"/>
+  </joint>
+  <link name="bar">
+    <collision>
+      <origin xyz="0 0.015 0.01" rpy="0 0 0"/>
+      <geometry><box size="0.004 0.01 0.02"/></geometry>
+    </collision>
+  </link>
+</robot>"#;
+    for (tag, urdf_text) in [("plain", text.clone()), ("bar", text.replace("</robot>", bar))] {
+        let model = hand_kinematics::HandModel::from_urdf_str(&urdf_text, urdf.parent().unwrap()).unwrap();
+        let draft = cli::draft_sidecar(&model, "parallel_jaw.urdf").unwrap();
+        assert_eq!(draft.contains("Not fingers: bar"), tag == "bar", "{draft}");
+        let dir = write_sidecar(&format!("draft-jaw-{tag}"), &draft, &urdf);
+        let hand = hand_kinematics::Hand::load(dir.join("hand.toml")).unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        assert_eq!(hand.fingers.len(), 2, "{tag}");
+        assert_eq!(hand.torsion, cli::DRAFT_TORSION);
+        assert_eq!(hand.constraints.min_contact_distance, 0.0);
+        for f in &hand.fingers {
+            let w = written.fingers.iter().find(|w| w.spec.tip_link == f.spec.tip_link).unwrap();
+            let hand_kinematics::Tip::Pad { point, .. } = f.spec.tip else { panic!("{:?}", f.spec.tip) };
+            assert!((f.direction().unwrap() - w.direction().unwrap()).norm() < 1e-3, "{:?}", f.spec.tip);
+            // On the finger's inner face (the hand-written pad's plane), near its end.
+            assert!((point[1] - w.tip_point().y).abs() < 1e-9, "{point:?}");
+            assert!(point[2] > 0.0 && point[2] < 0.01, "{point:?}");
+        }
+    }
+    // The plain draft plans on the cube.
+    let model = hand_kinematics::HandModel::from_urdf_file(&urdf).unwrap();
+    let dir = write_sidecar("draft-jaw-plan", &cli::draft_sidecar(&model, "parallel_jaw.urdf").unwrap(), &urdf);
+    let setup = planner::Setup::load(&dir, &root.join("objects/cube.obj"), planner::SetupOptions::default()).unwrap();
+    let config = planner::PlanConfig { grasps: 1, max_candidates: 200, ..planner::PlanConfig::default() };
+    let plan = setup.planner().unwrap().plan(&config).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(plan.diagnosis().is_none(), "{:?}", plan.diagnosis());
+}
+
 #[test]
 fn a_urdf_without_fingers_gets_no_draft() {
     let urdf = r#"<robot name="block"><link name="base"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link></robot>"#;

@@ -183,27 +183,44 @@ fn real_hands_plan_on_real_objects_or_say_why_not() {
 }
 
 /// The sidecars that `grasp hand sidecar` drafts from the real URDFs alone: the right
-/// thumb, tips that `hand info` does not flag, and grasps on real objects standing on a
-/// table (`Table::Base`) within the candidate budget, every link above it.
+/// thumb (for the jaws, the two pad links as the only fingers: the Robotiq's inner
+/// knuckles are linkage bars, and the pads soft), tips that `hand info` does not flag, and
+/// grasps on real objects standing on a table (`Table::Base`) within the candidate budget,
+/// every link above it.
 #[test]
 fn drafted_sidecars_plan_on_real_objects() {
     let Some(data) = tests::shared_data("") else { return };
-    for hand in HANDS.iter().filter(|h| h.grasps) {
-        let urdf = data.join("hands").join(hand.folder).join(hand.urdf);
+    let multi = HANDS.iter().filter(|h| h.grasps).map(|h| (h.folder, h.urdf, h.tips.to_vec(), false));
+    let jaws = JAWS.iter().map(|j| (j.folder, j.urdf, j.pads.iter().map(|p| p.0).collect::<Vec<_>>(), true));
+    for (folder, urdf_name, tips, jaw) in multi.chain(jaws) {
+        let urdf = data.join("hands").join(folder).join(urdf_name);
         let model = hand_kinematics::HandModel::from_urdf_file(&urdf).unwrap();
-        let draft = cli::draft_sidecar(&model, hand.urdf).unwrap();
-        let dir = std::env::temp_dir().join(format!("grasp-draft-{}-{}", std::process::id(), hand.folder));
+        let draft = cli::draft_sidecar(&model, urdf_name).unwrap();
+        let dir = std::env::temp_dir().join(format!("grasp-draft-{}-{}", std::process::id(), folder));
         std::fs::create_dir_all(&dir).unwrap();
-        let text =
-            draft.replace(&format!("urdf = {:?}", hand.urdf), &format!("urdf = {:?}", urdf.display().to_string()));
+        let text = draft.replace(&format!("urdf = {urdf_name:?}"), &format!("urdf = {:?}", urdf.display().to_string()));
         std::fs::write(dir.join("hand.toml"), text).unwrap();
         let loaded = cli::LoadedHand::load(dir.to_str().unwrap()).unwrap();
         let sidecar = loaded.hand.as_ref().unwrap();
-        let thumb: Vec<&str> =
-            sidecar.fingers.iter().filter(|f| f.spec.thumb).map(|f| f.spec.tip_link.as_str()).collect();
-        assert_eq!(thumb, [hand.tips[0]], "{}", hand.folder);
+        let links: Vec<&str> = sidecar.fingers.iter().map(|f| f.spec.tip_link.as_str()).collect();
+        if jaw {
+            let mut sorted = links.clone();
+            sorted.sort();
+            assert_eq!(sorted, tips, "{folder}");
+            assert_eq!(sidecar.torsion, cli::DRAFT_TORSION, "{folder}");
+            // The pads face each other.
+            let poses = sidecar.model.forward(&vec![0.0; sidecar.model.n_dofs()]).unwrap();
+            let facing: Vec<nalgebra::Vector3<f64>> =
+                sidecar.fingers.iter().map(|f| poses[f.link].rotation * f.direction().expect("a pad")).collect();
+            assert!(facing[0].dot(&facing[1]) < -0.99, "{folder}: {facing:?}");
+        } else {
+            let thumb: Vec<&str> =
+                sidecar.fingers.iter().filter(|f| f.spec.thumb).map(|f| f.spec.tip_link.as_str()).collect();
+            assert_eq!(thumb, [tips[0]], "{folder}");
+            assert_eq!(sidecar.torsion, 0.0, "{folder}");
+        }
         let info = cli::HandInfo::new(&loaded);
-        assert!(info.warnings.is_empty(), "{}: {:?}", hand.folder, info.warnings);
+        assert!(info.warnings.is_empty(), "{folder}: {:?}", info.warnings);
         for object in ["ycb_006_mustard_bottle.obj", "ycb_011_banana.obj"] {
             let options = SetupOptions { table: planner::Table::Base, ..SetupOptions::default() };
             let setup = Setup::load(&dir, &data.join("objects").join(object), options).unwrap();
@@ -214,9 +231,9 @@ fn drafted_sidecars_plan_on_real_objects() {
                 ..PlanConfig::default()
             };
             let plan = setup.planner().unwrap().plan(&config).unwrap();
-            assert!(plan.diagnosis().is_none(), "{} / {object}: {:?}", hand.folder, plan.diagnosis());
+            assert!(plan.diagnosis().is_none(), "{folder} / {object}: {:?}", plan.diagnosis());
             let g = &plan.grasps[0];
-            println!("drafted {} / {object} on a table: first grasp at candidate {}", hand.folder, g.candidate);
+            println!("drafted {folder} / {object} on a table: first grasp at candidate {}", g.candidate);
             // Every link above the table: each posed collision shape's vertices or
             // primitive extremes (the links' geometry as `hand info` samples it).
             let table = setup.mesh.bounding_box().0.z;
@@ -228,7 +245,7 @@ fn drafted_sidecars_plan_on_real_objects() {
                         .iter()
                         .map(|p| (g.configuration.object_from_palm * poses[l] * p).z)
                         .fold(f64::INFINITY, f64::min);
-                    assert!(lowest >= table - 5e-4 - 1e-9, "{} / {object}: {} at {lowest} m", hand.folder, link.name);
+                    assert!(lowest >= table - 5e-4 - 1e-9, "{folder} / {object}: {} at {lowest} m", link.name);
                 }
             }
         }

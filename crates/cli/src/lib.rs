@@ -957,6 +957,18 @@ pub const TIP_SECTION: f64 = 0.015;
 /// The range [`draft_sidecar`] keeps a fingertip sphere's radius within, in m.
 pub const TIP_RADIUS_RANGE: (f64, f64) = (0.003, 0.015);
 
+/// How far a leaf link's far end may wander, over random configurations, in the frame
+/// of a link on another finger's way to the root for [`draft_sidecar`] to take the leaf
+/// for a linkage bar pinned there, in m. A Robotiq 2F-85's inner knuckles wander 2.4 mm
+/// in their inner fingers' frames (the far end is a little off the pin); the nearest any
+/// finger of the Barrett BH282, Schunk SDH, Allegro, Franka or bundled hands comes is
+/// 20 mm.
+pub const LINKAGE_SPREAD: f64 = 0.005;
+
+/// The torsional friction length a drafted two-finger (parallel-jaw) sidecar gives its
+/// pads, in m: (2/3)·μ·a for a 6 mm contact patch at μ = 0.5, the bundled parallel jaw's.
+pub const DRAFT_TORSION: f64 = 0.002;
+
 /// A draft `hand.toml` for a bare URDF (`urdf` is the path written into it), as TOML
 /// text with comments. Every leaf link with a movable joint on its way to the root is a
 /// finger, with a spherical tip at the finger's end: the point of its collision geometry
@@ -968,7 +980,16 @@ pub const TIP_RADIUS_RANGE: (f64, f64) = (0.003, 0.015);
 /// are (a Barrett's or an SDH's spread), and otherwise the finger whose tip lies farthest
 /// from the other tips' centroid on average over 256 random configurations. Fingertip forces are 10 N; the contact
 /// distances run from the largest tip diameter to the largest tip distance over 256
-/// random configurations. A starting point to check (`grasp hand info`, `grasp hand fk`),
+/// random configurations.
+///
+/// A leaf link whose far end stays within [`LINKAGE_SPREAD`] of one place in the frame
+/// of a link on another finger's way to the root is a bar of a closed linkage that the
+/// URDF left open (a Robotiq's inner knuckle, pinned to its inner finger), not a finger.
+/// A hand left with two fingers is taken for a parallel-jaw gripper: each tip is a pad
+/// facing the other finger (the mean direction to the other tip over the
+/// configurations, in the tip link's frame), on its geometry's inner face at the end
+/// section, with soft fingers of torsional friction [`DRAFT_TORSION`] and contact
+/// distances from 0. A starting point to check (`grasp hand info`, `grasp hand fk`),
 /// not a verified model.
 pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<String, HandError> {
     use hand_kinematics::JointKind;
@@ -980,8 +1001,9 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
             None => return false,
         }
     };
-    // (link, tip centre in its frame, radius).
-    let mut tips: Vec<(usize, Point3<f64>, f64)> = Vec::new();
+    // (link, tip centre in its frame, radius, far end in its frame, the end section's
+    // points).
+    let mut tips: Vec<(usize, Point3<f64>, f64, Point3<f64>, Vec<Point3<f64>>)> = Vec::new();
     for l in model.leaf_links().into_iter().filter(|&l| movable_above(l)) {
         let (points, joint) = finger_geometry(model, l);
         let Some(end) = points.iter().copied().max_by(|a, b| (a - joint).norm().total_cmp(&(b - joint).norm())) else {
@@ -1018,22 +1040,78 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
         let (mid1, mid2) = (0.5 * (r1.0 + r1.1), 0.5 * (r2.0 + r2.1));
         let across_centre = (e1 * c + e2 * s) * mid1 + (e2 * c - e1 * s) * mid2;
         let along = (end - joint).dot(&axis) - radius;
-        tips.push((l, joint + axis * along + across_centre, radius));
+        let section = points.iter().copied().filter(|p| (end - *p).dot(&axis) <= TIP_SECTION).collect();
+        tips.push((l, joint + axis * along + across_centre, radius, end, section));
     }
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x7369_6465);
+    let configurations: Vec<Vec<nalgebra::Isometry3<f64>>> =
+        (0..256).filter_map(|_| model.forward(&model.random_configuration(&mut rng)).ok()).collect();
+    // Linkage bars: a leaf whose far end is pinned in another finger's link.
+    let ancestors = |mut l: usize| {
+        let mut up = vec![l];
+        while let Some(j) = model.links()[l].parent_joint {
+            l = model.joints()[j].parent;
+            up.push(l);
+        }
+        up
+    };
+    let paths: Vec<Vec<usize>> = tips.iter().map(|t| ancestors(t.0)).collect();
+    let pinned = |i: usize, k: usize| {
+        let (l, end) = (tips[i].0, tips[i].3);
+        paths[k].iter().filter(|m| !paths[i].contains(m)).any(|&m| {
+            let seen: Vec<Point3<f64>> = configurations.iter().map(|p| p[m].inverse() * (p[l] * end)).collect();
+            let mean = seen.iter().map(|p| p.coords).sum::<Vector3<f64>>() / seen.len().max(1) as f64;
+            !seen.is_empty() && seen.iter().all(|p| (p.coords - mean).norm() <= LINKAGE_SPREAD)
+        })
+    };
+    // Farthest-reaching leaves first (a bar is shorter than the finger it is pinned to,
+    // and two leaves that move as one would otherwise each be pinned to the other).
+    let reach = |i: usize| {
+        configurations.iter().map(|p| (p[tips[i].0] * tips[i].3).coords.norm()).sum::<f64>()
+            / configurations.len().max(1) as f64
+    };
+    let mut order: Vec<usize> = (0..tips.len()).collect();
+    order.sort_by(|&a, &b| reach(b).total_cmp(&reach(a)));
+    let mut bars = vec![false; tips.len()];
+    for (n, &i) in order.iter().enumerate() {
+        bars[i] = order[..n].iter().any(|&k| !bars[k] && pinned(i, k));
+    }
+    let names: Vec<&str> =
+        tips.iter().zip(&bars).filter(|(_, b)| **b).map(|(t, _)| model.links()[t.0].name.as_str()).collect();
+    let mut kept = bars.iter();
+    tips.retain(|_| !kept.next().is_some_and(|&b| b));
     if tips.is_empty() {
         return Err(HandError::NoFingers { robot: model.name().to_string() });
     }
-    let at = |poses: &[nalgebra::Isometry3<f64>], (l, c, _): &(usize, Point3<f64>, f64)| poses[*l] * c;
+    let at = |poses: &[nalgebra::Isometry3<f64>], t: &(usize, Point3<f64>, f64, Point3<f64>, Vec<Point3<f64>>)| {
+        poses[t.0] * t.1
+    };
+    // A parallel jaw: each pad faces the other tip, on its section's inner face.
+    let jaw = tips.len() == 2;
+    let pads: Vec<(Point3<f64>, Vector3<f64>)> = if jaw {
+        (0..2)
+            .map(|i| {
+                let (me, other) = (&tips[i], &tips[1 - i]);
+                let toward: Vector3<f64> = configurations
+                    .iter()
+                    .filter_map(|p| ((p[me.0].inverse() * at(p, other)) - me.1).try_normalize(1e-9))
+                    .sum();
+                let d = toward.try_normalize(1e-9).unwrap_or_else(Vector3::x);
+                let face = me.4.iter().map(|p| p.coords.dot(&d)).fold(f64::NEG_INFINITY, f64::max);
+                let face = if face.is_finite() { face } else { me.1.coords.dot(&d) };
+                (me.1 + d * (face - me.1.coords.dot(&d)), d)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     // Over random configurations: the largest tip distance, and each tip's mean distance
     // from the other tips' centroid.
-    use rand::SeedableRng;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x7369_6465);
     let mut span = 0.0f64;
     let mut apart = vec![0.0f64; tips.len()];
-    for _ in 0..256 {
-        let q = model.random_configuration(&mut rng);
-        let Ok(poses) = model.forward(&q) else { continue };
-        let c: Vec<Point3<f64>> = tips.iter().map(|t| at(&poses, t)).collect();
+    for poses in &configurations {
+        let c: Vec<Point3<f64>> = tips.iter().map(|t| at(poses, t)).collect();
         let sum: Vector3<f64> = c.iter().map(|p| p.coords).sum();
         for (i, a) in c.iter().enumerate() {
             for b in &c[i + 1..] {
@@ -1065,31 +1143,62 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
     let mm = |v: f64| v * 1e3;
     let mut t = format!(
         "# Draft sidecar for {urdf}, written by `grasp hand sidecar`: check every value.\n\
-         # Each finger is a leaf link with a movable joint above it; its tip is a sphere at\n\
-         # the end of the link's collision geometry. The thumb is the one finger no mimic\n\
-         # joint couples to another, or else the one whose tip lies apart from the others.\n\
+         # Each finger is a leaf link with a movable joint above it (but for linkage bars\n\
+         # pinned to another finger); its tip is a sphere at the end of the link's collision\n\
+         # geometry, or with two fingers a pad on its inner face. The thumb is the one finger\n\
+         # no mimic joint couples to another, or else the one whose tip lies apart.\n\
          name = {:?}\nurdf = {urdf:?}\n",
         model.name()
     );
-    for (k, (l, c, r)) in tips.iter().enumerate() {
-        let name = &model.links()[*l].name;
+    if !names.is_empty() {
+        t += &format!("# Not fingers: {}, pinned to another finger's link (a closed linkage).\n", names.join(", "));
+    }
+    if jaw {
         t += &format!(
-            "\n[[fingers]]\nname = {name:?}\ntip_link = {name:?}\nthumb = {}\nmax_force = 10.0   # N\n\
-             # the sphere's centre {:.1} mm from the end of the link's geometry, in the link frame (m)\n\
-             tip = {{ kind = \"sphere\", center = [{:.4}, {:.4}, {:.4}], radius = {:.4} }}\n",
-            k == thumb,
-            mm(*r),
-            c.x,
-            c.y,
-            c.z,
-            r
+            "# Two fingers: a parallel jaw, which point contacts can never make hold an object;\n\
+             # soft pads resist a twist about their normals of up to torsion × normal force (m).\n\
+             torsion = {DRAFT_TORSION}\n"
         );
     }
+    for (k, (l, c, r, _, _)) in tips.iter().enumerate() {
+        let name = &model.links()[*l].name;
+        t += &format!(
+            "\n[[fingers]]\nname = {name:?}\ntip_link = {name:?}\nthumb = {}\nmax_force = 10.0   # N\n",
+            k == thumb
+        );
+        t += &match pads.get(k) {
+            Some((p, n)) => format!(
+                "# the pad on the inner face of the link's last {:.0} mm, facing the other finger (m)\n\
+                 tip = {{ kind = \"pad\", point = [{:.4}, {:.4}, {:.4}], normal = [{:.3}, {:.3}, {:.3}], radius = {:.4} }}\n",
+                mm(TIP_SECTION),
+                p.x,
+                p.y,
+                p.z,
+                n.x,
+                n.y,
+                n.z,
+                r
+            ),
+            None => format!(
+                "# the sphere's centre {:.1} mm from the end of the link's geometry, in the link frame (m)\n\
+                 tip = {{ kind = \"sphere\", center = [{:.4}, {:.4}, {:.4}], radius = {:.4} }}\n",
+                mm(*r),
+                c.x,
+                c.y,
+                c.z,
+                r
+            ),
+        };
+    }
+    let (least, why) = if jaw {
+        (0.0, "pads close on any thickness")
+    } else {
+        (2.0 * widest, "the widest tip's diameter (two tips side by side)")
+    };
     t += &format!(
         "\n[constraints]\n\
-         min_contact_distance = {:.4}   # m: the widest tip's diameter (two tips side by side)\n\
+         min_contact_distance = {least:.4}   # m: {why}\n\
          max_contact_distance = {:.4}   # m: the largest tip distance over 256 random configurations\n",
-        2.0 * widest,
         span
     );
     Ok(t)
