@@ -969,6 +969,18 @@ pub const LINKAGE_SPREAD: f64 = 0.005;
 /// pads, in m: (2/3)·μ·a for a 6 mm contact patch at μ = 0.5, the bundled parallel jaw's.
 pub const DRAFT_TORSION: f64 = 0.002;
 
+/// A fingertip as [`draft_sidecar`] finds it, in its link's frame (m).
+struct DraftTip {
+    link: usize,
+    /// The sphere's centre.
+    centre: nalgebra::Point3<f64>,
+    radius: f64,
+    /// The far end of the finger's geometry.
+    end: nalgebra::Point3<f64>,
+    /// The geometry's points within [`TIP_SECTION`] of the end.
+    section: Vec<nalgebra::Point3<f64>>,
+}
+
 /// A draft `hand.toml` for a bare URDF (`urdf` is the path written into it), as TOML
 /// text with comments. Every leaf link with a movable joint on its way to the root is a
 /// finger, with a spherical tip at the finger's end: the point of its collision geometry
@@ -1001,9 +1013,7 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
             None => return false,
         }
     };
-    // (link, tip centre in its frame, radius, far end in its frame, the end section's
-    // points).
-    let mut tips: Vec<(usize, Point3<f64>, f64, Point3<f64>, Vec<Point3<f64>>)> = Vec::new();
+    let mut tips: Vec<DraftTip> = Vec::new();
     for l in model.leaf_links().into_iter().filter(|&l| movable_above(l)) {
         let (points, joint) = finger_geometry(model, l);
         let Some(end) = points.iter().copied().max_by(|a, b| (a - joint).norm().total_cmp(&(b - joint).norm())) else {
@@ -1041,7 +1051,7 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
         let across_centre = (e1 * c + e2 * s) * mid1 + (e2 * c - e1 * s) * mid2;
         let along = (end - joint).dot(&axis) - radius;
         let section = points.iter().copied().filter(|p| (end - *p).dot(&axis) <= TIP_SECTION).collect();
-        tips.push((l, joint + axis * along + across_centre, radius, end, section));
+        tips.push(DraftTip { link: l, centre: joint + axis * along + across_centre, radius, end, section });
     }
     use rand::SeedableRng;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x7369_6465);
@@ -1056,9 +1066,9 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
         }
         up
     };
-    let paths: Vec<Vec<usize>> = tips.iter().map(|t| ancestors(t.0)).collect();
+    let paths: Vec<Vec<usize>> = tips.iter().map(|t| ancestors(t.link)).collect();
     let pinned = |i: usize, k: usize| {
-        let (l, end) = (tips[i].0, tips[i].3);
+        let (l, end) = (tips[i].link, tips[i].end);
         paths[k].iter().filter(|m| !paths[i].contains(m)).any(|&m| {
             let seen: Vec<Point3<f64>> = configurations.iter().map(|p| p[m].inverse() * (p[l] * end)).collect();
             let mean = seen.iter().map(|p| p.coords).sum::<Vector3<f64>>() / seen.len().max(1) as f64;
@@ -1068,7 +1078,7 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
     // Farthest-reaching leaves first (a bar is shorter than the finger it is pinned to,
     // and two leaves that move as one would otherwise each be pinned to the other).
     let reach = |i: usize| {
-        configurations.iter().map(|p| (p[tips[i].0] * tips[i].3).coords.norm()).sum::<f64>()
+        configurations.iter().map(|p| (p[tips[i].link] * tips[i].end).coords.norm()).sum::<f64>()
             / configurations.len().max(1) as f64
     };
     let mut order: Vec<usize> = (0..tips.len()).collect();
@@ -1078,15 +1088,13 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
         bars[i] = order[..n].iter().any(|&k| !bars[k] && pinned(i, k));
     }
     let names: Vec<&str> =
-        tips.iter().zip(&bars).filter(|(_, b)| **b).map(|(t, _)| model.links()[t.0].name.as_str()).collect();
+        tips.iter().zip(&bars).filter(|(_, b)| **b).map(|(t, _)| model.links()[t.link].name.as_str()).collect();
     let mut kept = bars.iter();
     tips.retain(|_| !kept.next().is_some_and(|&b| b));
     if tips.is_empty() {
         return Err(HandError::NoFingers { robot: model.name().to_string() });
     }
-    let at = |poses: &[nalgebra::Isometry3<f64>], t: &(usize, Point3<f64>, f64, Point3<f64>, Vec<Point3<f64>>)| {
-        poses[t.0] * t.1
-    };
+    let at = |poses: &[nalgebra::Isometry3<f64>], t: &DraftTip| poses[t.link] * t.centre;
     // A parallel jaw: each pad faces the other tip, on its section's inner face.
     let jaw = tips.len() == 2;
     let pads: Vec<(Point3<f64>, Vector3<f64>)> = if jaw {
@@ -1095,12 +1103,12 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
                 let (me, other) = (&tips[i], &tips[1 - i]);
                 let toward: Vector3<f64> = configurations
                     .iter()
-                    .filter_map(|p| ((p[me.0].inverse() * at(p, other)) - me.1).try_normalize(1e-9))
+                    .filter_map(|p| ((p[me.link].inverse() * at(p, other)) - me.centre).try_normalize(1e-9))
                     .sum();
                 let d = toward.try_normalize(1e-9).unwrap_or_else(Vector3::x);
-                let face = me.4.iter().map(|p| p.coords.dot(&d)).fold(f64::NEG_INFINITY, f64::max);
-                let face = if face.is_finite() { face } else { me.1.coords.dot(&d) };
-                (me.1 + d * (face - me.1.coords.dot(&d)), d)
+                let face = me.section.iter().map(|p| p.coords.dot(&d)).fold(f64::NEG_INFINITY, f64::max);
+                let face = if face.is_finite() { face } else { me.centre.coords.dot(&d) };
+                (me.centre + d * (face - me.centre.coords.dot(&d)), d)
             })
             .collect()
     } else {
@@ -1125,7 +1133,7 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
     // A hand whose fingers but one are coupled to another finger (a Barrett's or an SDH's
     // spread, one joint mimicking one on another finger's chain) has that one as its
     // thumb; otherwise the tip that lies apart is.
-    let chains: Vec<Vec<usize>> = tips.iter().map(|t| model.joints_above(t.0)).collect();
+    let chains: Vec<Vec<usize>> = tips.iter().map(|t| model.joints_above(t.link)).collect();
     let leader = |j: usize| model.joints()[j].mimic.map_or(j, |m| m.joint);
     let own = |x: usize, y: usize| -> Vec<usize> {
         chains[x].iter().copied().filter(|j| !chains[y].contains(j)).map(leader).collect()
@@ -1139,7 +1147,7 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
         [one] if tips.len() >= 3 => one,
         _ => (0..tips.len()).max_by(|&a, &b| apart[a].total_cmp(&apart[b])).unwrap_or(0),
     };
-    let widest = tips.iter().map(|t| t.2).fold(0.0, f64::max);
+    let widest = tips.iter().map(|t| t.radius).fold(0.0, f64::max);
     let mm = |v: f64| v * 1e3;
     let mut t = format!(
         "# Draft sidecar for {urdf}, written by `grasp hand sidecar`: check every value.\n\
@@ -1160,7 +1168,7 @@ pub fn draft_sidecar(model: &hand_kinematics::HandModel, urdf: &str) -> Result<S
              torsion = {DRAFT_TORSION}\n"
         );
     }
-    for (k, (l, c, r, _, _)) in tips.iter().enumerate() {
+    for (k, DraftTip { link: l, centre: c, radius: r, .. }) in tips.iter().enumerate() {
         let name = &model.links()[*l].name;
         t += &format!(
             "\n[[fingers]]\nname = {name:?}\ntip_link = {name:?}\nthumb = {}\nmax_force = 10.0   # N\n",
