@@ -82,6 +82,12 @@ const BUDGET_WITHOUT_GRASPS: u64 = 60;
 /// Candidates for a parallel jaw on an object wider than its opening every way.
 const BUDGET_OVERSIZE: u64 = 3000;
 
+/// Plan to the first grasp within `budget` candidates: a budget, not a time limit, so
+/// that the outcome does not depend on the machine (the time limit is only a guard).
+fn first_grasp_within(budget: u64) -> PlanConfig {
+    PlanConfig { grasps: 1, time_limit: Duration::from_secs(300), max_candidates: budget, ..PlanConfig::default() }
+}
+
 fn sidecar(dir: &std::path::Path, hand: &RealHand) -> std::path::PathBuf {
     let out = std::env::temp_dir().join(format!("grasp-shared-{}-{}", std::process::id(), hand.folder));
     std::fs::create_dir_all(&out).unwrap();
@@ -143,14 +149,7 @@ fn real_hands_plan_on_real_objects_or_say_why_not() {
                 }
                 Err(e) => panic!("{folder} / {object}: {e}"),
             };
-            // A candidate budget, not a time limit, so that the outcome does not depend
-            // on the machine; the time limit is only a guard.
-            let config = PlanConfig {
-                grasps: 1,
-                time_limit: Duration::from_secs(300),
-                max_candidates: if hand.grasps { BUDGET } else { BUDGET_WITHOUT_GRASPS },
-                ..PlanConfig::default()
-            };
+            let config = first_grasp_within(if hand.grasps { BUDGET } else { BUDGET_WITHOUT_GRASPS });
             let plan = setup.planner().unwrap().plan(&config).unwrap();
             match (plan.diagnosis(), hand.grasps) {
                 (Some(why), false) => {
@@ -224,12 +223,7 @@ fn drafted_sidecars_plan_on_real_objects() {
         for object in ["ycb_006_mustard_bottle.obj", "ycb_011_banana.obj"] {
             let options = SetupOptions { table: planner::Table::Base, ..SetupOptions::default() };
             let setup = Setup::load(&dir, &data.join("objects").join(object), options).unwrap();
-            let config = PlanConfig {
-                grasps: 1,
-                time_limit: Duration::from_secs(300),
-                max_candidates: BUDGET,
-                ..PlanConfig::default()
-            };
+            let config = first_grasp_within(BUDGET);
             let plan = setup.planner().unwrap().plan(&config).unwrap();
             assert!(plan.diagnosis().is_none(), "{folder} / {object}: {:?}", plan.diagnosis());
             let g = &plan.grasps[0];
@@ -339,12 +333,7 @@ fn real_parallel_jaws_grasp_with_soft_pads() {
             let (lo, hi) = setup.mesh.bounding_box();
             let narrowest = (hi - lo).min();
             let budget = if narrowest > jaw.opening { BUDGET_OVERSIZE } else { BUDGET };
-            let config = PlanConfig {
-                grasps: 1,
-                time_limit: Duration::from_secs(300),
-                max_candidates: budget,
-                ..PlanConfig::default()
-            };
+            let config = first_grasp_within(budget);
             let plan = setup.planner().unwrap().plan(&config).unwrap();
             assert!(plan.diagnosis().is_none(), "{} / {object}: {:?}", jaw.folder, plan.diagnosis());
             let g = &plan.grasps[0];

@@ -87,6 +87,27 @@ fn sampled_upper(gws: &GraspWrenchSpace, rng: &mut ChaCha8Rng, samples: usize) -
     overall
 }
 
+/// Certified bounds `b` of `gws`'s Q against the two independent references: a dense
+/// full DGWS_Q2 hull with `edges` unit-norm edges (inside the exact GWS) from below, and
+/// `samples` sampled and polished exact supports from above; and the gap converged.
+fn bracket(
+    gws: &GraspWrenchSpace,
+    b: Bounds,
+    edges: usize,
+    samples: usize,
+    rng: &mut ChaCha8Rng,
+) -> Result<(), TestCaseError> {
+    let points = minkowski_points(gws, edges, EdgeConvention::UnitNorm).unwrap();
+    let below = full_hull_quality(&points, &QualityConfig::default()).unwrap().quality.bounds().lower;
+    prop_assert!(below <= b.upper * (1.0 + 1e-9), "dense Q2 {} above upper {}", below, b.upper);
+    let above = sampled_upper(gws, rng, samples);
+    prop_assert!(b.lower <= above * (1.0 + 1e-9), "lower {} above sampled {}", b.lower, above);
+    // How tight the sampling is depends on the grasp; `tetrahedral_grasp_has_a_symmetric_value`
+    // checks it where it is reliable.
+    prop_assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9);
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 16, rng_seed: proptest::test_runner::RngSeed::Fixed(16), ..ProptestConfig::default() })]
 
@@ -102,16 +123,7 @@ proptest! {
         prop_assume!(report.quality.is_force_closure());
         let Quality::ForceClosure(b) = report.quality else { unreachable!() };
         let gws = GraspWrenchSpace::new(&grasp, f, &reference());
-        // From below: a dense DGWS_Q2 with 16 unit-norm edges is inside the exact GWS.
-        let points = minkowski_points(&gws, 16, EdgeConvention::UnitNorm).unwrap();
-        let below = full_hull_quality(&points, &QualityConfig::default()).unwrap().quality.bounds().lower;
-        prop_assert!(below <= b.upper * (1.0 + 1e-9), "dense Q2 {} above upper {}", below, b.upper);
-        // From above: sampled supports are at least the true value.
-        let above = sampled_upper(&gws, &mut rng, 20000);
-        prop_assert!(b.lower <= above * (1.0 + 1e-9), "lower {} above sampled {}", b.lower, above);
-        // How tight the sampling is depends on the grasp; `tetrahedral_grasp_has_a_symmetric_value`
-        // checks it where it is reliable.
-        prop_assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9);
+        bracket(&gws, b, 16, 20000, &mut rng)?;
     }
 }
 
@@ -663,12 +675,20 @@ proptest! {
     }
 
     /// The exact support point is a GWS point: each contact force lies in its cone with
-    /// norm at most 1, and the value is the point's projection.
+    /// norm at most 1, a soft finger's moment (half the cases) within γ/λ times its
+    /// normal force (none for a point contact), and the value is the point's projection.
     #[test]
-    fn support_point_is_in_the_gws(seed in any::<u64>(), k in 1usize..6, mu_v in 0.05f64..3.0) {
+    fn support_point_is_in_the_gws(
+        seed in any::<u64>(),
+        k in 1usize..6,
+        mu_v in 0.05f64..3.0,
+        soft in any::<bool>(),
+        gamma in 0.0005f64..0.02,
+    ) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let grasp = sphere_grasp(&mut rng, k);
-        let gws = GraspWrenchSpace::new(&grasp, mu(mu_v), &reference());
+        let gamma = if soft { gamma } else { 0.0 };
+        let gws = GraspWrenchSpace::new(&grasp, Friction::soft(mu_v, gamma).unwrap(), &reference());
         let u = Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
         let (h, w) = gws.support(&u);
         prop_assert!((u.dot(&w) - h).abs() < 1e-12);
@@ -677,7 +697,8 @@ proptest! {
             let s = cone.support(&u);
             prop_assert!(cone.contains_force(&s.force, 1e-12));
             prop_assert!(s.force.norm() <= 1.0 + 1e-12);
-            sum += cone.wrench(&s.force);
+            prop_assert!(s.torsion.abs() <= gamma / RADIUS * s.force.dot(&cone.axis()) + 1e-15);
+            sum += cone.support_wrench(&s);
         }
         prop_assert!((sum - w).norm() < 1e-12);
     }
@@ -1651,36 +1672,18 @@ proptest! {
         }
     }
 
-    /// The soft support point is a point of the soft GWS: each force in its cone with
-    /// norm at most 1, each moment within γ/λ times its normal force, and the value the
-    /// point's projection; the certified bounds bracket the dense soft DGWS_Q2 from below
-    /// and the sampled supports from above, as for point contacts.
+    /// The certified bounds with soft fingers bracket the dense soft DGWS_Q2 (each edge
+    /// with either moment) from below and the sampled supports from above, as for point
+    /// contacts (`support_point_is_in_the_gws` checks the soft support points).
     #[test]
     fn soft_bounds_bracket_independent_references(seed in any::<u64>(), gamma in 0.0005f64..0.02, mu_v in 0.2f64..1.5) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let grasp = sphere_grasp(&mut rng, 3);
         let f = Friction::soft(mu_v, gamma).unwrap();
         let gws = GraspWrenchSpace::new(&grasp, f, &reference());
-        let u = Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
-        let (h, w) = gws.support(&u);
-        prop_assert!((u.dot(&w) - h).abs() < 1e-12);
-        let mut sum = Wrench::zeros();
-        for cone in gws.cones() {
-            let s = cone.support(&u);
-            prop_assert!(cone.contains_force(&s.force, 1e-12) && s.force.norm() <= 1.0 + 1e-12);
-            prop_assert!(s.torsion.abs() <= gamma / RADIUS * s.force.dot(&cone.axis()) + 1e-15);
-            sum += cone.support_wrench(&s);
-        }
-        prop_assert!((sum - w).norm() < 1e-12);
         let report = exact(&grasp, f, reference());
         prop_assume!(report.quality.is_force_closure());
-        let b = report.quality.bounds();
-        let points = minkowski_points(&gws, 8, EdgeConvention::UnitNorm).unwrap();
-        let below = full_hull_quality(&points, &QualityConfig::default()).unwrap().quality.bounds().lower;
-        prop_assert!(below <= b.upper * (1.0 + 1e-9), "dense Q2 {} above upper {}", below, b.upper);
-        let above = sampled_upper(&gws, &mut rng, 5000);
-        prop_assert!(b.lower <= above * (1.0 + 1e-9), "lower {} above sampled {}", b.lower, above);
-        prop_assert!(b.upper - b.lower <= 1e-3 * b.upper + 1e-9);
+        bracket(&gws, report.quality.bounds(), 8, 5000, &mut rng)?;
     }
 }
 
