@@ -256,6 +256,15 @@ fn cholesky_solve(mut a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>>
     Some(x)
 }
 
+/// Where [`IkSolver::solve`] starts the palm.
+#[derive(Debug, Clone, Copy)]
+enum Start {
+    /// The rigid fit of the tips to the contacts, nearest this rotation where it is free.
+    Fit(Option<UnitQuaternion<f64>>),
+    /// This pose, for the sliding problem.
+    Slide(Isometry3<f64>),
+}
+
 /// The residual vector and its Jacobian at a palm pose and joint vector, with the worst
 /// fingertip miss (m) and (the worst tip angle, the worst angle beyond its tolerance)
 /// (rad).
@@ -266,13 +275,29 @@ fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 /// The rigid transform that best maps `from` onto `to` (Kabsch, least squares).
-fn kabsch(from: &[Vector3<f64>], to: &[Vector3<f64>]) -> Isometry3<f64> {
+///
+/// Points on a line (two pads facing each other, with a point along each pad's normal)
+/// leave the turn about that line free, and the SVD picks one at random. With `near`,
+/// such a fit (its second singular value below [`KABSCH_FREE`] times the first) takes the
+/// rotation nearest `near` among the best ones: the term `KABSCH_PULL · ‖H‖ · tr(R R₀ᵀ)`
+/// added to the objective decides the free turn and moves the determined part by about
+/// that fraction of a radian. A determined fit is left as it is.
+fn kabsch(from: &[Vector3<f64>], to: &[Vector3<f64>], near: Option<&UnitQuaternion<f64>>) -> Isometry3<f64> {
     let n = from.len() as f64;
     let cf = from.iter().sum::<Vector3<f64>>() / n;
     let ct = to.iter().sum::<Vector3<f64>>() / n;
     let mut h = Matrix3::zeros();
     for (a, b) in from.iter().zip(to) {
         h += (a - cf) * (b - ct).transpose();
+    }
+    if let Some(r0) = near {
+        let s = h.singular_values();
+        let (first, second) = (s.max(), s.sum() - s.max() - s.min());
+        if second <= KABSCH_FREE * first {
+            // tr(R H) is what the SVD maximises (R = V Uᵀ for H = U Σ Vᵀ), and
+            // tr(R R₀ᵀ) = tr(R (R₀ᵀ)).
+            h += r0.to_rotation_matrix().matrix().transpose() * (KABSCH_PULL * first.max(f64::MIN_POSITIVE));
+        }
     }
     let svd = h.svd(true, true);
     let (u, vt) = (svd.u.expect("computed"), svd.v_t.expect("computed"));
@@ -284,6 +309,14 @@ fn kabsch(from: &[Vector3<f64>], to: &[Vector3<f64>]) -> Isometry3<f64> {
     let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
     Isometry3::from_parts(Translation3::from(ct - rot * cf), rot)
 }
+
+/// The weight, relative to the fit's own size, with which [`kabsch`] prefers a rotation
+/// near the caller's where the fit leaves a turn free (dimensionless).
+const KABSCH_PULL: f64 = 1e-3;
+
+/// The ratio of the fit's second singular value to its first below which [`kabsch`]
+/// takes the points for a line, whose turn about it is free (dimensionless).
+const KABSCH_FREE: f64 = 1e-6;
 
 /// Random configurations behind [`IkSolver::span`].
 pub const SPAN_SAMPLES: usize = 256;
@@ -336,20 +369,26 @@ impl IkSolver {
         q0: Vec<f64>,
         patient: bool,
     ) -> Option<(HandConfiguration, bool)> {
-        self.solve(contacts, assignment, q0, patient, None)
+        self.solve(contacts, assignment, q0, patient, Start::Fit(None))
     }
 
-    /// [`Self::solve_from`], or with `slide` (a palm pose to start from instead of the
-    /// rigid fit) the sliding problem of [`Self::slide`]: a tip need only reach its
-    /// contact's tangent plane, its offset along the plane weighing [`SLIDE_WEIGHT`].
+    /// [`Self::solve_from`] from the rigid fit of the tips to the contacts (nearest a
+    /// palm rotation where the fit leaves it free, `Start::Fit(Some(_))`), or with
+    /// `Start::Slide` (a palm pose to start from) the sliding problem of [`Self::slide`]: a
+    /// tip need only reach its contact's tangent plane, its offset along the plane
+    /// weighing [`SLIDE_WEIGHT`].
     fn solve(
         &self,
         contacts: &[Contact],
         assignment: &[usize],
         q0: Vec<f64>,
         patient: bool,
-        slide: Option<Isometry3<f64>>,
+        start: Start,
     ) -> Option<(HandConfiguration, bool)> {
+        let (slide, near) = match start {
+            Start::Fit(near) => (None, near),
+            Start::Slide(palm) => (Some(palm), None),
+        };
         let fingers: Vec<&Finger> = assignment.iter().map(|&f| &self.hand.fingers[f]).collect();
         let targets = self.targets(contacts, assignment);
         let model = &self.hand.model;
@@ -368,7 +407,7 @@ impl IkSolver {
                 to.push(t.point - inward * 0.02);
             }
         }
-        let mut palm = slide.unwrap_or_else(|| kabsch(&from, &to));
+        let mut palm = slide.unwrap_or_else(|| kabsch(&from, &to, near.as_ref()));
         let w = self.config.normal_weight;
         let n = q.len();
         let rows: usize = targets.iter().map(|t| if t.inward.is_some() { 6 } else { 3 }).sum();
@@ -524,7 +563,7 @@ impl IkSolver {
         if !valid {
             return None;
         }
-        match self.solve(contacts, &hint.assignment, hint.joints.clone(), true, Some(hint.object_from_palm))? {
+        match self.solve(contacts, &hint.assignment, hint.joints.clone(), true, Start::Slide(hint.object_from_palm))? {
             (c, true) => Some(c),
             _ => None,
         }
@@ -608,7 +647,11 @@ impl HandConfigurator for IkSolver {
             return self.configure(grasp);
         }
         let mut best = f64::INFINITY;
-        if let Some((c, ok)) = self.solve_from(contacts, &hint.assignment, hint.joints.clone(), true) {
+        // Where the rigid fit leaves the palm's turn free (a parallel jaw's two pads lie on
+        // one line), keep the hint's: turned anywhere about that line, the palm may swing
+        // into the object the hint kept it clear of.
+        let near = Start::Fit(Some(hint.object_from_palm.rotation));
+        if let Some((c, ok)) = self.solve(contacts, &hint.assignment, hint.joints.clone(), true, near) {
             if ok {
                 return Ok(c);
             }
@@ -626,7 +669,7 @@ impl HandConfigurator for IkSolver {
                 .zip(&limits)
                 .map(|(&x, &(lo, hi))| (x + rng.random_range(-NEAR_SPREAD..NEAR_SPREAD)).clamp(lo, hi))
                 .collect();
-            if let Some((c, ok)) = self.solve_from(contacts, &hint.assignment, q0, true) {
+            if let Some((c, ok)) = self.solve(contacts, &hint.assignment, q0, true, near) {
                 if ok {
                     return Ok(c);
                 }

@@ -479,3 +479,38 @@ fn sliding_turns_one_joint_fingers_onto_their_contact_planes() {
     println!("{slid} of {n} slid onto their planes; {pinned} solved with the contacts pinned");
     assert!(slid >= 15 && slid > 3 * pinned, "{slid} slid, {pinned} pinned, of {n}");
 }
+
+/// A parallel jaw's two pads lie on one line with their normals, so fitting them to
+/// their contacts leaves the palm's turn about that line free. From a hint (the pose the
+/// contacts came from, its joints a little off), the IK keeps the hint's turn: turned
+/// anywhere about the line, the palm may swing into the object the hint kept it clear
+/// of. Without the preference, most solutions here turned by tens of degrees.
+#[test]
+fn a_jaw_solved_near_a_hint_keeps_its_turn_about_the_pads() {
+    use grasp::{Grasp, HandConfiguration, HandConfigurator};
+    let h = hand("parallel_jaw");
+    let solver = IkSolver::new(h.clone(), IkConfig { seed: 3, ..IkConfig::default() });
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut solved = 0;
+    for _ in 0..100 {
+        let q = h.model.random_configuration(&mut rng);
+        let palm = nalgebra::Isometry3::new(
+            Vector3::from_fn(|_, _| rng.random_range(-0.1..0.1)),
+            Vector3::from_fn(|_, _| rng.random_range(-3.0..3.0)),
+        );
+        let grasp = Grasp::new(h.pad_contacts(&q, &palm).unwrap()).unwrap();
+        let joints: Vec<f64> = q.iter().map(|x| (x + rng.random_range(-0.003..0.003)).clamp(0.0, 0.04)).collect();
+        let hint = HandConfiguration {
+            object_from_palm: palm,
+            joints,
+            assignment: vec![0, 1],
+            position_residual: 0.0,
+            normal_residual: 0.0,
+        };
+        let Ok(c) = solver.configure_near(&grasp, &hint) else { continue };
+        solved += 1;
+        let turn = (palm.rotation.inverse() * c.object_from_palm.rotation).angle();
+        assert!(turn < 2f64.to_radians(), "the palm turned by {:.1}°", turn.to_degrees());
+    }
+    assert!(solved >= 95, "{solved} of 100");
+}
