@@ -514,3 +514,21 @@ fn a_jaw_solved_near_a_hint_keeps_its_turn_about_the_pads() {
     }
     assert!(solved >= 95, "{solved} of 100");
 }
+
+/// A sidecar's `torsion` (soft fingertips) defaults to 0, is read in m, and a negative,
+/// non-finite or absurdly long one is refused, naming it.
+#[test]
+fn a_sidecars_torsion_is_checked() {
+    let h = hand("dlr_hand_ii");
+    assert_eq!(h.torsion, 0.0);
+    assert_eq!(hand("parallel_jaw").torsion, 0.002);
+    let text = std::fs::read_to_string(hands_dir().join("dlr_hand_ii/hand.toml")).unwrap();
+    let sidecar: Sidecar = toml::from_str(&text).unwrap();
+    for bad in [-1e-3, f64::NAN, f64::INFINITY, 1e3] {
+        let s = Sidecar { torsion: bad, ..sidecar.clone() };
+        let e = Hand::new(h.model.clone(), s, ".".into()).unwrap_err();
+        assert!(e.to_string().contains("torsion"), "{bad}: {e}");
+    }
+    let soft = Hand::new(h.model.clone(), Sidecar { torsion: 0.004, ..sidecar }, ".".into()).unwrap();
+    assert_eq!(soft.torsion, 0.004);
+}

@@ -269,6 +269,14 @@ fn bad_input_gets_a_typed_error_naming_it() {
         ("min quality", SetupOptions { min_quality: MinQuality::Value(f64::NAN), ..o() }),
         ("rel_tol", SetupOptions { rel_tol: 1.5, ..o() }),
         ("rel_tol", SetupOptions { rel_tol: 0.0, ..o() }),
+        (
+            "torsional friction must be finite and at least 0 m, got -0.001",
+            SetupOptions { torsion: Some(-1e-3), ..o() },
+        ),
+        (
+            "torsional friction must be finite and at least 0 m, got NaN",
+            SetupOptions { torsion: Some(f64::NAN), ..o() },
+        ),
     ] {
         let e = text(Setup::load(&hands.join("dlr_hand_ii"), &objects.join("cube.obj"), opts));
         assert!(e.contains(what), "{e}");
