@@ -280,9 +280,9 @@ fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
 /// leave the turn about that line free, and the SVD picks one at random. With `near`,
 /// such a fit (its second singular value below [`KABSCH_FREE`] times the first) takes the
 /// rotation nearest `near` among the best ones: the term `KABSCH_PULL · σ₁ · tr(R R₀ᵀ)`
-/// (σ₁ the fit's largest singular value) added to the objective decides the free turn and
-/// moves the determined part by about
-/// that fraction of a radian. A determined fit is left as it is.
+/// (σ₁ the fit's largest singular value) added to the objective decides the free turn
+/// and moves the determined part by about that fraction of a radian. A determined fit is
+/// left as it is.
 fn kabsch(from: &[Vector3<f64>], to: &[Vector3<f64>], near: Option<&UnitQuaternion<f64>>) -> Isometry3<f64> {
     let n = from.len() as f64;
     let cf = from.iter().sum::<Vector3<f64>>() / n;
