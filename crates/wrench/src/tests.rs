@@ -636,12 +636,20 @@ proptest! {
         prop_assert!(ba.lower <= bb.upper * (1.0 + 1e-9) && bb.lower <= ba.upper * (1.0 + 1e-9), "{:?} {:?}", ba, bb);
     }
 
-    /// Q1(m) ≤ Q2(m) ≤ exact Q, with unit-norm edges.
+    /// Q1(m) ≤ Q2(m) ≤ exact Q, with unit-norm edges; for point contacts and (half the
+    /// cases) soft fingers, whose linearised cones take each edge with either moment.
     #[test]
-    fn q1_le_q2_le_exact(seed in any::<u64>(), k in 3usize..6, m in 3usize..10, mu_v in 0.1f64..1.5) {
+    fn q1_le_q2_le_exact(
+        seed in any::<u64>(),
+        k in 3usize..6,
+        m in 3usize..10,
+        mu_v in 0.1f64..1.5,
+        soft in any::<bool>(),
+        gamma in 0.0005f64..0.02,
+    ) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let grasp = sphere_grasp(&mut rng, k);
-        let f = mu(mu_v);
+        let f = Friction::soft(mu_v, if soft { gamma } else { 0.0 }).unwrap();
         let conv = EdgeConvention::UnitNorm;
         let q1 = value(Method::L1 { edges: m, convention: conv }, &grasp, f);
         let q2 = value(Method::Linf { edges: m, convention: conv }, &grasp, f);
