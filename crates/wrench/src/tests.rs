@@ -1051,7 +1051,8 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
     // Whatever finite numbers a caller gives (grasps of one to six contacts at scales
     // from 10⁻³⁰⁰ to 10³⁰⁰ m, contacts spread over up to 10⁴ or over 10⁶⁰⁰ of that,
     // normals with components of wildly different size, μ from 10⁻⁶ to 10⁶, λ within
-    // 10⁻⁸ to 10⁸ of the scale, exact and linearised methods), the measure returns and
+    // 10⁻⁸ to 10⁸ of the scale, point contacts or soft fingers, exact and linearised
+    // methods), the measure returns and
     // never panics, and what it returns is consistent: a typed error, or bounds with
     // `0 ≤ lower ≤ upper` (`lower` above `zero_support` for force closure), or a witness
     // of no force closure, a unit direction whose support is at most `zero_support` and
@@ -1078,7 +1079,11 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
             1 => Method::Linf { edges: 4, convention: EdgeConvention::UnitNorm },
             _ => Method::Exact,
         };
-        let friction = mu(10f64.powf(rng.random_range(-6.0..6.0)));
+        // A third of the cases with soft fingers, γ/λ from 10⁻⁸ to 10⁷ (past 10⁶ a typed
+        // error).
+        let torsion =
+            if rng.random_bool(0.3) { (lambda * 10f64.powf(rng.random_range(-8.0..7.0))).min(1e300) } else { 0.0 };
+        let friction = Friction::soft(10f64.powf(rng.random_range(-6.0..6.0)), torsion).unwrap();
         let eval = SphereEvaluator::new(friction, reference, method).unwrap();
         let what = format!("case {case}: {grasp:?}, λ {lambda:e}, {friction:?}, {method:?}");
         // The task measure's verdict: a grasp proved force closure resists every task.
@@ -1103,8 +1108,11 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
                         // A witness of the grasp's own wrench space, with `u·t > 0`.
                         let (u, tt) = (w.direction, tasks[task]);
                         assert!((u.norm() - 1.0).abs() < 1e-9 && u.dot(&tt) > 0.0, "{what}: {t:?}");
-                        let radius: f64 =
-                            grasp.contacts().iter().map(|c| 1.0 + 3.0 * c.point().coords.amax() / lambda).sum();
+                        let radius: f64 = grasp
+                            .contacts()
+                            .iter()
+                            .map(|c| 1.0 + 3.0 * c.point().coords.amax() / lambda + torsion / lambda)
+                            .sum();
                         let (h, _) = gws.support(&u);
                         assert!(h <= w.support + quality::POINT_ROUNDING * radius, "{what}: {t:?}, support {h:e}");
                         assert!(
@@ -1127,9 +1135,12 @@ fn any_finite_input_gets_a_consistent_answer_or_a_typed_error() {
                 Quality::NotForceClosure(w) => {
                     // At most `zero_support` plus the rounding allowance, a multiple of
                     // the set's radius (unit forces at lever arms `‖p‖/λ ≤ 3 max|p_i|/λ`,
-                    // which does not underflow).
-                    let radius: f64 =
-                        grasp.contacts().iter().map(|c| 1.0 + 3.0 * c.point().coords.amax() / lambda).sum();
+                    // which does not underflow, and a soft finger's moment γ/λ).
+                    let radius: f64 = grasp
+                        .contacts()
+                        .iter()
+                        .map(|c| 1.0 + 3.0 * c.point().coords.amax() / lambda + torsion / lambda)
+                        .sum();
                     let allowance = quality::POINT_ROUNDING * radius;
                     assert!(w.support <= quality::DEFAULT_ZERO_SUPPORT + allowance, "{what}: {r:?}");
                     assert!((w.direction.norm() - 1.0).abs() < 1e-9, "{what}: {r:?}");
