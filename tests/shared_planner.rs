@@ -98,24 +98,8 @@ fn sidecar(dir: &std::path::Path, hand: &RealHand) -> std::path::PathBuf {
         constraints: Constraints { min_contact_distance: 0.01, max_contact_distance: 0.3 },
         torsion: 0.0,
     };
-    std::fs::write(out.join("hand.toml"), toml_text(&sidecar)).unwrap();
+    std::fs::write(out.join("hand.toml"), toml::to_string(&sidecar).unwrap()).unwrap();
     out
-}
-
-fn toml_text(s: &Sidecar) -> String {
-    let mut t = format!("name = {:?}\nurdf = {:?}\n", s.name, s.urdf);
-    for f in &s.fingers {
-        let Tip::Sphere { center: [x, y, z], radius } = f.tip else { unreachable!() };
-        t += &format!(
-            "[[fingers]]\nname = {:?}\ntip_link = {:?}\nthumb = {}\nmax_force = {}\ntip = {{ kind = \"sphere\", center = [{x}, {y}, {z}], radius = {radius} }}\n",
-            f.name, f.tip_link, f.thumb, f.max_force
-        );
-    }
-    t += &format!(
-        "[constraints]\nmin_contact_distance = {}\nmax_contact_distance = {}\n",
-        s.constraints.min_contact_distance, s.constraints.max_contact_distance
-    );
-    t
 }
 
 #[test]
