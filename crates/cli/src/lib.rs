@@ -960,9 +960,9 @@ pub const TIP_RADIUS_RANGE: (f64, f64) = (0.003, 0.015);
 /// How far a leaf link's far end may wander, over random configurations, in the frame
 /// of a link on another finger's way to the root for [`draft_sidecar`] to take the leaf
 /// for a linkage bar pinned there, in m. A Robotiq 2F-85's inner knuckles wander 2.4 mm
-/// in their inner fingers' frames (the far end is a little off the pin); the nearest any
-/// finger of the Barrett BH282, Schunk SDH, Allegro, Franka or bundled hands comes is
-/// 20 mm.
+/// in their inner fingers' frames (the far end is a little off the pin); no finger of the
+/// Barrett BH282, Schunk SDH, Allegro, Franka or bundled hands wanders less than about
+/// 20 mm in any link off its own way to the root.
 pub const LINKAGE_SPREAD: f64 = 0.005;
 
 /// The torsional friction length a drafted two-finger (parallel-jaw) sidecar gives its
