@@ -457,6 +457,27 @@ mod tests {
         }
     }
 
+    /// The cone test the support tests rely on must also say no: forces just outside the
+    /// cone, tangential or pulling forces, and a force past the tolerance are outside.
+    #[test]
+    fn contains_force_rejects_forces_outside_the_cone() {
+        for &mu in &[0.1, 0.5, 2.5] {
+            let k = cone(mu);
+            let a = k.axis.into_inner();
+            let (t1, _) = tangent_basis(&k.axis);
+            let alpha = mu.atan();
+            let at = |angle: f64| a * angle.cos() + t1 * angle.sin();
+            assert!(k.contains_force(&a, 0.0) && k.contains_force(&at(alpha - 1e-3), 0.0), "μ {mu}");
+            assert!(k.contains_force(&Vector3::zeros(), 0.0), "μ {mu}: the zero force");
+            for outside in [at(alpha + 1e-3), t1, -a, -at(0.5 * alpha), at(alpha + 1.0)] {
+                assert!(!k.contains_force(&outside, 0.0), "μ {mu}: {outside:?} is outside");
+            }
+            // 1 mN past the cone: outside at 0.1 mN, inside at 10 mN.
+            let past = a + t1 * (mu + 1e-3);
+            assert!(!k.contains_force(&past, 1e-4) && k.contains_force(&past, 1e-2), "μ {mu}");
+        }
+    }
+
     #[test]
     fn edges_lie_on_the_cone() {
         for conv in [EdgeConvention::UnitNorm, EdgeConvention::UnitNormal] {
