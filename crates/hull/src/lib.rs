@@ -1101,11 +1101,44 @@ impl<const D: usize> ConvexHull<D> {
     }
 
     /// Checks the hull's invariants: neighbour links are mutual, every alive facet has
-    /// the interior point strictly inside, and (when `points` is true) every point is
-    /// inside or on every facet. Returns a description of the first violation.
+    /// the interior point strictly inside, its normal is a unit vector and its vertices
+    /// lie on its hyperplane within its recorded rounding bound (which
+    /// [`Self::offset_slack`] covers), every ridge lies in exactly two facets, and (when
+    /// `points` is true) every point is inside or on every facet. Returns a description
+    /// of the first violation.
     pub fn validate(&self, points: bool) -> Result<(), String> {
+        // A closed surface: every ridge in exactly two live facets (mutual links alone
+        // also allow four facets on one ridge, linked in pairs).
+        let mut ridges: std::collections::HashMap<[Ix; D], u32> = std::collections::HashMap::new();
+        for f in self.facets() {
+            for skip in 0..D {
+                let mut ridge = *f.vertices;
+                ridge[skip] = Ix::MAX;
+                ridge.sort_unstable();
+                *ridges.entry(ridge).or_default() += 1;
+            }
+        }
+        if let Some((ridge, n)) = ridges.iter().find(|(_, n)| **n != 2) {
+            return Err(format!("the ridge {:?} lies in {n} facets", &ridge[..D - 1]));
+        }
         for f in self.facets() {
             let facet = &self.facets[f.id];
+            let length = dot(f.normal, f.normal).sqrt();
+            if (length - 1.0).abs() > 4.0 * D as f64 * f64::EPSILON {
+                return Err(format!("facet {} has a normal of length {length}", f.id));
+            }
+            // A measured distance is off the exact one by at most `rounding`.
+            let off = facet
+                .vertices
+                .iter()
+                .map(|&v| (dot(f.normal, &self.points[v as usize]) - f.offset).abs())
+                .fold(0.0, f64::max);
+            if !(off <= facet.error + self.rounding && facet.error <= self.max_error) {
+                return Err(format!(
+                    "facet {}: vertices {off:e} off its hyperplane, its bound {:e}, the hull's {:e}",
+                    f.id, facet.error, self.max_error
+                ));
+            }
             for (slot, g) in facet.neighbors.map(|g| g as usize).into_iter().enumerate() {
                 let other = &self.facets[g];
                 if !other.alive {

@@ -466,3 +466,91 @@ fn the_offset_slack_bounds_every_facets_rounding() {
     }
     assert!(raw_exceeds, "no offset exceeds its exact value at any scale, so the test shows nothing");
 }
+
+/// `n` random unit vectors in 6-D (uniform in the cube, normalised), squashed to
+/// `thickness` along the sixth axis: a slab far thinner than it is wide.
+fn slab(rng: &mut ChaCha8Rng, n: usize, thickness: f64) -> Vec<[f64; 6]> {
+    (0..n)
+        .map(|_| {
+            let v: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+            let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            std::array::from_fn(|k| v[k] / n * if k == 5 { thickness } else { 1.0 })
+        })
+        .collect()
+}
+
+#[test]
+fn nearly_parallel_facets_keep_their_hyperplanes_exact() {
+    // Neighbouring facets of a thin slab are nearly parallel, so the pencil of two facets
+    // through a new ridge cancels digits and its error bound is large: such hyperplanes
+    // must be measured on their vertices or recomputed from them, so that the certified
+    // slack stays at rounding size (`validate` checks each facet's bound and that every
+    // ridge lies in two facets).
+    for (seed, thickness) in [1e-2, 1e-3, 1e-4].into_iter().enumerate() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5 + seed as u64);
+        let points = slab(&mut rng, 166, thickness);
+        let mut hull = ConvexHull::<6>::new(&points[..16], HullConfig::default()).unwrap();
+        for p in &points[16..] {
+            hull.add_point(*p).unwrap_or_else(|e| panic!("thickness {thickness:e}: {e}"));
+        }
+        hull.validate(true).unwrap_or_else(|e| panic!("thickness {thickness:e}: {e}"));
+        let slack = hull.offset_slack();
+        assert!(slack <= 1e-11, "thickness {thickness:e}: slack {slack:e}");
+    }
+}
+
+/// Open (seventeenth session): slabs down to 10⁻⁹ of their width. Rounding on their
+/// nearly parallel facets can leave a visible region that is not a disc, whose cone over
+/// the new point puts a ridge in four facets; such an insertion should be refused as
+/// degenerate. Of 20 such slabs per thickness, 4 at 10⁻⁷ and all 20 at 10⁻⁸ end with a
+/// ridge in four facets, some right after the batch build: the mask linking pairs a
+/// sub-ridge through a shortcut and again through its table, and the walk pairs four
+/// facets in two pairs. Later insertions then leave facets off their own vertices (at
+/// 10⁻⁹ one by 2.4·10⁻¹⁰, 300 times the certified slack). Refusing them in both
+/// linkings makes this test pass, but three quality tests then fail
+/// (`docs/benchmarks.md`, "The hull on thin inputs").
+#[test]
+#[ignore = "open: thin slabs make ridges of four facets (docs/benchmarks.md)"]
+fn a_very_thin_slab_stays_a_closed_surface() {
+    let mut refused = 0;
+    for (seed, thickness) in [1e-7, 1e-8, 1e-8, 1e-9].into_iter().enumerate() {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed as u64);
+        let points = slab(&mut rng, 166, thickness);
+        let mut hull = ConvexHull::<6>::new(&points[..16], HullConfig::default()).unwrap();
+        for p in &points[16..] {
+            let facets = hull.n_facets();
+            match hull.add_point(*p) {
+                Ok(_) => {}
+                Err(HullError::Degenerate { .. }) => {
+                    refused += 1;
+                    assert_eq!(hull.n_facets(), facets, "a refused insertion changes nothing");
+                }
+                Err(e) => panic!("thickness {thickness:e}: {e}"),
+            }
+        }
+        hull.validate(false).unwrap_or_else(|e| panic!("thickness {thickness:e}: {e}"));
+    }
+    assert!(refused > 0, "no insertion was refused, so the test shows nothing");
+}
+
+/// Open (seventeenth session): on slabs thinner than about 10⁻⁶ of their width, input
+/// points end up outside later facets by far more than the tolerance (over 20 seeds,
+/// up to 26 tolerances at 10⁻⁶, 470 at 10⁻⁷, 6,000 at 10⁻⁸): visibility decided by
+/// rounding on nearly parallel facets. (Measured with the insertions of the test above
+/// refused; without that, the surface is not even closed.)
+#[test]
+#[ignore = "open: points end up outside facets of slabs thinner than 1e-6 (docs/benchmarks.md)"]
+fn a_very_thin_slab_stays_convex() {
+    for (seed, thickness) in [1e-6, 1e-7, 1e-8].into_iter().enumerate() {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed as u64);
+        let points = slab(&mut rng, 166, thickness);
+        let mut hull = ConvexHull::<6>::new(&points[..16], HullConfig::default()).unwrap();
+        for p in &points[16..] {
+            match hull.add_point(*p) {
+                Ok(_) | Err(HullError::Degenerate { .. }) => {}
+                Err(e) => panic!("thickness {thickness:e}: {e}"),
+            }
+        }
+        hull.validate(true).unwrap_or_else(|e| panic!("thickness {thickness:e}: {e}"));
+    }
+}
