@@ -479,6 +479,28 @@ fn slab(rng: &mut ChaCha8Rng, n: usize, thickness: f64) -> Vec<[f64; 6]> {
         .collect()
 }
 
+/// The hull of [`slab`]`(seed, 166, thickness)`: built from the first 16 points and grown
+/// by the other 150 one at a time, with the insertions refused as degenerate counted
+/// (each must leave the hull as it was; any other error fails the test).
+fn grown_slab(seed: u64, thickness: f64) -> (ConvexHull<6>, usize) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let points = slab(&mut rng, 166, thickness);
+    let mut hull = ConvexHull::<6>::new(&points[..16], HullConfig::default()).unwrap();
+    let mut refused = 0;
+    for p in &points[16..] {
+        let facets = hull.n_facets();
+        match hull.add_point(*p) {
+            Ok(_) => {}
+            Err(HullError::Degenerate { .. }) => {
+                refused += 1;
+                assert_eq!(hull.n_facets(), facets, "thickness {thickness:e}: a refused insertion changes nothing");
+            }
+            Err(e) => panic!("thickness {thickness:e}: {e}"),
+        }
+    }
+    (hull, refused)
+}
+
 #[test]
 fn nearly_parallel_facets_keep_their_hyperplanes_exact() {
     // Neighbouring facets of a thin slab are nearly parallel, so the pencil of two facets
@@ -487,12 +509,8 @@ fn nearly_parallel_facets_keep_their_hyperplanes_exact() {
     // slack stays at rounding size (`validate` checks each facet's bound and that every
     // ridge lies in two facets).
     for (seed, thickness) in [1e-2, 1e-3, 1e-4].into_iter().enumerate() {
-        let mut rng = ChaCha8Rng::seed_from_u64(5 + seed as u64);
-        let points = slab(&mut rng, 166, thickness);
-        let mut hull = ConvexHull::<6>::new(&points[..16], HullConfig::default()).unwrap();
-        for p in &points[16..] {
-            hull.add_point(*p).unwrap_or_else(|e| panic!("thickness {thickness:e}: {e}"));
-        }
+        let (hull, refused) = grown_slab(5 + seed as u64, thickness);
+        assert_eq!(refused, 0, "thickness {thickness:e}: every insertion goes in");
         hull.validate(true).unwrap_or_else(|e| panic!("thickness {thickness:e}: {e}"));
         let slack = hull.offset_slack();
         assert!(slack <= 1e-11, "thickness {thickness:e}: slack {slack:e}");
@@ -514,20 +532,8 @@ fn nearly_parallel_facets_keep_their_hyperplanes_exact() {
 fn a_very_thin_slab_stays_a_closed_surface() {
     let mut refused = 0;
     for (seed, thickness) in [1e-7, 1e-8, 1e-8, 1e-9].into_iter().enumerate() {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed as u64);
-        let points = slab(&mut rng, 166, thickness);
-        let mut hull = ConvexHull::<6>::new(&points[..16], HullConfig::default()).unwrap();
-        for p in &points[16..] {
-            let facets = hull.n_facets();
-            match hull.add_point(*p) {
-                Ok(_) => {}
-                Err(HullError::Degenerate { .. }) => {
-                    refused += 1;
-                    assert_eq!(hull.n_facets(), facets, "a refused insertion changes nothing");
-                }
-                Err(e) => panic!("thickness {thickness:e}: {e}"),
-            }
-        }
+        let (hull, n) = grown_slab(seed as u64, thickness);
+        refused += n;
         hull.validate(false).unwrap_or_else(|e| panic!("thickness {thickness:e}: {e}"));
     }
     assert!(refused > 0, "no insertion was refused, so the test shows nothing");
@@ -542,15 +548,7 @@ fn a_very_thin_slab_stays_a_closed_surface() {
 #[ignore = "open: points end up outside facets of slabs thinner than 1e-6 (docs/benchmarks.md)"]
 fn a_very_thin_slab_stays_convex() {
     for (seed, thickness) in [1e-6, 1e-7, 1e-8].into_iter().enumerate() {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed as u64);
-        let points = slab(&mut rng, 166, thickness);
-        let mut hull = ConvexHull::<6>::new(&points[..16], HullConfig::default()).unwrap();
-        for p in &points[16..] {
-            match hull.add_point(*p) {
-                Ok(_) | Err(HullError::Degenerate { .. }) => {}
-                Err(e) => panic!("thickness {thickness:e}: {e}"),
-            }
-        }
+        let (hull, _) = grown_slab(seed as u64, thickness);
         hull.validate(true).unwrap_or_else(|e| panic!("thickness {thickness:e}: {e}"));
     }
 }
