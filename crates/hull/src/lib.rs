@@ -516,6 +516,15 @@ impl<const D: usize> ConvexHull<D> {
         Some((normal, offset, error))
     }
 
+    /// Whether the interior point is inside the hyperplane `n·x = b` by more than the
+    /// rounding bound `error` of its vertices and that of the dot product: then no
+    /// simplex in the hyperplane's closed outer side, nor any cone over one from a point
+    /// beyond it, holds the interior point, which is what keeps it (and with it the
+    /// origin, [`Self::offset_slack`]) enclosed an odd number of times.
+    fn holds_interior(&self, normal: &[f64; D], offset: f64, error: f64) -> bool {
+        dot(normal, &self.interior) < offset - error - 2.0 * self.rounding
+    }
+
     /// Adds point `q` (already in `self.points`) seen from facet `start`. Leaves the new
     /// facets in `self.scratch.new_ids` and the outside points of the removed facets in
     /// `self.scratch.orphans`. The hull is unchanged on error.
@@ -618,12 +627,15 @@ impl<const D: usize> ConvexHull<D> {
                         .fold(0.0, f64::max)
                         + rounding;
                 }
-                if dot(&normal, &self.interior) >= offset {
+                if !self.holds_interior(&normal, offset, error) {
                     error = f64::INFINITY;
                 }
             }
             if error.is_nan() || error > check {
                 (normal, offset, error) = self.hyperplane(&vertices).ok_or(HullError::Degenerate { index: q })?;
+                if !self.holds_interior(&normal, offset, error) {
+                    return Err(HullError::Degenerate { index: q });
+                }
             }
             self.horizon[f][slot] = s.pending.len() as Ix;
             s.pending.push(Pending {
@@ -663,9 +675,22 @@ impl<const D: usize> ConvexHull<D> {
             self.write_facet(id, p.vertices, neighbors, p.normal, p.offset, p.error);
             // The old facet's slot that pointed at the replaced one now points here
             // (selected with masks: a search would branch unpredictably).
-            for n in self.facets[p.across as usize].neighbors.iter_mut() {
+            let across = &mut self.facets[p.across as usize];
+            let mut hits = 0;
+            for n in across.neighbors.iter_mut() {
                 let hit = (*n == p.replaced) as Ix;
                 *n = (*n & hit.wrapping_sub(1)) | (id as Ix & hit.wrapping_neg());
+                hits += hit;
+            }
+            if hits > 1 {
+                // Twins: the old facet has the replaced one's vertices and is linked to it
+                // on more than one ridge. Only the slot across this ridge (its vertex is not
+                // in the new facet) is this new facet's; the others wait for theirs.
+                for k in 0..D {
+                    if across.neighbors[k] == id as Ix && p.vertices.contains(&across.vertices[k]) {
+                        across.neighbors[k] = p.replaced;
+                    }
+                }
             }
         }
         Ok(())
@@ -848,7 +873,11 @@ impl<const D: usize> ConvexHull<D> {
                         };
                         break (self.horizon[cur][sx] as usize, sy);
                     }
-                    let Some(k) = nf.neighbors.iter().position(|&g| g as usize == cur) else {
+                    // The slot of `next` across the ridge `cur ∖ {x}`: its one vertex not in
+                    // that ridge, which is `x` itself when the two facets have the same
+                    // vertices (a ridge of four facets can leave such twins).
+                    let back = nf.vertices.iter().position(|&v| v == x || !c.vertices.contains(&v));
+                    let Some(k) = back.filter(|&k| nf.neighbors[k] as usize == cur) else {
                         return Err(HullError::Degenerate { index: q });
                     };
                     (x, y) = (y, nf.vertices[k]);
@@ -936,11 +965,23 @@ impl<const D: usize> ConvexHull<D> {
     ///
     /// Every point `x` of a facet's simplex is a convex combination of its vertices, so
     /// `n·x ≥ b − offset_slack()` and, by Cauchy–Schwarz, `‖x‖ ≥ b − offset_slack()`
-    /// (for `b` above the slack). For a hull around the origin every ray from the origin
-    /// leaves through some facet's simplex, so each ray meets the hull's boundary no
-    /// nearer than `nearest_facet().offset − offset_slack()`: a lower bound on the radius
-    /// of the largest ball about the origin in the convex hull of the points, with
-    /// rounding accounted for.
+    /// (for `b` above the slack). When `r = nearest_facet().offset − offset_slack()` is
+    /// positive, every ray from the origin meets some facet's simplex, so no nearer than
+    /// `r`: a lower bound on the radius of the largest ball about the origin in the
+    /// convex hull of the points, with rounding accounted for.
+    ///
+    /// That every ray meets a facet does not need the surface to be convex or a
+    /// manifold, which rounding cannot promise on very thin inputs
+    /// ([`Self::non_manifold_ridges`]). It needs three invariants, which
+    /// [`Self::validate`] checks: the links pair up the facets on each ridge, so the
+    /// facets form a surface closed mod 2 (an insertion replaces the visible facets `V`
+    /// by the cones over the ridges where a link leaves `V`, which adds the boundary of
+    /// the cone over `V` from the new point); every facet has the interior point inside
+    /// by more than its rounding bound, so no such cone ever holds it and it stays
+    /// enclosed an odd number of times, as by the first simplex; and `r > 0` puts the
+    /// origin inside every facet's hyperplane by more than that bound too, so the segment
+    /// from the interior point to the origin meets no facet and the origin is enclosed
+    /// an odd number of times as well. A ray from it therefore crosses the surface.
     pub fn offset_slack(&self) -> f64 {
         // `error` bounds |n·v − b| over a facet's vertices (measured ones without the
         // rounding of the measurement, hence one `rounding`); the other covers `‖n‖ ≠ 1`:
@@ -1100,15 +1141,12 @@ impl<const D: usize> ConvexHull<D> {
         roots.len()
     }
 
-    /// Checks the hull's invariants: neighbour links are mutual, every alive facet has
-    /// the interior point strictly inside, its normal is a unit vector and its vertices
-    /// lie on its hyperplane within its recorded rounding bound (which
-    /// [`Self::offset_slack`] covers), every ridge lies in exactly two facets, and (when
-    /// `points` is true) every point is inside or on every facet. Returns a description
-    /// of the first violation.
-    pub fn validate(&self, points: bool) -> Result<(), String> {
-        // A closed surface: every ridge in exactly two live facets (mutual links alone
-        // also allow four facets on one ridge, linked in pairs).
+    /// The number of ridges that lie in more than two facets. Zero for a hull of points
+    /// in general position; inputs far thinner than they are wide (below about 10⁻⁷ of
+    /// their width in 6-D) can have some, paired up by the links so that the surface
+    /// stays closed mod 2 and [`Self::offset_slack`] stays a certificate. A scan of all
+    /// ridges, for tests and diagnostics.
+    pub fn non_manifold_ridges(&self) -> usize {
         let mut ridges: std::collections::HashMap<[Ix; D], u32> = std::collections::HashMap::new();
         for f in self.facets() {
             for skip in 0..D {
@@ -1118,9 +1156,21 @@ impl<const D: usize> ConvexHull<D> {
                 *ridges.entry(ridge).or_default() += 1;
             }
         }
-        if let Some((ridge, n)) = ridges.iter().find(|(_, n)| **n != 2) {
-            return Err(format!("the ridge {:?} lies in {n} facets", &ridge[..D - 1]));
-        }
+        ridges.values().filter(|&&n| n > 2).count()
+    }
+
+    /// Checks the hull's invariants, which [`Self::offset_slack`]'s certificate rests on:
+    /// every link from a facet across one of its ridges reaches a live facet on that
+    /// ridge whose slot across it links back (so the links pair up the facets on each
+    /// ridge and the surface is closed mod 2), every alive facet has the interior point
+    /// inside by more than its rounding bound, its normal is a unit vector and its
+    /// vertices lie on its hyperplane within that bound, and (when `points` is true)
+    /// every point is inside or on every facet. Returns a description of the first
+    /// violation.
+    ///
+    /// A ridge may lie in four or more facets (paired up) on inputs so thin that rounding
+    /// decides visibility; [`Self::non_manifold_ridges`] counts those.
+    pub fn validate(&self, points: bool) -> Result<(), String> {
         for f in self.facets() {
             let facet = &self.facets[f.id];
             let length = dot(f.normal, f.normal).sqrt();
@@ -1144,16 +1194,18 @@ impl<const D: usize> ConvexHull<D> {
                 if !other.alive {
                     return Err(format!("facet {} links dead facet {g}", f.id));
                 }
-                if !other.neighbors.contains(&(f.id as Ix)) {
-                    return Err(format!("facet {} -> {g} is not mutual", f.id));
+                let x = facet.vertices[slot];
+                let in_ridge = |v: &Ix| *v != x && facet.vertices.contains(v);
+                if other.vertices.iter().filter(|v| in_ridge(v)).count() != D - 1 {
+                    return Err(format!("facets {} and {g} do not share the ridge of slot {slot}", f.id));
                 }
-                let shared = facet.vertices.iter().filter(|v| other.vertices.contains(v)).count();
-                if shared != D - 1 || other.vertices.contains(&facet.vertices[slot]) {
-                    return Err(format!("facets {} and {g} do not share the right ridge", f.id));
+                let back = other.vertices.iter().position(|v| !in_ridge(v)).expect("one vertex is off the ridge");
+                if other.neighbors[back] as usize != f.id {
+                    return Err(format!("facet {} -> {g} across slot {slot} is not mutual", f.id));
                 }
             }
-            if dot(f.normal, &self.interior) - f.offset >= 0.0 {
-                return Err(format!("facet {} faces inward", f.id));
+            if dot(f.normal, &self.interior) - f.offset >= -(facet.error + self.rounding) {
+                return Err(format!("facet {} does not have the interior point inside", f.id));
             }
             if points {
                 for (i, p) in self.points.iter().enumerate() {

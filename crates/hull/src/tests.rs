@@ -517,33 +517,45 @@ fn nearly_parallel_facets_keep_their_hyperplanes_exact() {
     }
 }
 
-/// Open (seventeenth session): slabs down to 10⁻⁹ of their width. Rounding on their
-/// nearly parallel facets can leave a visible region that is not a disc, whose cone over
-/// the new point puts a ridge in four facets; such an insertion should be refused as
-/// degenerate. Of 20 such slabs per thickness, 4 at 10⁻⁷ and all 20 at 10⁻⁸ end with a
-/// ridge in four facets, some right after the batch build: the mask linking pairs a
-/// sub-ridge through a shortcut and again through its table, and the walk pairs four
-/// facets in two pairs. Later insertions then leave facets off their own vertices (at
-/// 10⁻⁹ one by 2.4·10⁻¹⁰, 300 times the certified slack). Refusing them in both
-/// linkings makes this test pass, but three quality tests then fail
-/// (`docs/benchmarks.md`, "The hull on thin inputs").
+/// Slabs down to 10⁻⁹ of their width. Rounding on their nearly parallel facets can
+/// leave a visible region that is not a disc, whose cone over the new point puts a ridge
+/// in four facets (in 2 of 20 slabs at 10⁻⁷, all 20 at 10⁻⁸). The links must still pair
+/// up the facets on every ridge, so that the surface stays closed mod 2, with each
+/// facet's vertices within its bound of its hyperplane: that is what the offsets'
+/// certificate needs (`offset_slack`). When the walk around a sub-ridge crossed between
+/// twin facets (same vertices) it took the first slot linking back rather than the one
+/// across the ridge it was on; links broke (in 3 of 20 slabs at 10⁻⁸ and all 20 at
+/// 10⁻⁹), and hyperplanes computed from the broken pairs went off their vertices.
 #[test]
-#[ignore = "open: thin slabs make ridges of four facets (docs/benchmarks.md)"]
-fn a_very_thin_slab_stays_a_closed_surface() {
-    let mut refused = 0;
-    for (seed, thickness) in [1e-7, 1e-8, 1e-8, 1e-9].into_iter().enumerate() {
-        let (hull, n) = grown_slab(seed as u64, thickness);
-        refused += n;
-        hull.validate(false).unwrap_or_else(|e| panic!("thickness {thickness:e}: {e}"));
+fn a_very_thin_slab_stays_closed_mod_2_with_certified_offsets() {
+    let mut non_manifold = 0;
+    // At 10⁻⁸ the certified radius stays positive (0.18–0.72 of the thickness over 20
+    // seeds); at 10⁻⁹, with over a thousand ridges in four facets, it falls below zero
+    // and certifies nothing, but the surface must still be closed.
+    for (seed, thickness) in [(11, 1e-8), (0, 1e-8), (13, 1e-8), (0, 1e-9)] {
+        let (hull, _) = grown_slab(seed, thickness);
+        hull.validate(false).unwrap_or_else(|e| panic!("seed {seed}, thickness {thickness:e}: {e}"));
+        non_manifold += hull.non_manifold_ridges();
+        // The certified inner radius is at most the support of the points along any
+        // direction (a ball inside their hull reaches no farther): along the slab's
+        // normal and along every facet normal.
+        let lower = hull.nearest_facet().offset - hull.offset_slack();
+        let mut directions: Vec<[f64; 6]> = hull.facets().map(|f| *f.normal).collect();
+        directions.extend([[0.0, 0.0, 0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, 0.0, 0.0, -1.0]]);
+        for u in &directions {
+            let support = hull.points().iter().map(|p| dot2(u, p)).fold(f64::NEG_INFINITY, f64::max);
+            assert!(lower <= support, "seed {seed}, thickness {thickness:e}: {lower:e} above a support {support:e}");
+        }
+        assert!(thickness < 1e-8 || lower > 0.0, "seed {seed}, thickness {thickness:e}: {lower:e}");
     }
-    assert!(refused > 0, "no insertion was refused, so the test shows nothing");
+    assert!(non_manifold > 0, "no ridge lies in four facets, so the test shows nothing");
 }
 
-/// Open (seventeenth session): on slabs thinner than about 10⁻⁶ of their width, input
-/// points end up outside later facets by far more than the tolerance (over 20 seeds,
-/// up to 26 tolerances at 10⁻⁶, 470 at 10⁻⁷, 6,000 at 10⁻⁸): visibility decided by
-/// rounding on nearly parallel facets. (Measured with the insertions of the test above
-/// refused; without that, the surface is not even closed.)
+/// Open: on slabs thinner than about 10⁻⁶ of their width, input points end up outside
+/// later facets by far more than the tolerance (over 20 seeds, up to 26 tolerances at
+/// 10⁻⁶, 470 at 10⁻⁷, 290 at 10⁻⁸ and 36,000 at 10⁻⁹): visibility decided by rounding
+/// on nearly parallel facets. The surface stays closed mod 2 (the test above), so the
+/// offsets' certificate holds, but the hull is not convex to its tolerance there.
 #[test]
 #[ignore = "open: points end up outside facets of slabs thinner than 1e-6 (docs/benchmarks.md)"]
 fn a_very_thin_slab_stays_convex() {

@@ -313,7 +313,21 @@ fn bounds_times(b: Bounds, s: f64) -> Bounds {
     Bounds { lower: if lower > 0.0 { lower.next_down() } else { lower }, upper: (b.upper * s).next_up() }
 }
 
+/// In this crate's tests, every measure must rest on a hull that meets the invariants
+/// of its lower-bound certificate ([`ConvexHull::validate`]); elsewhere nothing.
+fn check_certificate(hull: Option<&ConvexHull<6>>) {
+    #[cfg(test)]
+    if let Some(h) = hull
+        && let Err(e) = h.validate(false)
+    {
+        panic!("the inner hull breaks the certificate's invariants: {e}");
+    }
+    #[cfg(not(test))]
+    let _ = hull;
+}
+
 fn report(quality: Quality, iterations: usize, hull: Option<&ConvexHull<6>>) -> QualityReport {
+    check_certificate(hull);
     QualityReport {
         quality,
         iterations,
@@ -1117,6 +1131,7 @@ fn finish_task(
     norms: &[f64],
     config: &QualityConfig,
 ) -> TaskQuality {
+    check_certificate(hull);
     let worst = (0..per_task.len()).min_by(|&a, &b| per_task[a].lower.total_cmp(&per_task[b].lower)).unwrap_or(0);
     let lower = per_task.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
     let upper = per_task.iter().map(|b| b.upper).fold(f64::INFINITY, f64::min);
