@@ -876,8 +876,11 @@ impl<const D: usize> ConvexHull<D> {
                     // The slot of `next` across the ridge `cur ∖ {x}`: its one vertex not in
                     // that ridge, which is `x` itself when the two facets have the same
                     // vertices (a ridge of four facets can leave such twins).
-                    let back = nf.vertices.iter().position(|&v| v == x || !c.vertices.contains(&v));
-                    let Some(k) = back.filter(|&k| nf.neighbors[k] as usize == cur) else {
+                    let across = |k: usize| {
+                        let v = nf.vertices[k];
+                        nf.neighbors[k] as usize == cur && (v == x || !c.vertices.contains(&v))
+                    };
+                    let Some(k) = (0..D).find(|&k| across(k)) else {
                         return Err(HullError::Degenerate { index: q });
                     };
                     (x, y) = (y, nf.vertices[k]);
