@@ -49,6 +49,12 @@ pub struct HullConfig {
     ///
     /// A point no further than this outside every facet is inside; a new facet whose
     /// vertices are flatter than a hundredth of it is refused as degenerate.
+    ///
+    /// Points thinner than about 10⁵ tolerances in some direction need a smaller one:
+    /// visibility within the tolerance then tilts facets enough that points end up
+    /// outside later facets by more than it (in 6-D slabs, up to 26 tolerances at 10⁴
+    /// tolerances thick, 470 at 10³; well within one tolerance at 10⁵ and more). The
+    /// hull's offset certificate ([`ConvexHull::offset_slack`]) holds either way.
     pub relative_tolerance: f64,
     /// The most facets the hull may hold; a build or insertion that would need more
     /// stops with [`HullError::TooManyFacets`] instead of taking the machine's memory.

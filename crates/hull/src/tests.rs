@@ -483,9 +483,14 @@ fn slab(rng: &mut ChaCha8Rng, n: usize, thickness: f64) -> Vec<[f64; 6]> {
 /// by the other 150 one at a time, with the insertions refused as degenerate counted
 /// (each must leave the hull as it was; any other error fails the test).
 fn grown_slab(seed: u64, thickness: f64) -> (ConvexHull<6>, usize) {
+    grown_slab_with(seed, thickness, HullConfig::default())
+}
+
+/// [`grown_slab`] with the hull's settings `config`.
+fn grown_slab_with(seed: u64, thickness: f64, config: HullConfig) -> (ConvexHull<6>, usize) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let points = slab(&mut rng, 166, thickness);
-    let mut hull = ConvexHull::<6>::new(&points[..16], HullConfig::default()).unwrap();
+    let mut hull = ConvexHull::<6>::new(&points[..16], config).unwrap();
     let mut refused = 0;
     for p in &points[16..] {
         let facets = hull.n_facets();
@@ -551,11 +556,27 @@ fn a_very_thin_slab_stays_closed_mod_2_with_certified_offsets() {
     assert!(non_manifold > 0, "no ridge lies in four facets, so the test shows nothing");
 }
 
-/// Open: on slabs thinner than about 10⁻⁶ of their width, input points end up outside
-/// later facets by far more than the tolerance (over 20 seeds, up to 26 tolerances at
-/// 10⁻⁶, 470 at 10⁻⁷, 290 at 10⁻⁸ and 36,000 at 10⁻⁹): visibility decided by rounding
-/// on nearly parallel facets. The surface stays closed mod 2 (the test above), so the
-/// offsets' certificate holds, but the hull is not convex to its tolerance there.
+/// The remedy for thin inputs: a tolerance far below their thickness. With a relative
+/// tolerance of 10⁻¹⁴ (against the default 10⁻¹⁰), 20 slabs each at 10⁻⁶, 10⁻⁷ and 10⁻⁸
+/// had every point inside every facet to within 7·10⁻¹¹ of the thickness, no ridge in
+/// four facets and no refusal.
+#[test]
+fn a_thin_slab_under_a_fine_tolerance_stays_convex() {
+    let config = HullConfig { relative_tolerance: 1e-14, ..HullConfig::default() };
+    for (seed, thickness) in [(0, 1e-6), (1, 1e-7), (2, 1e-8), (11, 1e-8)] {
+        let (hull, refused) = grown_slab_with(seed, thickness, config);
+        assert_eq!(refused, 0, "seed {seed}, thickness {thickness:e}");
+        hull.validate(true).unwrap_or_else(|e| panic!("seed {seed}, thickness {thickness:e}: {e}"));
+        assert_eq!(hull.non_manifold_ridges(), 0, "seed {seed}, thickness {thickness:e}");
+    }
+}
+
+/// Open: at the default tolerance (10⁻¹⁰ of the width), on slabs thinner than about
+/// 10⁻⁶ of their width, input points end up outside later facets by far more than the
+/// tolerance (over 20 seeds, up to 26 tolerances at 10⁻⁶, 470 at 10⁻⁷, 290 at 10⁻⁸ and
+/// 36,000 at 10⁻⁹): visibility decided within the tolerance on nearly parallel facets.
+/// The surface stays closed mod 2, so the offsets' certificate holds, but the hull is
+/// not convex to its tolerance there; a finer tolerance is (the test above).
 #[test]
 #[ignore = "open: points end up outside facets of slabs thinner than 1e-6 (docs/benchmarks.md)"]
 fn a_very_thin_slab_stays_convex() {
