@@ -585,3 +585,31 @@ fn a_very_thin_slab_stays_convex() {
         hull.validate(true).unwrap_or_else(|e| panic!("thickness {thickness:e}: {e}"));
     }
 }
+
+/// A ridge of four facets can leave twin facets (the same vertices) linked to each other
+/// across more than one ridge. Here a square's hull gets such a digon of twins on its
+/// bottom edge, the second twin's hyperplane a little lower (within its error bound):
+/// a surface closed mod 2, as the links pair up the four facets on each end of the
+/// edge. A point beyond the first twin but not the second replaces the first by two
+/// facets, each across one ridge of the second, and the second twin's slots must each
+/// link to the new facet on its own ridge, not both to the first one written.
+#[test]
+fn twins_linked_twice_are_relinked_ridge_by_ridge() {
+    let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+    let mut hull = ConvexHull::<2>::new(&square, HullConfig::default()).unwrap();
+    let bottom = hull.facets().find(|f| f.vertices.iter().all(|&v| v <= 1)).unwrap();
+    let (normal, offset, vertices) = (*bottom.normal, bottom.offset, *bottom.vertices);
+    let low = 1e-3;
+    let first = hull.push_facet(vertices, [0; 2], normal, offset, 0.0);
+    let second = hull.push_facet(vertices, [0; 2], normal, offset + low, low);
+    hull.facets[first].neighbors = [second as Ix; 2];
+    hull.facets[second].neighbors = [first as Ix; 2];
+    hull.validate(true).unwrap();
+    assert_eq!(hull.non_manifold_ridges(), 2);
+    let added = hull.add_point_near([0.5, -0.5 * low], Some(first)).unwrap();
+    assert_eq!(added, Insertion::Added { new_facets: 2 });
+    hull.validate(false).unwrap();
+    assert!(hull.facet(second).is_some_and(|f| f.vertices == &vertices));
+    let links = hull.facets[second].neighbors;
+    assert!(links[0] != links[1] && !links.contains(&(first as Ix)), "{links:?}");
+}
