@@ -1152,7 +1152,7 @@ impl<const D: usize> ConvexHull<D> {
 
     /// The number of ridges that lie in more than two facets. Zero for a hull of points
     /// in general position; inputs far thinner than they are wide (below about 10⁻⁷ of
-    /// their width in 6-D) can have some, paired up by the links so that the surface
+    /// their width in 6-D, at the default tolerance) can have some, paired up by the links so that the surface
     /// stays closed mod 2 and [`Self::offset_slack`] stays a certificate. A scan of all
     /// ridges, for tests and diagnostics.
     pub fn non_manifold_ridges(&self) -> usize {
