@@ -250,3 +250,45 @@ fn enclosing(simplex: &[Wrench], center: &Wrench, upper: f64, zero_support: f64,
         n_facets: 7,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Wolfe's minor cycle, started as the major cycle starts it (positive weights on
+        /// a corral, weight zero on a new point): it ends on a subset of the points whose
+        /// weights are positive and sum to 1, at the point of their affine hull nearest the
+        /// origin (every one of them has `x·p = ‖x‖²`), and no farther from the origin
+        /// than it started. Checked on the optimality condition, not on another solver.
+        #[test]
+        fn the_minor_cycle_descends_to_a_corral_minimiser(
+            coords in proptest::collection::vec(-1.0f64..1.0, 12..=42),
+            raw in proptest::collection::vec(0.05f64..1.0, 6),
+            shift in -0.6f64..0.6,
+        ) {
+            let n = coords.len() / 6;
+            let points: Vec<Wrench> = (0..n).map(|i| Wrench::from_fn(|k, _| coords[6 * i + k] + shift)).collect();
+            let total: f64 = raw[..n - 1].iter().sum();
+            let mut simplex = Simplex { points: [Wrench::zeros(); 7], weights: [0.0; 7], gram: [[0.0; 7]; 7], len: 0 };
+            for (i, p) in points.iter().enumerate() {
+                simplex.push(*p, if i + 1 < n { raw[i] / total } else { 0.0 });
+            }
+            let start: Wrench = points.iter().zip(&simplex.weights).map(|(p, &l)| p * l).sum();
+            let Some(x) = nearest_in(&mut simplex) else {
+                return Err(TestCaseError::fail("random points are affinely independent"));
+            };
+            let corral = simplex.points();
+            let weights = &simplex.weights[..simplex.len];
+            prop_assert!(!corral.is_empty() && corral.iter().all(|p| points.contains(p)));
+            prop_assert!(weights.iter().all(|&l| l > 0.0), "{weights:?}");
+            prop_assert!((weights.iter().sum::<f64>() - 1.0).abs() <= 1e-12, "{weights:?}");
+            let xx = x.norm_squared();
+            for p in corral {
+                prop_assert!((x.dot(p) - xx).abs() <= 1e-9, "x·p {} against ‖x‖² {xx}", x.dot(p));
+            }
+            prop_assert!(x.norm() <= start.norm() + 1e-12, "{} from {}", x.norm(), start.norm());
+        }
+    }
+}
