@@ -1356,8 +1356,18 @@ fn a_witness_support_bounds_the_support_computed_exactly() {
                 other => panic!("trial {trial}, one-sided, {goal:?}: {other:?}"),
             }
         }
+        // Strictly on one side, away from the origin, at scales from 10⁻⁶ to 10⁶: Wolfe's
+        // test finds the witness itself when only force closure is asked for.
+        let scale = 10f64.powi(3 * (trial % 5) as i32 - 6);
+        let away: Vec<Wrench> = (0..8).map(|_| (on_plane(&mut rng) + a * rng.random_range(0.5..2.0)) * scale).collect();
+        for goal in [Goal::Value, Goal::ForceClosure] {
+            let config = QualityConfig { goal, ..QualityConfig::default() };
+            let q = sphere_quality(&Points(away.clone()), away.clone(), &config).unwrap().quality;
+            let Quality::NotForceClosure(w) = q else { panic!("trial {trial}, away, {goal:?}: {q:?}") };
+            check(w, &away, &format!("away, {goal:?}"));
+        }
     }
-    assert!(witnesses >= 600, "{witnesses} witnesses");
+    assert!(witnesses >= 1000, "{witnesses} witnesses");
 }
 
 /// A task wrench the grasp cannot push along at all is proved unresisted, with a
