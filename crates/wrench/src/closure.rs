@@ -256,7 +256,53 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// A regular 6-simplex centred at the origin with circumradius `radius`: the vertices
+    /// `e_i − (1/7)·1` of R⁷ reflected (Householder) into the first six coordinates.
+    fn regular_simplex(radius: f64) -> Vec<Wrench> {
+        let u = 7f64.sqrt().recip();
+        let mut w = [u; 7];
+        w[6] -= 1.0;
+        let ww: f64 = w.iter().map(|x| x * x).sum();
+        (0..7)
+            .map(|i| {
+                let v: [f64; 7] = std::array::from_fn(|k| if k == i { 1.0 } else { 0.0 } - 1.0 / 7.0);
+                let vw: f64 = v.iter().zip(&w).map(|(a, b)| a * b).sum();
+                let r: [f64; 7] = std::array::from_fn(|k| v[k] - 2.0 * vw / ww * w[k]);
+                let scale = radius / (6.0f64 / 7.0).sqrt();
+                Wrench::from_fn(|k, _| r[k] * scale)
+            })
+            .collect()
+    }
+
     proptest! {
+        /// The proof of force closure from a simplex around the origin, against the closed
+        /// form for a regular simplex: the facet opposite `v_i` has the outward normal
+        /// `−v_i/R` and lies `R/6` from the centre, so the largest `k` with
+        /// `k·(c + B)` inside is `min_i (R/6) / (1 − v_i·c/R)`. The certified value must not
+        /// exceed it and may fall short by the rounding allowance alone.
+        #[test]
+        fn the_enclosing_simplex_certifies_its_ball(
+            exponent in -3i32..=3,
+            c in proptest::collection::vec(-0.35f64..0.35, 6),
+        ) {
+            let radius = 10f64.powi(exponent);
+            let simplex = regular_simplex(radius);
+            let center = Wrench::from_fn(|k, _| c[k]);
+            let exact = simplex
+                .iter()
+                .map(|v| (radius / 6.0) / (1.0 - v.dot(&center) / radius))
+                .fold(f64::INFINITY, f64::min);
+            let Some(report) = enclosing(&simplex, &center, f64::INFINITY, 1e-300, 3) else {
+                return Err(TestCaseError::fail("the origin is inside"));
+            };
+            let Quality::ForceClosure(b) = report.quality else {
+                return Err(TestCaseError::fail(format!("{:?}", report.quality)));
+            };
+            let allowance = 4.0 * POINT_ROUNDING * radius / (1.0 - center.norm());
+            prop_assert!(b.lower <= exact && b.lower >= exact - allowance, "{} against {exact}", b.lower);
+            prop_assert_eq!(b.upper, f64::INFINITY);
+        }
+
         /// Wolfe's minor cycle, started as the major cycle starts it (positive weights on
         /// a corral, weight zero on a new point): it ends on a subset of the points whose
         /// weights are positive and sum to 1, at the point of their affine hull nearest the

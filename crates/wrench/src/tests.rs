@@ -1326,6 +1326,13 @@ fn a_witness_support_bounds_the_support_computed_exactly() {
         let exact =
             points.iter().map(|p| hull::dot2(&w.direction.into(), &(*p).into())).fold(f64::NEG_INFINITY, f64::max);
         assert!(w.support >= exact, "{what}: support {:e} below the exact {exact:e}", w.support);
+        // Above it by the rounding allowance at most (of the largest coordinate met).
+        let largest = points.iter().map(|p| p.amax()).fold(0.0, f64::max);
+        assert!(
+            w.support - exact <= 2.0 * POINT_ROUNDING * largest,
+            "{what}: support {:e}, exact {exact:e}",
+            w.support
+        );
         // The computed value is at most `zero_support` (1e-12 N); the allowance is small.
         assert!(w.support <= 1e-12 + POINT_ROUNDING * 10.0, "{what}: {w:?}");
         witnesses += 1;
