@@ -1365,7 +1365,7 @@ fn a_witness_support_bounds_the_support_computed_exactly() {
         }
         // Strictly on one side, away from the origin, at scales from 10⁻⁶ to 10⁶: Wolfe's
         // test finds the witness itself when only force closure is asked for.
-        let scale = 10f64.powi(3 * (trial % 5) as i32 - 6);
+        let scale = 10f64.powi(3 * (trial % 5) - 6);
         let away: Vec<Wrench> = (0..8).map(|_| (on_plane(&mut rng) + a * rng.random_range(0.5..2.0)) * scale).collect();
         for goal in [Goal::Value, Goal::ForceClosure] {
             let config = QualityConfig { goal, ..QualityConfig::default() };
