@@ -1756,3 +1756,65 @@ fn bad_torsion_is_a_typed_error() {
     let fine = Friction::soft(0.5, RADIUS * 0.9e6).unwrap();
     assert!(SphereEvaluator::new(fine, reference(), Method::Exact).unwrap().try_quality(&pinch(0.03)).is_ok());
 }
+
+/// The certified lower bound on a polytope (14 random points in 6-D about the origin, at
+/// scales 10⁻⁶, 1 and 10⁶), converged to rel. 1e-9, against its inradius found without
+/// the hull: every 6-subset whose hyperplane (a null vector by SVD) has all other points
+/// on the origin's side is a facet, and each facet contributes `min_v n·v / ‖n‖` over
+/// its vertices in twice the working precision, which is at most the exact distance of
+/// its hyperplane. Facet offsets round either way by about 10⁻¹⁶ of the scale, so
+/// without the certification slack the lower bound exceeds the inradius.
+#[test]
+fn a_polytope_lower_bound_stays_below_its_inradius() {
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let config = QualityConfig { rel_tol: 1e-9, ..QualityConfig::default() };
+    let mut checked = 0;
+    while checked < 24 {
+        let scale = [1e-6, 1.0, 1e6][checked % 3];
+        let points: Vec<Wrench> = (0..14)
+            .map(|_| {
+                let v = Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                v.normalize() * (rng.random_range(0.5..1.0) * scale)
+            })
+            .collect();
+        let mut inradius = f64::INFINITY;
+        let mut around = true;
+        for mask in 0u32..1 << 14 {
+            if mask.count_ones() != 6 {
+                continue;
+            }
+            let chosen: Vec<&Wrench> = (0..14).filter(|i| mask >> i & 1 == 1).map(|i| &points[i]).collect();
+            let rows = nalgebra::SMatrix::<f64, 5, 6>::from_fn(|r, c| chosen[r + 1][c] - chosen[0][c]);
+            let svd = (rows.transpose() * rows).symmetric_eigen();
+            let k = svd.eigenvalues.imin();
+            let mut n = Wrench::from_fn(|i, _| svd.eigenvectors[(i, k)]);
+            // A facet has every other point on one side; its outward normal faces away
+            // from them.
+            let off = |n: &Wrench| {
+                let b = n.dot(chosen[0]);
+                (b, points.iter().map(|p| n.dot(p) - b).fold(f64::NEG_INFINITY, f64::max))
+            };
+            let (mut b, side) = off(&n);
+            if side > 1e-9 * scale {
+                n = -n;
+                let (flipped, side) = off(&n);
+                if side > 1e-9 * scale {
+                    continue;
+                }
+                b = flipped;
+            }
+            around &= b > 1e-9 * scale;
+            let length = hull::dot2(&n.into(), &n.into()).sqrt();
+            let exact =
+                chosen.iter().map(|v| hull::dot2(&n.into(), &(**v).into())).fold(f64::INFINITY, f64::min) / length;
+            inradius = inradius.min(exact);
+        }
+        if !around {
+            continue;
+        }
+        let q = sphere_quality(&Points(points.clone()), points.clone(), &config).unwrap().quality;
+        let Quality::ForceClosure(b) = q else { panic!("scale {scale:e}: {q:?}") };
+        assert!(b.lower <= inradius && inradius <= b.upper, "scale {scale:e}: {b:?} against {inradius:e}");
+        checked += 1;
+    }
+}
