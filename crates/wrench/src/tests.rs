@@ -1818,3 +1818,22 @@ fn a_polytope_lower_bound_stays_below_its_inradius() {
         checked += 1;
     }
 }
+
+/// `in_units_of(s)` divides every value in N by `s` (the absolute tolerance, the zero
+/// support, a threshold and a bin width) and leaves the dimensionless ones as they were.
+#[test]
+fn in_units_of_divides_every_value_in_newtons() {
+    let s = 1e3;
+    let histogram = Goal::Histogram { bin_width: 0.01, threshold: 0.02 };
+    for (goal, scaled) in [
+        (histogram, Goal::Histogram { bin_width: 0.01 / s, threshold: 0.02 / s }),
+        (Goal::Threshold(0.5), Goal::Threshold(0.5 / s)),
+        (Goal::Value, Goal::Value),
+        (Goal::ForceClosure, Goal::ForceClosure),
+    ] {
+        let base =
+            QualityConfig { abs_tol: 3e-9, zero_support: 2e-12, goal, rel_tol: 1e-4, ..QualityConfig::default() };
+        let expected = QualityConfig { abs_tol: 3e-9 / s, zero_support: 2e-12 / s, goal: scaled, ..base };
+        assert_eq!(base.in_units_of(s), expected, "{goal:?}");
+    }
+}
