@@ -1837,3 +1837,41 @@ fn in_units_of_divides_every_value_in_newtons() {
         assert_eq!(base.in_units_of(s), expected, "{goal:?}");
     }
 }
+
+/// The task measure on unit-normal edges (‖f‖ = √(1 + μ²), as GraspIt! and Dex-Net use)
+/// is the unit-norm measure of the same edges scaled by √(1 + μ²): every bound, every
+/// task's bounds and an unresisted task's witness support, rounded outward.
+#[test]
+fn unit_normal_task_baselines_are_the_unit_norm_ones_scaled() {
+    let mut rng = ChaCha8Rng::seed_from_u64(41);
+    let config = QualityConfig::default();
+    let mut unresisted = 0;
+    for case in 0..24 {
+        let m = [0.3, 0.7, 1.4][case % 3];
+        let grasp = sphere_grasp(&mut rng, 2 + case % 4);
+        let gws = GraspWrenchSpace::new(&grasp, mu(m), &reference());
+        let tasks: Vec<Wrench> = (0..3).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect();
+        let s = 1f64.hypot(m);
+        for linf in [false, true] {
+            let method = |convention| {
+                if linf { Method::Linf { edges: 6, convention } } else { Method::L1 { edges: 6, convention } }
+            };
+            let a = task_quality_of(&gws, method(EdgeConvention::UnitNorm), &tasks, &config).unwrap();
+            let b = task_quality_of(&gws, method(EdgeConvention::UnitNormal), &tasks, &config).unwrap();
+            let what = format!("case {case}, μ {m}, L∞ {linf}: {a:?} {b:?}");
+            let close = |x: f64, y: f64| x == y || (x - y).abs() <= 1e-9 * x.abs().max(y.abs()) + 1e-12;
+            assert!(close(b.bounds.lower, s * a.bounds.lower) && close(b.bounds.upper, s * a.bounds.upper), "{what}");
+            for (p, q) in a.per_task.iter().zip(&b.per_task) {
+                assert!(close(q.lower, s * p.lower) && close(q.upper, s * p.upper), "{what}");
+            }
+            assert_eq!(a.unresisted.is_some(), b.unresisted.is_some(), "{what}");
+            if let (Some(p), Some(q)) = (&a.unresisted, &b.unresisted) {
+                // The supports are near zero: compared relatively, with no absolute slack.
+                let (x, y) = (q.witness.support, s * p.witness.support);
+                assert!(p.task == q.task && (x - y).abs() <= 1e-9 * x.abs().max(y.abs()), "{what}");
+                unresisted += 1;
+            }
+        }
+    }
+    assert!(unresisted > 0, "no task was unresisted, so the witnesses were not compared");
+}
