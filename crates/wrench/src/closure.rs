@@ -293,7 +293,7 @@ mod tests {
                 .map(|v| (radius / 6.0) / (1.0 - v.dot(&center) / radius))
                 .fold(f64::INFINITY, f64::min);
             let Some(report) = enclosing(&simplex, &center, f64::INFINITY, 1e-300, 3) else {
-                return Err(TestCaseError::fail("the origin is inside"));
+                return Err(TestCaseError::fail("no proof, though the origin is inside"));
             };
             let Quality::ForceClosure(b) = report.quality else {
                 return Err(TestCaseError::fail(format!("{:?}", report.quality)));

@@ -1875,3 +1875,36 @@ fn unit_normal_task_baselines_are_the_unit_norm_ones_scaled() {
     }
     assert!(unresisted > 0, "no task was unresisted, so the witnesses were not compared");
 }
+
+/// The origin only just inside: a cross-polytope shifted so that the origin lies `d`
+/// inside one facet, with `d` just above `zero_support`, so the support along that
+/// facet's normal proves nothing either way but the facet's certified distance is not
+/// above `zero_support` for every `d`. Whatever the verdict, a force-closure one must
+/// rest on a lower bound above `zero_support`.
+#[test]
+fn a_force_closure_verdict_rests_on_a_lower_bound_above_zero_support() {
+    let config = QualityConfig::default();
+    let n = Wrench::repeat(1.0 / 6f64.sqrt());
+    let mut verdicts = [0; 3];
+    for k in 0..40 {
+        let d = config.zero_support * (1.0 + 0.005 * k as f64);
+        let shift = n * (1.0 / 6f64.sqrt() - d);
+        let points: Vec<Wrench> = (0..12)
+            .map(|i| {
+                let mut e = Wrench::zeros();
+                e[i % 6] = if i < 6 { 1.0 } else { -1.0 };
+                e - shift
+            })
+            .collect();
+        let q = sphere_quality(&Points(points.clone()), points, &config).unwrap().quality;
+        match q {
+            Quality::ForceClosure(b) => {
+                assert!(b.lower > config.zero_support, "d {d:e}: {b:?}");
+                verdicts[0] += 1;
+            }
+            Quality::Undecided(_) => verdicts[1] += 1,
+            Quality::NotForceClosure(_) => verdicts[2] += 1,
+        }
+    }
+    assert!(verdicts[1] > 0, "no grasp in the window where the bounds cannot decide: {verdicts:?}");
+}
