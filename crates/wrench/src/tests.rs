@@ -1759,7 +1759,8 @@ fn bad_torsion_is_a_typed_error() {
 
 /// The certified lower bound on a polytope (14 random points in 6-D about the origin, at
 /// scales 10⁻⁶, 1 and 10⁶), converged to rel. 1e-9, against its inradius found without
-/// the hull: every 6-subset whose hyperplane (a null vector by SVD) has all other points
+/// the hull: every 6-subset whose hyperplane (normal: the eigenvector of the smallest
+/// eigenvalue of `RᵀR`, `R` the subset's edge vectors) has all other points
 /// on the origin's side is a facet, and each facet contributes `min_v n·v / ‖n‖` over
 /// its vertices in twice the working precision, which is at most the exact distance of
 /// its hyperplane. Facet offsets round either way by about 10⁻¹⁶ of the scale, so
@@ -1785,9 +1786,9 @@ fn a_polytope_lower_bound_stays_below_its_inradius() {
             }
             let chosen: Vec<&Wrench> = (0..14).filter(|i| mask >> i & 1 == 1).map(|i| &points[i]).collect();
             let rows = nalgebra::SMatrix::<f64, 5, 6>::from_fn(|r, c| chosen[r + 1][c] - chosen[0][c]);
-            let svd = (rows.transpose() * rows).symmetric_eigen();
-            let k = svd.eigenvalues.imin();
-            let mut n = Wrench::from_fn(|i, _| svd.eigenvectors[(i, k)]);
+            let eigen = (rows.transpose() * rows).symmetric_eigen();
+            let k = eigen.eigenvalues.imin();
+            let mut n = Wrench::from_fn(|i, _| eigen.eigenvectors[(i, k)]);
             // A facet has every other point on one side; its outward normal faces away
             // from them.
             let off = |n: &Wrench| {
