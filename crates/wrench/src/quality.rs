@@ -313,16 +313,17 @@ fn bounds_times(b: Bounds, s: f64) -> Bounds {
     Bounds { lower: if lower > 0.0 { lower.next_down() } else { lower }, upper: (b.upper * s).next_up() }
 }
 
-/// In this crate's tests, every measure must rest on a hull that meets the invariants
+/// In this crate's tests, and with the `certify` feature (which the tests of the crates
+/// above this one turn on), every measure must rest on a hull that meets the invariants
 /// of its lower-bound certificate ([`ConvexHull::validate`]); elsewhere nothing.
 fn check_certificate(hull: Option<&ConvexHull<6>>) {
-    #[cfg(test)]
+    #[cfg(any(test, feature = "certify"))]
     if let Some(h) = hull
         && let Err(e) = h.validate(false)
     {
         panic!("the inner hull breaks the certificate's invariants: {e}");
     }
-    #[cfg(not(test))]
+    #[cfg(not(any(test, feature = "certify")))]
     let _ = hull;
 }
 
