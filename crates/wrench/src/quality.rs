@@ -1101,25 +1101,48 @@ fn ray_exits<'a>(
 ) -> Vec<Option<RayExit>> {
     let mut best: Vec<Option<(f64, [f64; 6], usize)>> = vec![None; rays.len()];
     let mut certified = vec![f64::INFINITY; rays.len()];
+    // The farthest out a ray may cross a facet through the origin (to rounding) that it
+    // runs away from: see below.
+    let mut near_origin = vec![0.0f64; rays.len()];
     // What `n·t` rounds by, for a unit `n`.
     let dot_rounding: Vec<f64> =
         rays.iter().map(|t| POINT_ROUNDING * t.iter().fold(0.0f64, |m, x| m.max(x.abs()))).collect();
     for f in facets {
         let (b, cb) = (f.offset.max(0.0), (f.offset - slack).max(0.0));
-        for (((t, best), certified), r) in rays.iter().zip(&mut best).zip(&mut certified).zip(&dot_rounding) {
+        for ((((t, best), certified), near_origin), r) in
+            rays.iter().zip(&mut best).zip(&mut certified).zip(&mut near_origin).zip(&dot_rounding)
+        {
             let nt: f64 = (0..6).map(|k| f.normal[k] * t[k]).sum();
             if nt > 0.0 {
                 let s = b / nt;
-                *certified = certified.min(cb / (nt + r));
                 if best.is_none_or(|x| s < x.0) {
                     *best = Some((s, *f.normal, f.id));
                 }
             }
+            // The exact `n·t` is at most `nt + r`. Where that is positive, the ray
+            // crosses the facet's simplex, if at all, at `s ≥ (b − slack)/(nt + r)`.
+            // Where it is not, a crossing needs `s·(n·t) ≥ b − slack`, which only a facet
+            // through the origin to rounding (`b ≤ slack`) allows, and only at
+            // `s ≤ (slack − b)/|nt + r|`.
+            if nt + r > 0.0 {
+                *certified = certified.min(cb / (nt + r));
+            } else if f.offset <= slack {
+                *near_origin = near_origin.max((slack - f.offset) / -(nt + r));
+            }
         }
     }
+    // The certificate: were `s·t` outside the points' hull for some `s` below the bound
+    // (and above every `near_origin` crossing), the segment to it from the interior point
+    // would cross the closed surface of facet simplices at a facet it faces, whose bound
+    // is above `s`. So a bound not above the farthest `near_origin` crossing proves
+    // nothing beyond 0.
     best.into_iter()
         .zip(certified)
-        .map(|(b, certified)| b.map(|(_, normal, id)| RayExit { normal, id, certified }))
+        .zip(near_origin)
+        .map(|((b, certified), near)| {
+            let certified = if certified > near { certified } else { 0.0 };
+            b.map(|(_, normal, id)| RayExit { normal, id, certified })
+        })
         .collect()
 }
 
@@ -1243,4 +1266,58 @@ pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<Qu
         Quality::Undecided(Bounds { lower: lower.max(0.0), upper })
     };
     Ok(report(q, 0, Some(&hull)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn facet(id: usize, normal: &[f64; 6], offset: f64) -> hull::FacetRef<'_, 6> {
+        hull::FacetRef { id, normal, offset, vertices: &[0; 6] }
+    }
+
+    fn certified(facets: &[([f64; 6], f64)], t: [f64; 6], slack: f64) -> f64 {
+        let refs = facets.iter().enumerate().map(|(id, (n, b))| facet(id, n, *b));
+        ray_exit(refs, &t, slack).expect("the ray faces a facet").certified
+    }
+
+    /// A facet through the origin, `x₀ ≤ 0`, and one across the ray, `x₁ ≤ 1`.
+    fn corner() -> Vec<([f64; 6], f64)> {
+        vec![([1.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0.0), ([0.0, 1.0, 0.0, 0.0, 0.0, 0.0], 1.0)]
+    }
+
+    #[test]
+    fn a_ray_along_a_facet_through_the_origin_to_rounding_gets_no_positive_bound() {
+        let slack = 1e-13;
+        // `n·t` is computed as −10⁻²⁰, which rounding leaves as likely positive: the ray
+        // may leave at the origin, so nothing above 0 is certified. Leaving out the
+        // facets with a computed `n·t ≤ 0` certified (1 − slack)/(1 + r) ≈ 1 here.
+        let along = certified(&corner(), [-1e-20, 1.0, 0.0, 0.0, 0.0, 0.0], slack);
+        assert_eq!(along, 0.0, "a ray along a facet through the origin certified {along}");
+        // Exactly along it, the same.
+        assert_eq!(certified(&corner(), [0.0, 1.0, 0.0, 0.0, 0.0, 0.0], slack), 0.0);
+        // A ray clearly away from that facet leaves through the other one at 1.
+        let away = certified(&corner(), [-0.5, 1.0, 0.0, 0.0, 0.0, 0.0], slack);
+        let r = POINT_ROUNDING;
+        assert!(away <= (1.0 - slack) / 1.0 && away >= (1.0 - slack) / (1.0 + r), "{away}");
+    }
+
+    #[test]
+    fn a_facet_through_the_origin_within_the_slack_may_be_crossed_near_the_origin() {
+        // With `n·t = −10⁻⁶` and the facet's offset known to within 10⁻³, the ray may
+        // cross it up to s = 10⁻³/10⁻⁶ = 1000 out, beyond the other facet's bound: no
+        // bound above 0 is certified.
+        let t = [-1e-6, 1.0, 0.0, 0.0, 0.0, 0.0];
+        assert_eq!(certified(&corner(), t, 1e-3), 0.0);
+        // Known to within 10⁻¹³, it may be crossed only up to s ≈ 10⁻⁷, so the other
+        // facet's bound stands.
+        let far = certified(&corner(), t, 1e-13);
+        assert!(far > 0.999_999, "{far}");
+        // A facet not through the origin (offset above the slack) that the ray runs away
+        // from cannot be crossed at all.
+        let mut off = corner();
+        off[0].1 = 1e-3;
+        let beyond = certified(&off, t, 1e-4);
+        assert!(beyond > 0.999 && beyond <= 1.0, "{beyond}");
+    }
 }
