@@ -990,7 +990,9 @@ impl<const D: usize> ConvexHull<D> {
     /// enclosed an odd number of times, as by the first simplex; and `r > 0` puts the
     /// origin inside every facet's hyperplane by more than that bound too, so the segment
     /// from the interior point to the origin meets no facet and the origin is enclosed
-    /// an odd number of times as well. A ray from it therefore crosses the surface.
+    /// an odd number of times as well. A ray from it therefore crosses the surface. (The
+    /// test `the_interior_point_and_the_origin_are_enclosed_an_odd_number_of_times`
+    /// counts those enclosures as ray crossings on slabs with ridges in four facets.)
     pub fn offset_slack(&self) -> f64 {
         // `error` bounds |n·v − b| over a facet's vertices (measured ones without the
         // rounding of the measurement, hence one `rounding`); the other covers `‖n‖ ≠ 1`:

@@ -613,3 +613,105 @@ fn twins_linked_twice_are_relinked_ridge_by_ridge() {
     let links = hull.facets[second].neighbors;
     assert!(links[0] != links[1] && !links.contains(&(first as Ix)), "{links:?}");
 }
+
+/// Solves the 7×7 system `a·x = b` by Gaussian elimination with partial pivoting;
+/// `None` when a pivot is below 10⁻¹² of the largest entry.
+fn solve7(mut a: [[f64; 7]; 7], mut b: [f64; 7]) -> Option<[f64; 7]> {
+    let scale = a.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    for c in 0..7 {
+        let p = (c..7).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
+        if a[p][c].abs() <= 1e-12 * scale {
+            return None;
+        }
+        a.swap(c, p);
+        b.swap(c, p);
+        for r in c + 1..7 {
+            let f = a[r][c] / a[c][c];
+            for k in c..7 {
+                a[r][k] -= f * a[c][k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut x = [0.0; 7];
+    for c in (0..7).rev() {
+        x[c] = (b[c] - (c + 1..7).map(|k| a[c][k] * x[k]).sum::<f64>()) / a[c][c];
+    }
+    Some(x)
+}
+
+/// How many facet simplices the ray `p + s·d` (s > 0) crosses, with every point first
+/// mapped by `map` (an affine map keeps crossings); `None` when a crossing is too near
+/// a simplex's boundary or the ray's start to count with certainty.
+fn crossings(hull: &ConvexHull<6>, map: &dyn Fn(&[f64; 6]) -> [f64; 6], p: &[f64; 6], d: &[f64; 6]) -> Option<usize> {
+    const NEAR: f64 = 1e-9;
+    let points = hull.points();
+    let mut count = 0;
+    for f in hull.facets() {
+        // Σ λᵢ vᵢ − s·d = p and Σ λᵢ = 1.
+        let v: Vec<[f64; 6]> = f.vertices.iter().map(|&i| map(&points[i as usize])).collect();
+        let mut a = [[0.0; 7]; 7];
+        let mut b = [0.0; 7];
+        for k in 0..6 {
+            for (i, vi) in v.iter().enumerate() {
+                a[k][i] = vi[k];
+            }
+            a[k][6] = -d[k];
+            b[k] = p[k];
+        }
+        a[6][..6].fill(1.0);
+        b[6] = 1.0;
+        // A ray parallel to the facet's hyperplane does not cross it (generically).
+        let Some(x) = solve7(a, b) else { continue };
+        let (lambda, s) = (&x[..6], x[6]);
+        let least = lambda.iter().copied().fold(f64::INFINITY, f64::min);
+        if least.abs() < NEAR || s.abs() < NEAR {
+            return None;
+        }
+        if least > 0.0 && s > 0.0 {
+            count += 1;
+        }
+    }
+    Some(count)
+}
+
+/// The lower-bound certificate (`offset_slack`) rests on the facet simplices forming a
+/// surface closed mod 2 that encloses the interior point, and with it the origin, an odd
+/// number of times. `validate` checks the closure (the links pair up the facets on each
+/// ridge); this counts the enclosure itself, as ray crossings, on slabs thin enough to
+/// have ridges in four facets, and on a round hull. Crossings are counted with the slab
+/// stretched back to round (an affine map keeps them), where the count is well posed.
+#[test]
+fn the_interior_point_and_the_origin_are_enclosed_an_odd_number_of_times() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut non_manifold = 0;
+    let mut counted = 0;
+    for (seed, thickness) in [(11, 1e-8), (0, 1e-8), (13, 1e-8), (0, 1e-9), (4, 1.0)] {
+        let (hull, _) = grown_slab(seed, thickness);
+        non_manifold += hull.non_manifold_ridges();
+        let map =
+            move |x: &[f64; 6]| -> [f64; 6] { std::array::from_fn(|k| if k == 5 { x[k] / thickness } else { x[k] }) };
+        // The count's control: a point outside every input point's reach is enclosed an
+        // even number of times.
+        let mut starts = vec![
+            ("the interior point", map(&hull.interior), 1),
+            ("a point outside", [3.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0),
+        ];
+        if hull.nearest_facet().offset > hull.offset_slack() {
+            starts.push(("the origin", [0.0; 6], 1));
+        }
+        for (what, p, parity) in starts {
+            let mut rays = 0;
+            for _ in 0..40 {
+                let d: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+                let Some(n) = crossings(&hull, &map, &p, &d) else { continue };
+                assert!(n % 2 == parity, "seed {seed}, thickness {thickness:e}: a ray from {what} crosses {n} facets");
+                rays += 1;
+            }
+            assert!(rays >= 20, "seed {seed}, thickness {thickness:e}: only {rays} rays from {what} were counted");
+            counted += rays;
+        }
+    }
+    assert!(non_manifold > 0, "no ridge lies in four facets, so the test shows little");
+    println!("{counted} rays counted, {non_manifold} ridges in four or more facets");
+}
