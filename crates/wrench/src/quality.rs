@@ -1081,9 +1081,10 @@ struct RayExit {
     normal: [f64; 6],
     id: usize,
     /// A certified lower bound on the ray's exit `s`: the smallest `(b − slack)/(n·t)`
-    /// over the facets scanned that face the ray, with `n·t` rounded up by its own
-    /// rounding. The ray leaves through one of them, at a point `x` of its simplex with
-    /// `n·x ≥ b − slack`.
+    /// over the facets scanned that may face the ray, with `n·t` rounded up by its own
+    /// rounding, or 0 where a facet through the origin (to the slack) may cross the ray
+    /// at least that far out. The ray leaves through one of them, at a point `x` of its
+    /// simplex with `n·x ≥ b − slack`.
     certified: f64,
 }
 
@@ -1289,12 +1290,13 @@ mod tests {
     #[test]
     fn a_ray_along_a_facet_through_the_origin_to_rounding_gets_no_positive_bound() {
         let slack = 1e-13;
-        // `n·t` is computed as −10⁻²⁰, which rounding leaves as likely positive: the ray
-        // may leave at the origin, so nothing above 0 is certified. Leaving out the
+        // `n·t` is computed as −10⁻²⁰, which may be positive after rounding: the ray may
+        // leave at the origin, so nothing above 0 is certified. Leaving out the
         // facets with a computed `n·t ≤ 0` certified (1 − slack)/(1 + r) ≈ 1 here.
         let along = certified(&corner(), [-1e-20, 1.0, 0.0, 0.0, 0.0, 0.0], slack);
         assert_eq!(along, 0.0, "a ray along a facet through the origin certified {along}");
-        // Exactly along it, the same.
+        // Exactly along it, the same: the facet's simplex lies within the slack of the
+        // plane the ray runs in, so it may cross the ray anywhere.
         assert_eq!(certified(&corner(), [0.0, 1.0, 0.0, 0.0, 0.0, 0.0], slack), 0.0);
         // A ray clearly away from that facet leaves through the other one at 1.
         let away = certified(&corner(), [-0.5, 1.0, 0.0, 0.0, 0.0, 0.0], slack);
