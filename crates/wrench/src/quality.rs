@@ -1321,5 +1321,14 @@ mod tests {
         off[0].1 = 1e-3;
         let beyond = certified(&off, t, 1e-4);
         assert!(beyond > 0.999 && beyond <= 1.0, "{beyond}");
+        // A facet a little past the origin (offset −0.9·10⁻³, known to 10⁻³) that the
+        // ray runs away from at `n·t = −10⁻³` may be crossed out to
+        // (10⁻³ + 0.9·10⁻³)/10⁻³ = 1.9, beyond the other facet's bound: 0.
+        let mut past = corner();
+        past[0].1 = -0.9e-3;
+        assert_eq!(certified(&past, [-1e-3, 1.0, 0.0, 0.0, 0.0, 0.0], 1e-3), 0.0);
+        // At `n·t = −10⁻²` only out to 0.19, so the other bound stands.
+        let short = certified(&past, [-1e-2, 1.0, 0.0, 0.0, 0.0, 0.0], 1e-3);
+        assert!(short > 0.99, "{short}");
     }
 }

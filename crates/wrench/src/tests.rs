@@ -565,6 +565,31 @@ fn task_wrenches_against_references() {
     assert!(checked >= 2);
 }
 
+/// The task measure counts its refinements and stops at `max_iterations`, and bounds
+/// that stop short of the tolerance there are not reported converged (but hold the
+/// value the full run converges to).
+#[test]
+fn the_task_measure_stops_at_its_iteration_cap_unconverged() {
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let mut checked = 0;
+    while checked < 4 {
+        let grasp = sphere_grasp(&mut rng, 4);
+        let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
+        let tasks: Vec<Wrench> = (0..3).map(|_| Wrench::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect();
+        let full = task_quality(&gws, gws.initial_wrenches(), &tasks, &QualityConfig::default()).unwrap();
+        if full.resists() != Some(true) {
+            continue;
+        }
+        assert!(full.converged && full.iterations > 3, "{full:?}");
+        let capped = QualityConfig { max_iterations: 3, ..QualityConfig::default() };
+        let short = task_quality(&gws, gws.initial_wrenches(), &tasks, &capped).unwrap();
+        let (b, f) = (short.bounds, full.bounds);
+        assert!(short.iterations <= 3 && !short.converged, "{short:?}");
+        assert!(b.lower <= f.upper * (1.0 + 1e-9) && f.lower <= b.upper * (1.0 + 1e-9), "{b:?} {f:?}");
+        checked += 1;
+    }
+}
+
 #[test]
 fn task_wrenches_of_any_length_meet_the_relative_tolerance() {
     // The scale of `c·t` is that of `t` over `c`, and the stopping rule's absolute part
@@ -1459,6 +1484,8 @@ fn a_set_in_a_hyperplane_is_measured_in_it() {
                 "μ {m}, case {i}: {b:?} vs {exact}"
             );
             assert!(cfg.converged(b.lower, b.upper) && tq.resists() == Some(true), "μ {m}, case {i}: {tq:?}");
+            // The counts are those of the hull the task was measured on, in its span.
+            assert!(tq.n_vertices > 6 && tq.n_facets > 6, "μ {m}, case {i}: {tq:?}");
         }
     }
     // Off the span: torque about the fingers' line, and (for one finger) a force it
