@@ -379,6 +379,31 @@ impl Support for Points {
     }
 }
 
+/// The baselines' full hull on sets with nothing to measure: no points, the origin
+/// alone or many times, and one point. Each is a verdict with a witness whose support is
+/// zero, or a typed error; none may loop (a scale test that took a largest coordinate
+/// of 0 as far from unit size would rescale a set of zeros by 2⁻¹⁰²² without end).
+#[test]
+fn a_full_hull_of_nothing_is_a_verdict_or_a_typed_error() {
+    let config = QualityConfig::default();
+    let sets: [(&str, Vec<Wrench>); 4] = [
+        ("no points", vec![]),
+        ("the origin", vec![Wrench::zeros()]),
+        ("the origin 20 times", vec![Wrench::zeros(); 20]),
+        ("one point", vec![Wrench::new(1.0, 0.0, 0.0, 0.0, 0.5, 0.0)]),
+    ];
+    for (what, points) in sets {
+        match full_hull_quality(&points, &config) {
+            Ok(r) => {
+                let Quality::NotForceClosure(w) = r.quality else { panic!("{what}: {r:?}") };
+                let support = points.iter().map(|p| w.direction.dot(p)).fold(f64::NEG_INFINITY, f64::max);
+                assert!(support <= w.support && w.support <= config.zero_support, "{what}: {w:?}");
+            }
+            Err(e) => assert!(!e.to_string().is_empty(), "{what}"),
+        }
+    }
+}
+
 /// A cross-polytope squashed along one axis: flat to zero support there is not force
 /// closure (the rank test's witness); thinner than the hull's tolerance but reaching
 /// out both ways is `Error::Thin`; thick enough, a value.
@@ -412,9 +437,22 @@ fn a_set_thinner_than_the_hull_is_a_typed_error() {
     // points' support along the witness below zero.
     let off: Vec<Wrench> =
         (0..5).flat_map(|i| [Wrench::ith(i, 1.0), Wrench::ith(i, -1.0)]).map(|w| w - Wrench::ith(5, 0.5)).collect();
-    let q = full_hull_quality(&off, &QualityConfig::default()).unwrap().quality;
-    let Quality::NotForceClosure(w) = q else { panic!("{q:?}") };
-    assert!((w.support + 0.5).abs() < 1e-12 && off.iter().all(|p| w.direction.dot(p) <= w.support + 1e-12), "{w:?}");
+    // The same hyperplane on either side of the origin (the witness points away from it).
+    for side in [-0.5, 0.5] {
+        let off: Vec<Wrench> = (0..5)
+            .flat_map(|i| [Wrench::ith(i, 1.0), Wrench::ith(i, -1.0)])
+            .map(|w| w + Wrench::ith(5, side))
+            .collect();
+        let q = full_hull_quality(&off, &QualityConfig::default()).unwrap().quality;
+        let Quality::NotForceClosure(w) = q else { panic!("side {side}: {q:?}") };
+        let reach = off.iter().map(|p| w.direction.dot(p)).fold(f64::NEG_INFINITY, f64::max);
+        assert!((w.support + 0.5).abs() < 1e-12 && reach <= w.support + 1e-12, "side {side}: {w:?}");
+    }
+    // Thin in two directions: the error names both.
+    let mut two: Vec<Wrench> = (0..4).flat_map(|i| [Wrench::ith(i, 1.0), Wrench::ith(i, -1.0)]).collect();
+    two.extend([4, 5].into_iter().flat_map(|i| [Wrench::ith(i, 1e-11), Wrench::ith(i, -1e-11)]));
+    let e = full_hull_quality(&two, &QualityConfig::default()).unwrap_err();
+    assert!(matches!(e, Error::Thin { missing: 2, .. }), "{e:?}");
 }
 
 /// The torque length must be commensurate with the lever arms: a typed error names the
