@@ -1525,6 +1525,26 @@ fn a_set_in_a_hyperplane_is_measured_in_it() {
             // The counts are those of the hull the task was measured on, in its span.
             assert!(tq.n_vertices > 6 && tq.n_facets > 6, "μ {m}, case {i}: {tq:?}");
         }
+        // The force tasks' values do not depend on the torque length: at λ = r/100,
+        // where the torques are 100 times the forces, they are the same.
+        let short = TorqueReference::new([0.0; 3], r / 100.0).unwrap();
+        let gws = GraspWrenchSpace::new(&pinch, mu(m), &short);
+        for (i, (t, exact)) in
+            [(Wrench::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0), lift), (Wrench::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0), 1.0)]
+                .into_iter()
+                .enumerate()
+        {
+            let tq = task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &[t], &cfg).unwrap();
+            let b = tq.bounds;
+            assert!(
+                b.lower <= exact * (1.0 + 1e-9) && exact <= b.upper * (1.0 + 1e-9),
+                "μ {m}, λ = r/100, case {i}: {b:?} vs {exact}"
+            );
+            assert!(
+                cfg.converged(b.lower, b.upper) && tq.resists() == Some(true),
+                "μ {m}, λ = r/100, case {i}: {tq:?}"
+            );
+        }
     }
     // Off the span: torque about the fingers' line, and (for one finger) a force it
     // cannot push.
