@@ -433,11 +433,9 @@ fn a_set_thinner_than_the_hull_is_a_typed_error() {
     assert!(matches!(full(1e-11), Err(Error::Thin { missing: 1, .. })), "{:?}", full(1e-11));
     let b = full(1e-6).unwrap().quality.bounds();
     assert!((b.lower - 1e-6).abs() < 1e-9, "{b:?}");
-    // Flat in an affine hyperplane that misses the origin: not force closure, with the
-    // points' support along the witness below zero.
-    let off: Vec<Wrench> =
-        (0..5).flat_map(|i| [Wrench::ith(i, 1.0), Wrench::ith(i, -1.0)]).map(|w| w - Wrench::ith(5, 0.5)).collect();
-    // The same hyperplane on either side of the origin (the witness points away from it).
+    // Flat in an affine hyperplane that misses the origin, on either side of it: not
+    // force closure, with the points' support along the witness (pointing away from the
+    // hyperplane) below zero.
     for side in [-0.5, 0.5] {
         let off: Vec<Wrench> = (0..5)
             .flat_map(|i| [Wrench::ith(i, 1.0), Wrench::ith(i, -1.0)])
@@ -1555,6 +1553,32 @@ fn a_set_in_a_hyperplane_is_measured_in_it() {
         let tq = task_quality(&gws, gws.edge_wrenches(4, EdgeConvention::UnitNorm), &[t], &cfg).unwrap();
         assert_eq!(tq.resists(), Some(false), "case {i}: {tq:?}");
     }
+}
+
+/// A set thinner than `zero_support` (a simplex times `x₅ ∈ [−10⁻¹³, 10⁻¹³]`), which the
+/// rank test takes as lying in the hyperplane `x₅ = 0`: a task just off it
+/// (`u·t = 10⁻⁸`) is bounded by the set's support along `±u`, which proves nothing.
+/// The set does reach `s = 10⁻¹³/10⁻⁸ = 10⁻⁵` of the task, so the task is resisted, if
+/// barely, and must not be called unresisted. A task in the hyperplane that the set
+/// cannot push along at all is then proved unresisted in the hyperplane, under its own
+/// index.
+#[test]
+fn a_task_just_off_a_rounding_thin_set_is_bounded_not_unresisted() {
+    let mut points: Vec<Wrench> = [-1e-13, 1e-13].into_iter().map(|z| Wrench::ith(5, z)).collect();
+    points.extend((0..5).flat_map(|i| [-1e-13, 1e-13].map(|z| Wrench::ith(i, 1.0) + Wrench::ith(5, z))));
+    let off = Wrench::new(0.2, 0.2, 0.2, 0.2, 0.2, 1e-8);
+    let pull = Wrench::ith(0, -1.0);
+    let cfg = QualityConfig::default();
+    let set = Points(points.clone());
+    let tq = task_quality(&set, points.clone(), &[off], &cfg).unwrap();
+    assert!(tq.resists() != Some(false) && tq.unresisted.is_none(), "{tq:?}");
+    let b = tq.per_task[0];
+    // The set reaches 10⁻¹³ along x₅, so s = 10⁻⁵ of the task is in it.
+    assert!(b.lower <= 1e-5 && 1e-5 * (1.0 - 1e-6) <= b.upper, "{b:?}");
+    let tq = task_quality(&set, points.clone(), &[off, pull], &cfg).unwrap();
+    let unresisted = tq.unresisted.as_ref().unwrap_or_else(|| panic!("{tq:?}"));
+    assert_eq!(unresisted.task, 1, "{tq:?}");
+    assert_eq!(tq.resists(), Some(false));
 }
 
 /// Four fingers below the equator, each friction cone tangent to the horizontal plane:
