@@ -381,7 +381,8 @@ impl Support for Points {
 
 /// The baselines' full hull on sets with nothing to measure: no points, the origin
 /// alone or many times, and one point. Each is a verdict with a witness whose support is
-/// zero, or a typed error; none may loop (a scale test that took a largest coordinate
+/// zero (all four are, the empty set's support being −∞), or for the empty set a typed
+/// error; none may loop (a scale test that took a largest coordinate
 /// of 0 as far from unit size would rescale a set of zeros by 2⁻¹⁰²² without end).
 #[test]
 fn a_full_hull_of_nothing_is_a_verdict_or_a_typed_error() {
@@ -399,7 +400,8 @@ fn a_full_hull_of_nothing_is_a_verdict_or_a_typed_error() {
                 let support = points.iter().map(|p| w.direction.dot(p)).fold(f64::NEG_INFINITY, f64::max);
                 assert!(support <= w.support && w.support <= config.zero_support, "{what}: {w:?}");
             }
-            Err(e) => assert!(!e.to_string().is_empty(), "{what}"),
+            // Only the empty set may be refused; the others are sets a grasp can give.
+            Err(e) => assert!(what == "no points", "{what}: {e}"),
         }
     }
 }
