@@ -661,8 +661,9 @@ fn crossings(hull: &ConvexHull<6>, map: &dyn Fn(&[f64; 6]) -> [f64; 6], p: &[f64
         }
         a[6][..6].fill(1.0);
         b[6] = 1.0;
-        // A ray parallel to the facet's hyperplane does not cross it (generically).
-        let Some(x) = solve7(a, b) else { continue };
+        // Singular: a ray parallel to the facet's hyperplane (which random rays are not)
+        // or a flat simplex; either way the count is not certain.
+        let x = solve7(a, b)?;
         let (lambda, s) = (&x[..6], x[6]);
         let least = lambda.iter().copied().fold(f64::INFINITY, f64::min);
         if least.abs() < NEAR || s.abs() < NEAR {
