@@ -50,6 +50,9 @@ pub enum Error {
     /// The full Minkowski point set would be too large.
     #[error("DGWS_Q2 with {edges} edges and {contacts} contacts has more than {limit} points")]
     TooManyPoints { edges: usize, contacts: usize, limit: usize },
+    /// A point set to measure (the full-hull baselines) needs at least one point.
+    #[error("the wrench point set has no points")]
+    NoPoints,
     /// A task TWS needs at least one wrench.
     #[error("the task wrench space has no wrenches")]
     EmptyTask,

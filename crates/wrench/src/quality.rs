@@ -1181,8 +1181,11 @@ fn finish_task(
 /// torque blocks are far apart in scale are balanced as in [`ball_quality`]; then the
 /// lower bound is the smallest `(b − s)/‖D n‖` over the mapped facets, and the upper
 /// bound's rounding is taken per point along the direction, not from the largest
-/// coordinate.
+/// coordinate. No points is [`Error::NoPoints`].
 pub fn full_hull_quality(points: &[Wrench], config: &QualityConfig) -> Result<QualityReport, Error> {
+    if points.is_empty() {
+        return Err(Error::NoPoints);
+    }
     // Points far from unit size (whose squares overflow or underflow) are measured
     // scaled by a power of two, which is exact, and the measure scaled back.
     let largest = points.iter().flat_map(|w| w.iter()).fold(0.0f64, |m, x| m.max(x.abs()));

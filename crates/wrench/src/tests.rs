@@ -380,10 +380,11 @@ impl Support for Points {
 }
 
 /// The baselines' full hull on sets with nothing to measure: no points, the origin
-/// alone or many times, and one point. Each is a verdict with a witness whose support is
-/// zero (all four are, the empty set's support being −∞), or for the empty set a typed
-/// error; none may loop (a scale test that took a largest coordinate
-/// of 0 as far from unit size would rescale a set of zeros by 2⁻¹⁰²² without end).
+/// alone or many times, and one point. The empty set is a typed error (its support, −∞,
+/// would be a witness no caller can print as JSON); each of the others is a verdict
+/// with a witness whose support is zero. None may loop (a scale test that took a
+/// largest coordinate of 0 as far from unit size would rescale a set of zeros by 2⁻¹⁰²²
+/// without end).
 #[test]
 fn a_full_hull_of_nothing_is_a_verdict_or_a_typed_error() {
     let config = QualityConfig::default();
@@ -394,14 +395,16 @@ fn a_full_hull_of_nothing_is_a_verdict_or_a_typed_error() {
         ("one point", vec![Wrench::new(1.0, 0.0, 0.0, 0.0, 0.5, 0.0)]),
     ];
     for (what, points) in sets {
-        match full_hull_quality(&points, &config) {
+        let outcome = full_hull_quality(&points, &config);
+        // Only the empty set is refused; the others are sets a grasp can give.
+        assert_eq!(what == "no points", outcome.is_err(), "{what}: {outcome:?}");
+        match outcome {
             Ok(r) => {
                 let Quality::NotForceClosure(w) = r.quality else { panic!("{what}: {r:?}") };
                 let support = points.iter().map(|p| w.direction.dot(p)).fold(f64::NEG_INFINITY, f64::max);
                 assert!(support <= w.support && w.support <= config.zero_support, "{what}: {w:?}");
             }
-            // Only the empty set may be refused; the others are sets a grasp can give.
-            Err(e) => assert!(what == "no points", "{what}: {e}"),
+            Err(e) => assert_eq!(e, Error::NoPoints, "{what}"),
         }
     }
 }
