@@ -380,3 +380,52 @@ fn any_finite_grasp_gets_a_consistent_ows_answer_or_a_typed_error() {
         "{errors} {nfc} {fc} {refused} {unresisted}"
     );
 }
+
+/// The OWS's disturbances push into the surface, along −n (eq. 6.4): on a regular
+/// tetrahedron, whose face normals have no opposites, every sampled force is minus
+/// one face's outward normal, and its torque is `(c − r) × f / λ` for a point `c` on
+/// that face. (Symmetric test objects cannot tell the sign: a box's OWS is its own
+/// negative.)
+#[test]
+fn ows_forces_push_into_the_surface() {
+    let s = 0.05;
+    let corners = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]];
+    let vertices: Vec<nalgebra::Point3<f64>> =
+        corners.iter().map(|c| nalgebra::Point3::from(Vector3::from(*c) * s)).collect();
+    // Each face wound so that its normal points away from the centre (the origin).
+    let mut triangles = Vec::new();
+    let mut normals = Vec::new();
+    for skip in 0..4u32 {
+        let mut t: Vec<u32> = (0..4).filter(|&i| i != skip).collect();
+        let [a, b, c] = [0, 1, 2].map(|k| vertices[t[k] as usize].coords);
+        let mut n = (b - a).cross(&(c - a)).normalize();
+        if n.dot(&a) < 0.0 {
+            t.swap(1, 2);
+            n = -n;
+        }
+        triangles.push([t[0], t[1], t[2]]);
+        normals.push((n, n.dot(&a)));
+    }
+    let mesh = object::Mesh::new(vertices, triangles).unwrap();
+    let (r, length) = ([0.01, -0.02, 0.005], 0.1);
+    let config = OwsConfig { samples: 400, reference: Some(r), torque_length: Some(length) };
+    let ows = ObjectWrenchSpace::sample(&mesh, &config, &mut ChaCha8Rng::seed_from_u64(5)).unwrap();
+    let r = Vector3::from(r);
+    let mut faces = [0usize; 4];
+    for w in ows.wrenches() {
+        let f = Vector3::new(w[0], w[1], w[2]);
+        let tau = Vector3::new(w[3], w[4], w[5]) * length;
+        let i = (0..4)
+            .find(|&i| (f + normals[i].0).norm() < 1e-12)
+            .unwrap_or_else(|| panic!("{f:?} is no inward face normal"));
+        faces[i] += 1;
+        // `τ = (c − r) × f` for some `c` with `n·c = d` on that face: the point of the
+        // line `r + f × τ / ‖f‖² + t·f` on the face's plane.
+        let (n, d) = normals[i];
+        let base = r + f.cross(&tau) / f.norm_squared();
+        let c = base + f * ((d - n.dot(&base)) / n.dot(&f));
+        assert!(((c - r).cross(&f) - tau).norm() < 1e-12, "{w:?}");
+        assert!(c.norm() <= 3f64.sqrt() * s * (1.0 + 1e-9), "the point {c:?} is off the tetrahedron");
+    }
+    assert!(faces.iter().all(|&k| k > 50), "{faces:?}");
+}
