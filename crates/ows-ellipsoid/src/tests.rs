@@ -429,3 +429,35 @@ fn ows_forces_push_into_the_surface() {
     }
     assert!(faces.iter().all(|&k| k > 50), "{faces:?}");
 }
+
+/// The MWS samples (eq. 6.5): gravity of the largest force `c·mass·g` in every
+/// direction, acting at the centre of mass, spread evenly over the sphere (every
+/// direction within 0.2 rad of a sample, for 500 samples).
+#[test]
+fn mws_samples_are_the_largest_gravity_force_in_every_direction() {
+    let (com, mass, g, c) = ([0.01, 0.02, -0.03], 0.3, 9.81, 0.5);
+    let mws = MassWrenchSpace::new(com, mass, g, c).unwrap();
+    assert!((mws.radius() - c * mass * g).abs() <= 1e-15 * mws.radius(), "{}", mws.radius());
+    let reference = grasp::TorqueReference::new([0.0, -0.01, 0.02], 0.07).unwrap();
+    let samples = mws.samples(500, &reference);
+    assert_eq!(samples.len(), 500);
+    let lever = Vector3::from(com) - Vector3::new(0.0, -0.01, 0.02);
+    let mut directions = Vec::new();
+    for w in &samples {
+        let f = Vector3::new(w[0], w[1], w[2]);
+        let tau = Vector3::new(w[3], w[4], w[5]) * 0.07;
+        assert!((f.norm() - mws.radius()).abs() <= 1e-12 * mws.radius(), "{w:?}");
+        assert!((lever.cross(&f) - tau).norm() <= 1e-12, "{w:?}");
+        directions.push(f.normalize());
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    for _ in 0..2000 {
+        let d = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0f64));
+        if d.norm() < 1e-3 {
+            continue;
+        }
+        let d = d.normalize();
+        let nearest = directions.iter().map(|u| u.dot(&d)).fold(f64::NEG_INFINITY, f64::max);
+        assert!(nearest >= 0.2f64.cos(), "no sample within 0.2 rad of {d:?} ({:.3} rad)", nearest.acos());
+    }
+}
