@@ -384,8 +384,8 @@ fn any_finite_grasp_gets_a_consistent_ows_answer_or_a_typed_error() {
 /// The OWS's disturbances push into the surface, along −n (eq. 6.4): on a regular
 /// tetrahedron, whose face normals have no opposites, every sampled force is minus
 /// one face's outward normal, and its torque is `(c − r) × f / λ` for a point `c` on
-/// that face. (Symmetric test objects cannot tell the sign: a box's OWS is its own
-/// negative.)
+/// that face's plane within the tetrahedron's circumscribed ball. (Symmetric test
+/// objects cannot tell the sign: a box's OWS is its own negative.)
 #[test]
 fn ows_forces_push_into_the_surface() {
     let s = 0.05;
