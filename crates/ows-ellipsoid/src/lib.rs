@@ -39,6 +39,17 @@ pub enum Error {
     /// The floor semi-axis must be positive.
     #[error("the floor semi-axis must be positive and finite, got {value}")]
     FloorSemiAxis { value: f64 },
+    /// An [`MveeConfig`] tolerance out of range: the tolerance must be positive and
+    /// finite, the rank tolerance in [0, 1).
+    #[error("the ellipsoid's {what} must be positive and finite (the rank tolerance below 1), got {value}")]
+    MveeSetting { what: &'static str, value: f64 },
+    /// Khachiyan's iteration stopped at [`MveeConfig::max_iterations`] with a point
+    /// still beyond the current ellipsoid's level by more than the tolerance.
+    #[error(
+        "the minimum-volume ellipsoid did not converge in {iterations} iterations: a point is {beyond:.3e} beyond \
+         the level, above the tolerance (raise `MveeConfig::max_iterations`)"
+    )]
+    EllipsoidNotConverged { iterations: usize, beyond: f64 },
     /// The ellipsoid computation met a singular matrix.
     #[error("the enclosing ellipsoid is degenerate")]
     Degenerate,

@@ -37,11 +37,14 @@ impl Ellipsoid3 {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MveeConfig {
     /// Khachiyan's stopping rule: stop when no point lies beyond `(1 + tolerance)` of the
-    /// current ellipsoid's level `d + 1` (dimensionless). The result is then scaled to
-    /// enclose every point exactly, so it is within a factor `(1 + tolerance)` in each
-    /// axis of the minimum.
+    /// current ellipsoid's level `k + 1` in the lifted space (dimensionless, positive).
+    /// The result is then scaled to enclose every point exactly, and its volume is within
+    /// a factor `exp((k + 1)·tolerance/2)` of the minimum's, `k` the points' dimension:
+    /// its `−log det A` exceeds the dual bound `log det(k·Π(u))` of its own weights by
+    /// `k·log` of the scaling, at most `(k + 1)·tolerance`.
     pub tolerance: f64,
-    /// Khachiyan iterations at most.
+    /// Khachiyan iterations at most; reaching it without meeting the tolerance is
+    /// [`Error::EllipsoidNotConverged`].
     pub max_iterations: usize,
     /// A direction counts as spanned when the points' standard deviation along it exceeds
     /// this fraction of the largest (dimensionless).
@@ -65,6 +68,12 @@ pub fn mvee(points: &[Vector3<f64>], config: &MveeConfig) -> Result<Ellipsoid3, 
     }
     if !(config.floor_semi_axis.is_finite() && config.floor_semi_axis > 0.0) {
         return Err(Error::FloorSemiAxis { value: config.floor_semi_axis });
+    }
+    if !(config.tolerance.is_finite() && config.tolerance > 0.0) {
+        return Err(Error::MveeSetting { what: "tolerance", value: config.tolerance });
+    }
+    if !(config.rank_tolerance.is_finite() && (0.0..1.0).contains(&config.rank_tolerance)) {
+        return Err(Error::MveeSetting { what: "rank tolerance", value: config.rank_tolerance });
     }
     let n = points.len() as f64;
     let mean = points.iter().fold(Vector3::zeros(), |m, p| m + p) / n;
@@ -137,25 +146,48 @@ fn khachiyan_k<const K: usize, const K1: usize>(
     let q: Vec<SVector<f64, K1>> =
         pts.iter().map(|p| SVector::<f64, K1>::from_fn(|i, _| if i < K { p[i] } else { 1.0 })).collect();
     let mut u = vec![1.0 / n as f64; n];
-    for _ in 0..config.max_iterations {
+    // Todd and Yıldırım's Khachiyan with away steps (their 2007 paper, algorithm WA-TY):
+    // each step moves the weight towards the point farthest beyond the level `d`
+    // (Khachiyan's step) or away from the weighted point farthest inside it, whichever
+    // is farther off. Without the away steps, the weights of points inside the minimum
+    // ellipsoid decay only sublinearly: 6 points in R³ were still 1.6·10⁻⁶ off after 10⁶
+    // steps, and the main job's torque hull (96 points) 1.5·10⁻⁵ after 200,000.
+    let mut iterations = 0;
+    loop {
         let mut x = SMatrix::<f64, K1, K1>::zeros();
         for (qi, &ui) in q.iter().zip(&u) {
             x += ui * qi * qi.transpose();
         }
         let xinv = x.try_inverse().ok_or(Error::Degenerate)?;
-        let (j, mj) = q
+        let m: Vec<f64> = q.iter().map(|qi| qi.dot(&(xinv * qi))).collect();
+        let (far, m_far) =
+            m.iter().copied().enumerate().fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+        let (near, m_near) = m
             .iter()
-            .map(|qi| qi.dot(&(xinv * qi)))
+            .copied()
             .enumerate()
-            .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
-        if mj <= d * (1.0 + config.tolerance) {
+            .filter(|&(i, _)| u[i] > 0.0 && u[i] < 1.0)
+            .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+        let beyond = m_far / d - 1.0;
+        if beyond <= config.tolerance {
             break;
         }
-        let step = (mj - d) / (d * (mj - 1.0));
+        if iterations == config.max_iterations {
+            return Err(Error::EllipsoidNotConverged { iterations, beyond });
+        }
+        iterations += 1;
+        // The step that maximises log det X along the move (negative: away).
+        let (j, step) = if beyond >= 1.0 - m_near / d {
+            (far, (m_far - d) / (d * (m_far - 1.0)))
+        } else {
+            // `m ≥ 1` for every point (1 at the weighted centre); below it is rounding.
+            let optimal = if m_near > 1.0 { (m_near - d) / (d * (m_near - 1.0)) } else { f64::NEG_INFINITY };
+            (near, optimal.max(-u[near] / (1.0 - u[near])))
+        };
         for ui in u.iter_mut() {
             *ui *= 1.0 - step;
         }
-        u[j] += step;
+        u[j] = (u[j] + step).max(0.0);
     }
     let p: Vec<SVector<f64, K>> = pts.iter().map(|p| SVector::<f64, K>::from_fn(|i, _| p[i])).collect();
     let c = p.iter().zip(&u).fold(SVector::<f64, K>::zeros(), |acc, (pi, &ui)| acc + ui * pi);

@@ -61,6 +61,129 @@ fn mvee_of_known_sets() {
     // Bad input.
     assert!(matches!(mvee(&[], &config()), Err(Error::NoSamples)));
     assert!(matches!(mvee(&[Vector3::new(f64::NAN, 0.0, 0.0)], &config()), Err(Error::NonFiniteSample { .. })));
+    for tolerance in [0.0, -1e-5, f64::NAN, f64::INFINITY] {
+        let bad = MveeConfig { tolerance, ..config() };
+        assert!(matches!(mvee(&pts, &bad), Err(Error::MveeSetting { what: "tolerance", .. })), "{tolerance}");
+    }
+    for rank_tolerance in [-1e-6, 1.0, f64::NAN] {
+        let bad = MveeConfig { rank_tolerance, ..config() };
+        assert!(matches!(mvee(&pts, &bad), Err(Error::MveeSetting { what: "rank tolerance", .. })), "{rank_tolerance}");
+    }
+    // Too few iterations for the tolerance: a typed error with the distance still to go,
+    // not an ellipsoid short of the minimum. A simplex needs none (uniform weights are
+    // its optimum).
+    match mvee(&pts, &MveeConfig { max_iterations: 3, ..config() }) {
+        Err(Error::EllipsoidNotConverged { iterations: 3, beyond }) => assert!(beyond > 1e-6, "{beyond}"),
+        other => panic!("{other:?}"),
+    }
+    let tetrahedron = [corners[0], corners[3], corners[5], corners[6]];
+    assert!(mvee(&tetrahedron, &MveeConfig { max_iterations: 0, ..config() }).is_ok());
+}
+
+/// Bounds on `−log det A` of the minimum ellipsoid `{x : (x − c)ᵀ A (x − c) ≤ 1}` in
+/// `R^K` enclosing `points`, from Titterington's multiplicative algorithm (1976) on the
+/// dual, which is not Khachiyan's.
+///
+/// - Below: for any weights `u` in the simplex, with `Π(u) = Σ uᵢ pᵢ pᵢᵀ − p̄ p̄ᵀ` and
+///   `p̄ = Σ uᵢ pᵢ`, an enclosing ellipsoid has `tr(A Π) ≤ Σ uᵢ (pᵢ − c)ᵀ A (pᵢ − c) ≤ 1`,
+///   so `det(A Π) ≤ K^{−K}` by the arithmetic–geometric mean inequality:
+///   `−log det A ≥ log det(K Π(u))`, whatever `u` the iteration ends with.
+/// - Above: the ellipsoid `A = (K Π(u))⁻¹` shrunk to enclose every point exactly.
+fn dual_log_volume_bounds<const K: usize, const K1: usize>(points: &[nalgebra::SVector<f64, K>]) -> (f64, f64) {
+    use nalgebra::{SMatrix, SVector};
+    let n = points.len();
+    let lifted: Vec<SVector<f64, K1>> =
+        points.iter().map(|p| SVector::from_fn(|i, _| if i < K { p[i] } else { 1.0 })).collect();
+    let mut u = vec![1.0 / n as f64; n];
+    for _ in 0..100_000 {
+        let x = lifted.iter().zip(&u).fold(SMatrix::<f64, K1, K1>::zeros(), |x, (q, &w)| x + w * q * q.transpose());
+        let Some(inv) = x.try_inverse() else { break };
+        let m: Vec<f64> = lifted.iter().map(|q| q.dot(&(inv * q))).collect();
+        if m.iter().all(|&m| m <= K1 as f64 * (1.0 + 1e-10)) {
+            break;
+        }
+        for (w, m) in u.iter_mut().zip(&m) {
+            *w *= m / K1 as f64;
+        }
+    }
+    let mean = points.iter().zip(&u).fold(SVector::<f64, K>::zeros(), |s, (p, &w)| s + w * p);
+    let pi = points.iter().zip(&u).fold(SMatrix::<f64, K, K>::zeros(), |s, (p, &w)| s + w * p * p.transpose())
+        - mean * mean.transpose();
+    let kpi = nalgebra::DMatrix::from_iterator(K, K, pi.iter().map(|x| x * K as f64));
+    let below = kpi.determinant().ln();
+    let a = kpi.try_inverse().expect("the points span R^K");
+    let worst = points
+        .iter()
+        .map(|p| {
+            let d = nalgebra::DVector::from_iterator(K, (p - mean).iter().copied());
+            d.dot(&(&a * &d))
+        })
+        .fold(0.0, f64::max);
+    (below, below + K as f64 * worst.ln())
+}
+
+/// The ellipsoid is the minimum one to its tolerance: its `−log det A` (the log volume,
+/// up to a constant) is no less than the dual bound of an independent algorithm, as for
+/// any enclosing ellipsoid, and exceeds that algorithm's own enclosing ellipsoid by at
+/// most `(k + 1)·tolerance`. Full sets (through the hull's vertices when they are many), flat sets,
+/// sets on a line, small sets (a simplex: its vertices alone), and sets far from the
+/// origin; in the flat cases the floor semi-axis's directions are taken out.
+#[test]
+fn mvee_volume_meets_an_independent_dual_bound() {
+    let cfg = MveeConfig { tolerance: 1e-7, max_iterations: 1_000_000, rank_tolerance: 1e-6, floor_semi_axis: 1e-3 };
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut checked = [0usize; 4];
+    let mut worst_gap = 0.0f64;
+    for case in 0..60 {
+        let k = [3, 2, 1][case % 3];
+        let n = [k + 1, k + 3, 12, 40, 300][case / 3 % 5];
+        let shift = if case >= 30 { 1e3 } else { 1.0 };
+        let stretch = Vector3::new(rng.random_range(0.1..3.0), rng.random_range(0.1..3.0), rng.random_range(0.1..3.0));
+        let rot = Rotation3::from_euler_angles(
+            rng.random_range(-3.0..3.0),
+            rng.random_range(-1.5..1.5),
+            rng.random_range(-3.0..3.0),
+        );
+        let offset = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0)) * shift;
+        // Coordinates in R^k (Gaussian-like, some on a sphere), embedded by `rot`.
+        let local: Vec<Vector3<f64>> = (0..n)
+            .map(|i| {
+                let g = Vector3::from_fn(|r, _| if r < k { rng.random_range(-1.0..1.0) } else { 0.0 });
+                let g = if i % 2 == 0 && g.norm() > 0.0 { g.normalize() } else { g };
+                g.component_mul(&stretch)
+            })
+            .collect();
+        let points: Vec<Vector3<f64>> = local.iter().map(|p| rot * p + offset).collect();
+        let e = mvee(&points, &cfg).unwrap();
+        assert_eq!(e.rank, k, "case {case}");
+        for p in &points {
+            assert!(e.level(p) <= 1.0 + 1e-9, "case {case}: level {}", e.level(p));
+        }
+        // log det A in the span: the quadratic form on the points' own plane or line (the
+        // determinant of the whole shape would lose the short axes' digits to the floor's).
+        let basis = rot.matrix().columns(0, k).into_owned();
+        let log_det = (basis.transpose() * e.shape * &basis).determinant().ln();
+        let (below, above) = match k {
+            1 => dual_log_volume_bounds::<1, 2>(
+                &local.iter().map(|p| p.fixed_rows::<1>(0).into_owned()).collect::<Vec<_>>(),
+            ),
+            2 => dual_log_volume_bounds::<2, 3>(
+                &local.iter().map(|p| p.fixed_rows::<2>(0).into_owned()).collect::<Vec<_>>(),
+            ),
+            _ => dual_log_volume_bounds::<3, 4>(&local),
+        };
+        // No enclosing ellipsoid is below the dual bound; Khachiyan's at tolerance ε is
+        // within (k + 1)·ε of the minimum (`MveeConfig::tolerance`), which is at most
+        // `above`.
+        let slack = (k + 1) as f64 * cfg.tolerance + 1e-9;
+        assert!(-log_det >= below - 1e-9, "case {case}: −log det A {} below the dual bound {below}", -log_det);
+        assert!(-log_det <= above + slack, "case {case}: −log det A {} above the minimum's bound {above}", -log_det);
+        worst_gap = worst_gap.max(above - below);
+        checked[k] += 1;
+    }
+    assert_eq!(checked, [0, 20, 20, 20]);
+    // The reference's own bounds met, so the checks above are sharp.
+    assert!(worst_gap < 1e-8, "the reference's bounds are {worst_gap:e} apart");
 }
 
 /// `k` contacts drawn uniformly on the mesh, outward normals.
