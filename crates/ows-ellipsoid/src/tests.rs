@@ -229,6 +229,10 @@ proptest! {
         for w in ows.wrenches() {
             prop_assert!(e.level(w) <= 1.0 + 1e-9, "{name}: level {}", e.level(w));
         }
+        // The force radius is the largest sample force: 1 N without gravity, c·m·g with
+        // it where that is larger.
+        let c = ows.wrenches().iter().map(|w| w.fixed_rows::<3>(0).norm()).fold(0.0, f64::max);
+        prop_assert!((e.force_radius() - c).abs() <= 1e-12 * c, "{name}: {} against {c}", e.force_radius());
         // The map sends the ellipsoid's boundary to the unit sphere.
         let l = e.map();
         for w in ows.wrenches().iter().take(50) {
