@@ -78,6 +78,29 @@ fn mvee_of_known_sets() {
     }
     let tetrahedron = [corners[0], corners[3], corners[5], corners[6]];
     assert!(mvee(&tetrahedron, &MveeConfig { max_iterations: 0, ..config() }).is_ok());
+    for floor_semi_axis in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+        let bad = MveeConfig { floor_semi_axis, ..config() };
+        assert!(matches!(mvee(&pts, &bad), Err(Error::FloorSemiAxis { .. })), "{floor_semi_axis}");
+    }
+}
+
+/// Whether a direction is spanned depends on its spread relative to the largest, not on
+/// the set's size: a box 10⁻³ as thick as it is wide spans three directions and one
+/// 10⁻⁸ as thick spans two (against the rank tolerance 10⁻⁶), at widths from 1 mm to
+/// 1 km.
+#[test]
+fn mvee_rank_does_not_depend_on_scale() {
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let unit: Vec<Vector3<f64>> = (0..200).map(|_| Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0))).collect();
+    let rot = Rotation3::from_euler_angles(0.4, 1.0, -2.0);
+    for scale in [1e-3, 1.0, 1e3] {
+        for (thickness, rank) in [(1e-3, 3), (1e-8, 2)] {
+            let points: Vec<Vector3<f64>> =
+                unit.iter().map(|p| rot * Vector3::new(p.x, p.y, thickness * p.z) * scale).collect();
+            let e = mvee(&points, &config()).unwrap();
+            assert_eq!(e.rank, rank, "scale {scale}, thickness {thickness}");
+        }
+    }
 }
 
 /// Bounds on `−log det A` of the minimum ellipsoid `{x : (x − c)ᵀ A (x − c) ≤ 1}` in
@@ -130,7 +153,10 @@ fn dual_log_volume_bounds<const K: usize, const K1: usize>(points: &[nalgebra::S
 /// origin; in the flat cases the floor semi-axis's directions are taken out.
 #[test]
 fn mvee_volume_meets_an_independent_dual_bound() {
-    let cfg = MveeConfig { tolerance: 1e-7, max_iterations: 1_000_000, rank_tolerance: 1e-6, floor_semi_axis: 1e-3 };
+    // With the away steps every set here converges within 27,053 iterations (a flat set
+    // of 300 points with 43 hull vertices; the others within 1,670), where plain Khachiyan
+    // left 6 points 1.6·10⁻⁶ short after 10⁶. The cap keeps a margin of about 2.
+    let cfg = MveeConfig { tolerance: 1e-7, max_iterations: 60_000, rank_tolerance: 1e-6, floor_semi_axis: 1e-3 };
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let mut checked = [0usize; 4];
     let mut worst_gap = 0.0f64;
@@ -156,9 +182,9 @@ fn mvee_volume_meets_an_independent_dual_bound() {
         let points: Vec<Vector3<f64>> = local.iter().map(|p| rot * p + offset).collect();
         let e = mvee(&points, &cfg).unwrap();
         assert_eq!(e.rank, k, "case {case}");
-        for p in &points {
-            assert!(e.level(p) <= 1.0 + 1e-9, "case {case}: level {}", e.level(p));
-        }
+        // Every point inside, and some on the boundary (the scaling to enclose them all).
+        let top = points.iter().map(|p| e.level(p)).fold(f64::NEG_INFINITY, f64::max);
+        assert!((1.0 - 1e-9..=1.0 + 1e-9).contains(&top), "case {case}: largest level {top}");
         // log det A in the span: the quadratic form on the points' own plane or line (the
         // determinant of the whole shape would lose the short axes' digits to the floor's).
         let basis = rot.matrix().columns(0, k).into_owned();
