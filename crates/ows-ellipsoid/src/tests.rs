@@ -368,6 +368,26 @@ fn bad_mass_parameters() {
     assert!(e.to_string().contains(&(MAX_SAMPLES + 1).to_string()), "{e}");
 }
 
+/// The mapped measure's tolerances in N are scaled by the map's smallest singular value
+/// (`OwsEllipsoid::mapped_config`), both `zero_support` and `abs_tol`, and nothing else
+/// changes; with gravity the map is far from a multiple of the identity.
+#[test]
+fn the_mapped_tolerances_are_scaled_by_the_smallest_gain() {
+    let (mesh, ows) = ows_of("cube", 400, None, 3);
+    for c in [1.0, 1e6] {
+        let mws = MassWrenchSpace::of_solid(&mesh, 500.0, c).unwrap();
+        let e = OwsEllipsoid::new(&ows.with_mass(&mws, 64), None).unwrap();
+        let gain = e.map().singular_values().min();
+        let cfg = QualityConfig { zero_support: 3e-12, abs_tol: 2e-9, ..QualityConfig::default() };
+        let mapped = e.mapped_config(&cfg);
+        assert!((mapped.zero_support - cfg.zero_support * gain).abs() <= 1e-12 * mapped.zero_support, "c {c:e}");
+        assert!((mapped.abs_tol - cfg.abs_tol * gain).abs() <= 1e-12 * mapped.abs_tol, "c {c:e}");
+        assert_eq!(QualityConfig { zero_support: cfg.zero_support, abs_tol: cfg.abs_tol, ..mapped }, cfg);
+        // At most the force block's gain, 1/(√2·c): far below 1 with heavy gravity.
+        assert!(gain <= (1.0 + 1e-12) / (2f64.sqrt() * e.force_radius()), "c {c:e}: smallest gain {gain}");
+    }
+}
+
 #[test]
 fn heavy_gravity_scales_the_measure_and_keeps_the_verdict() {
     // With gravity weighted by c (about the centre of mass, so no torque), Q_BF tends to
