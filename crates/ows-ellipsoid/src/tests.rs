@@ -145,12 +145,13 @@ fn dual_log_volume_bounds<const K: usize, const K1: usize>(points: &[nalgebra::S
     (below, below + K as f64 * worst.ln())
 }
 
-/// The ellipsoid is the minimum one to its tolerance: its `−log det A` (the log volume,
-/// up to a constant) is no less than the dual bound of an independent algorithm, as for
-/// any enclosing ellipsoid, and exceeds that algorithm's own enclosing ellipsoid by at
-/// most `(k + 1)·tolerance`. Full sets (through the hull's vertices when they are many), flat sets,
-/// sets on a line, small sets (a simplex: its vertices alone), and sets far from the
-/// origin; in the flat cases the floor semi-axis's directions are taken out.
+/// The ellipsoid is the minimum one to its tolerance: its `−log det A` (minus twice the
+/// log volume, up to a constant) is no less than the dual bound of an independent
+/// algorithm, as for any enclosing ellipsoid, and exceeds that algorithm's own enclosing
+/// ellipsoid by at most `(k + 1)·tolerance`. Full sets (through the hull's vertices when
+/// they are many), flat sets, sets on a line, small sets (a simplex: its vertices alone),
+/// and sets far from the origin; in the flat cases the floor semi-axis's directions are
+/// taken out.
 #[test]
 fn mvee_volume_meets_an_independent_dual_bound() {
     // With the away steps every set here converges within 27,053 iterations (a flat set
@@ -171,7 +172,8 @@ fn mvee_volume_meets_an_independent_dual_bound() {
             rng.random_range(-3.0..3.0),
         );
         let offset = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0)) * shift;
-        // Coordinates in R^k (Gaussian-like, some on a sphere), embedded by `rot`.
+        // Coordinates in R^k, uniform in a box with every other point pushed onto the unit
+        // sphere, stretched, then embedded by `rot`.
         let local: Vec<Vector3<f64>> = (0..n)
             .map(|i| {
                 let g = Vector3::from_fn(|r, _| if r < k { rng.random_range(-1.0..1.0) } else { 0.0 });
