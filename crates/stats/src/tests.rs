@@ -143,6 +143,8 @@ fn interval_and_candidate_count_formulas() {
     // Wilson interval: contains p, shrinks with n.
     let (lo, hi) = wilson(50, 100);
     assert!(lo < 0.5 && hi > 0.5 && (hi - lo - 0.192).abs() < 0.005, "{lo} {hi}");
+    // Its closed form at 50 of 100 and z = 1.96: (p + z²/2n ± z·√(p(1 − p)/n + z²/4n²)) / (1 + z²/n).
+    assert!((lo - 0.403_831).abs() < 1e-6 && (hi - 0.596_169).abs() < 1e-6, "{lo} {hi}");
     let (lo2, hi2) = wilson(5000, 10000);
     assert!(hi2 - lo2 < 0.1 * (hi - lo) + 0.01);
     assert_eq!(wilson(0, 0), (0.0, 1.0));
@@ -236,4 +238,67 @@ fn near_degenerate_mug_grasps_are_decided() {
         let q = ows_ellipsoid::ows_quality(&g, friction, &p.ellipsoid, &value).unwrap().quality;
         assert!(!matches!(q, Quality::Undecided(_)), "grasp {i}: {q:?}");
     }
+}
+
+/// The summary's figures are the counts' ratios: the force-closure ratio leaves the
+/// undecided grasps out of its denominator, P(better than human) the grasps whose side
+/// of the human grasp is undecided; each interval is Wilson's on the same counts, the
+/// human grasp's value is the midpoint of its bounds and the mean bound width the sum
+/// over the grasps. Made-up counts with both kinds of undecided, which the studies of
+/// the tests rarely produce.
+#[test]
+fn the_summary_rows_are_the_counts_ratios() {
+    let fc = Cell {
+        object: "cube".into(),
+        kind: CellKind::ForceClosure { k: 3 },
+        counts: Counts { drawn: 1000, force_closure: 300, undecided: 40, chunks: vec![0], ..Default::default() },
+        human: None,
+        human_type: None,
+        wall_seconds: 1.0,
+    };
+    let mut histogram = vec![0; BINS];
+    histogram[3] = 500;
+    histogram[40] = 300;
+    let quality = Cell {
+        object: "cube".into(),
+        kind: CellKind::Quality,
+        counts: Counts {
+            drawn: 5000,
+            force_closure: 800,
+            undecided: 7,
+            histogram,
+            better_than_human: 200,
+            human_undecided: 50,
+            width_sum_pico: 800 * 2_000_000_000,
+            chunks: vec![0],
+            cpu_seconds: 2.0,
+        },
+        human: Some([0.17, 0.18]),
+        human_type: Some("a test grasp".into()),
+        wall_seconds: 1.0,
+    };
+    let dir = tmp("summary-rows");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = StudyConfig { objects: vec!["cube".into()], contacts: vec![3], ..StudyConfig::quick() };
+    write_outputs(&dir, &config, &[fc, quality]).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let close = |v: &serde_json::Value, want: f64| (v.as_f64().unwrap() - want).abs() <= 1e-12 * want.abs().max(1.0);
+    let f = &summary["force_closure"][0];
+    let ratio = 300.0 / 960.0;
+    assert!(close(&f["ratio"], ratio), "{f}");
+    let (lo, hi) = wilson(300, 960);
+    assert!(close(&f["ci95"][0], lo) && close(&f["ci95"][1], hi), "{f}");
+    assert_eq!(f["candidates_for_999"].as_u64(), candidates_needed(ratio, 0.999));
+    assert_eq!(f["undecided"].as_u64(), Some(40));
+    let q = &summary["quality"][0];
+    let p = 200.0 / 750.0;
+    assert!(close(&q["p_better"], p), "{q}");
+    let (lo, hi) = wilson(200, 750);
+    assert!(close(&q["ci95"][0], lo) && close(&q["ci95"][1], hi), "{q}");
+    assert_eq!(q["candidates_for_999"].as_u64(), candidates_needed(p, 0.999));
+    assert!(close(&q["human_q"], 0.175), "{q}");
+    assert!(close(&q["mean_bound_width"], 2e-3), "{q}");
+    assert_eq!((q["grasps"].as_u64(), q["drawn"].as_u64(), q["undecided"].as_u64()), (Some(800), Some(5000), Some(50)));
+    std::fs::remove_dir_all(&dir).unwrap();
 }
