@@ -27,7 +27,13 @@ fn options(out: &Path, threads: usize) -> RunOptions {
 }
 
 fn counts(cells: &[Cell]) -> Vec<(String, CellKind, Counts)> {
-    cells.iter().map(|c| (c.object.clone(), c.kind, c.counts.without_timings())).collect()
+    let out: Vec<_> = cells.iter().map(|c| (c.object.clone(), c.kind, c.counts.without_timings())).collect();
+    // A comparison of these must compare something: every cell drew grasps and kept its
+    // chunks, and only the timing is dropped.
+    for ((_, _, k), c) in out.iter().zip(cells) {
+        assert!(k.drawn > 0 && k.chunks == c.counts.chunks && k.cpu_seconds == 0.0, "{k:?}");
+    }
+    out
 }
 
 #[test]
@@ -300,5 +306,23 @@ fn the_summary_rows_are_the_counts_ratios() {
     assert!(close(&q["human_q"], 0.175), "{q}");
     assert!(close(&q["mean_bound_width"], 2e-3), "{q}");
     assert_eq!((q["grasps"].as_u64(), q["drawn"].as_u64(), q["undecided"].as_u64()), (Some(800), Some(5000), Some(50)));
+    // The Markdown table shows the same ratio and interval.
+    let (lo, hi) = wilson(300, 960);
+    let md = std::fs::read_to_string(dir.join("summary.md")).unwrap();
+    // ⌈ln 0.001 / ln(1 − 0.3125)⌉ = ⌈18.43⌉ candidates.
+    let row = format!("| cube | {:.2} % ({:.2}–{:.2}) | 19 |", 100.0 * ratio, 100.0 * lo, 100.0 * hi);
+    assert!(md.contains(&row), "{row} not in\n{md}");
+    // The histogram CSV's density integrates to 1: count / (total · bin width).
+    let csv = std::fs::read_to_string(dir.join("quality_histograms.csv")).unwrap();
+    let width = Q_MAX / BINS as f64;
+    for (bin, n) in [(3, 500), (40, 300)] {
+        let line = format!(
+            "cube,{:.6},{:.6},{n},{:.6}",
+            bin as f64 * width,
+            (bin + 1) as f64 * width,
+            n as f64 / (800.0 * width)
+        );
+        assert!(csv.lines().any(|l| l == line), "{line}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
