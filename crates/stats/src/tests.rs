@@ -285,8 +285,13 @@ fn the_summary_rows_are_the_counts_ratios() {
     };
     let dir = tmp("summary-rows");
     std::fs::create_dir_all(&dir).unwrap();
-    let config = StudyConfig { objects: vec!["cube".into()], contacts: vec![3], ..StudyConfig::quick() };
-    write_outputs(&dir, &config, &[fc, quality]).unwrap();
+    let fc4 = Cell {
+        kind: CellKind::ForceClosure { k: 4 },
+        counts: Counts { drawn: 1000, force_closure: 500, undecided: 0, chunks: vec![0], ..Default::default() },
+        ..fc.clone()
+    };
+    let config = StudyConfig { objects: vec!["cube".into()], contacts: vec![3, 4], ..StudyConfig::quick() };
+    write_outputs(&dir, &config, &[fc, fc4, quality]).unwrap();
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     let close = |v: &serde_json::Value, want: f64| (v.as_f64().unwrap() - want).abs() <= 1e-12 * want.abs().max(1.0);
@@ -309,8 +314,16 @@ fn the_summary_rows_are_the_counts_ratios() {
     // The Markdown table shows the same ratio and interval.
     let (lo, hi) = wilson(300, 960);
     let md = std::fs::read_to_string(dir.join("summary.md")).unwrap();
-    // ⌈ln 0.001 / ln(1 − 0.3125)⌉ = ⌈18.43⌉ candidates.
-    let row = format!("| cube | {:.2} % ({:.2}–{:.2}) | 19 |", 100.0 * ratio, 100.0 * lo, 100.0 * hi);
+    // ⌈ln 0.001 / ln(1 − 0.3125)⌉ = ⌈18.43⌉ candidates at k = 3, ⌈9.97⌉ at k = 4 (p = 1/2).
+    let (lo4, hi4) = wilson(500, 1000);
+    let row = format!(
+        "| cube | {:.2} % ({:.2}–{:.2}) | 19 | 50.00 % ({:.2}–{:.2}) | 10 |",
+        100.0 * ratio,
+        100.0 * lo,
+        100.0 * hi,
+        100.0 * lo4,
+        100.0 * hi4
+    );
     assert!(md.contains(&row), "{row} not in\n{md}");
     // The histogram CSV's density integrates to 1: count / (total · bin width).
     let csv = std::fs::read_to_string(dir.join("quality_histograms.csv")).unwrap();
