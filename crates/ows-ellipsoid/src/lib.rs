@@ -41,7 +41,10 @@ pub enum Error {
     FloorSemiAxis { value: f64 },
     /// An [`MveeConfig`] tolerance out of range: the tolerance must be positive and
     /// finite, the rank tolerance in [0, 1).
-    #[error("the ellipsoid's {what} must be positive and finite (the rank tolerance below 1), got {value}")]
+    #[error(
+        "the ellipsoid's {what} is {value}, out of range (the tolerance must be positive and finite, the rank \
+         tolerance in [0, 1))"
+    )]
     MveeSetting { what: &'static str, value: f64 },
     /// Khachiyan's iteration stopped at [`MveeConfig::max_iterations`] with a point
     /// still beyond the current ellipsoid's level by more than the tolerance.
