@@ -298,8 +298,8 @@ fn the_summary_rows_are_the_counts_ratios() {
     let f = &summary["force_closure"][0];
     let ratio = 300.0 / 960.0;
     assert!(close(&f["ratio"], ratio), "{f}");
-    let (lo, hi) = wilson(300, 960);
-    assert!(close(&f["ci95"][0], lo) && close(&f["ci95"][1], hi), "{f}");
+    let (fc_lo, fc_hi) = wilson(300, 960);
+    assert!(close(&f["ci95"][0], fc_lo) && close(&f["ci95"][1], fc_hi), "{f}");
     assert_eq!(f["candidates_for_999"].as_u64(), candidates_needed(ratio, 0.999));
     assert_eq!(f["undecided"].as_u64(), Some(40));
     let q = &summary["quality"][0];
@@ -312,15 +312,14 @@ fn the_summary_rows_are_the_counts_ratios() {
     assert!(close(&q["mean_bound_width"], 2e-3), "{q}");
     assert_eq!((q["grasps"].as_u64(), q["drawn"].as_u64(), q["undecided"].as_u64()), (Some(800), Some(5000), Some(50)));
     // The Markdown table shows the same ratio and interval.
-    let (lo, hi) = wilson(300, 960);
     let md = std::fs::read_to_string(dir.join("summary.md")).unwrap();
     // ⌈ln 0.001 / ln(1 − 0.3125)⌉ = ⌈18.43⌉ candidates at k = 3, ⌈9.97⌉ at k = 4 (p = 1/2).
     let (lo4, hi4) = wilson(500, 1000);
     let row = format!(
         "| cube | {:.2} % ({:.2}–{:.2}) | 19 | 50.00 % ({:.2}–{:.2}) | 10 |",
         100.0 * ratio,
-        100.0 * lo,
-        100.0 * hi,
+        100.0 * fc_lo,
+        100.0 * fc_hi,
         100.0 * lo4,
         100.0 * hi4
     );
