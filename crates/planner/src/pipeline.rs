@@ -263,7 +263,9 @@ struct Outcome {
     finished: Duration,
 }
 
-/// SplitMix64: a candidate's seed from the run's seed and its index.
+/// A candidate's seed from the run's seed and its index: SplitMix64's output function
+/// of `seed ^ (index + 1)·γ`, γ its golden-ratio increment. For seed 0 this is the
+/// SplitMix64 stream started at 0.
 pub fn candidate_seed(seed: u64, index: u64) -> u64 {
     let mut z = seed ^ index.wrapping_add(1).wrapping_mul(0x9e37_79b9_7f4a_7c15);
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
@@ -487,7 +489,7 @@ impl Planner {
 }
 
 /// Stage 4's rule: certified force closure with a lower bound above the threshold.
-fn passes(q: &Quality, min_quality: f64) -> Result<(), String> {
+pub(crate) fn passes(q: &Quality, min_quality: f64) -> Result<(), String> {
     match q {
         Quality::ForceClosure(b) if b.lower > min_quality => Ok(()),
         Quality::ForceClosure(b) if b.upper <= min_quality => {

@@ -57,6 +57,10 @@ fn recheck(s: &Setup, g: &PlannedGrasp) {
         "{b:?} vs {:?}",
         g.quality
     );
+    // The planner's bounds are the re-measurement's, to its tolerance (the screening
+    // stops as soon as the threshold is passed).
+    let tolerance = (options.rel_tol * g.quality.upper).max(wrench::QualityConfig::default().abs_tol);
+    assert!(g.quality.gap() <= tolerance * (1.0 + 1e-9), "{:?} wider than {tolerance}", g.quality);
     // Force closure also about the centre of mass with the unit-ball TWS.
     let com = mesh.mass_properties().center_of_mass;
     let sphere =
@@ -85,6 +89,14 @@ fn recheck(s: &Setup, g: &PlannedGrasp) {
             let facing = link.rotation * nalgebra::Vector3::from(d).normalize();
             let angle = facing.dot(&-contact.normal().into_inner()).clamp(-1.0, 1.0).acos();
             assert!(angle <= cone + 1e-9, "contact {i}: tip {}° off", angle.to_degrees());
+        }
+    }
+    // Constraints: every pair of contacts within the hand's span.
+    for (i, a) in contacts.iter().enumerate() {
+        for (j, b) in contacts.iter().enumerate().skip(i + 1) {
+            let d = (a.point() - b.point()).norm();
+            let k = &hand.constraints;
+            assert!(d >= k.min_contact_distance && d <= k.max_contact_distance, "contacts {i} and {j}: {d} m apart");
         }
     }
     // Collision: a fresh checker's full report has no collision on any link.
@@ -124,10 +136,19 @@ fn recheck(s: &Setup, g: &PlannedGrasp) {
     }
 }
 
+/// Both generators: the hand's, and the chapter's uniform contacts, which leave every
+/// stage something to reject.
 #[test]
 fn every_accepted_grasp_passes_an_independent_recheck() {
-    for object in ["bottle", "cylinder"] {
-        let s = setup(object);
+    for (object, generator) in
+        [("bottle", Generator::Hand), ("cylinder", Generator::Hand), ("cube", Generator::Uniform)]
+    {
+        let s = Setup::load(
+            &root().join("hands/dlr_hand_ii"),
+            &root().join(format!("objects/{object}.obj")),
+            SetupOptions { generator, ..SetupOptions::default() },
+        )
+        .unwrap();
         let plan = s.planner().unwrap().plan(&config(2, 3000, 0)).unwrap();
         assert!(!plan.grasps.is_empty(), "{object}: {:?}", plan.diagnosis());
         for g in &plan.grasps {
@@ -141,6 +162,32 @@ fn every_accepted_grasp_passes_an_independent_recheck() {
         }
         assert_eq!(plan.stages[0].tried, plan.candidates);
         assert_eq!(plan.rejected.len() as u64, plan.candidates - plan.grasps.len() as u64);
+        // Every stage that ran took time, and the CPU time of the candidates read fits in
+        // the run's wall time on all its threads.
+        let threads = std::thread::available_parallelism().unwrap().get() as f64;
+        for st in &plan.stages {
+            assert!(st.seconds >= 0.0 && (st.tried == 0 || st.seconds > 0.0), "{object}: {st:?}");
+        }
+        let cpu: f64 = plan.stages.iter().map(|st| st.seconds).sum();
+        assert!(cpu <= plan.elapsed.as_secs_f64() * threads, "{object}: {cpu} s");
+        // The examples are the first distinct reasons, at most EXAMPLES of them.
+        for st in &plan.stages {
+            let distinct: std::collections::HashSet<&String> = st.examples.iter().collect();
+            assert!(st.examples.len() <= EXAMPLES && distinct.len() == st.examples.len(), "{object}: {st:?}");
+        }
+        match generator {
+            Generator::Uniform => {
+                assert!(plan.stages.iter().any(|st| st.examples.len() == EXAMPLES), "{object}: {:?}", plan.stages)
+            }
+            // The hand's generator places its contacts within the hand's span and clear
+            // of the edges, so those stages have nothing to reject.
+            Generator::Hand => {
+                for k in [Stage::Constraints, Stage::Edges] {
+                    let st = &plan.stages[k as usize];
+                    assert_eq!(st.tried, st.passed, "{object}: {st:?}");
+                }
+            }
+        }
     }
 }
 
@@ -296,6 +343,7 @@ fn bad_input_gets_a_typed_error_naming_it() {
     assert!(e.contains("grasps is 0"), "{e}");
     let e = p.plan(&PlanConfig { threads: 100_000, ..PlanConfig::default() }).unwrap_err().to_string();
     assert!(e.contains("threads is 100000") && e.contains(&format!("at most {}", grasp::MAX_THREADS)), "{e}");
+    assert!(PlanConfig { threads: grasp::MAX_THREADS, ..PlanConfig::default() }.validate().is_ok());
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -572,4 +620,204 @@ fn grasps_of_an_object_on_a_table_stay_above_it() {
     let standing = lowest(Table::Base);
     let (radius, tolerance) = (0.009, collision::CollisionConfig::default().penetration_tolerance);
     assert!(standing >= radius - tolerance, "lowest contact {standing} m");
+}
+
+/// Stage 4's rule at and around the threshold: a lower bound above it passes; an upper
+/// bound at or below it is a rejection with a proof; bounds across it, and grasps not
+/// proved force closure, are rejections without one.
+#[test]
+fn the_quality_stage_passes_only_a_lower_bound_above_the_threshold() {
+    use crate::pipeline::passes;
+    let fc = Quality::ForceClosure(grasp::Bounds { lower: 0.2, upper: 0.3 });
+    for t in [0.0, 0.1999] {
+        assert_eq!(passes(&fc, t), Ok(()), "threshold {t}");
+    }
+    for t in [0.2, 0.25, 0.2999] {
+        let e = passes(&fc, t).unwrap_err();
+        assert!(e.contains("Q in [0.2000, 0.3000] not certified above"), "threshold {t}: {e}");
+    }
+    for t in [0.3, 0.5] {
+        let e = passes(&fc, t).unwrap_err();
+        assert!(e.starts_with("Q ≤ 0.3000 below the threshold"), "threshold {t}: {e}");
+    }
+    let witness = grasp::Witness { direction: nalgebra::Vector6::x(), support: 0.0 };
+    let undecided = Quality::Undecided(grasp::Bounds { lower: 0.0, upper: 0.3 });
+    for t in [0.0, -1.0] {
+        assert!(passes(&Quality::NotForceClosure(witness), t).unwrap_err().contains("not force closure"));
+        assert!(passes(&undecided, t).unwrap_err().contains("undecided"));
+    }
+}
+
+/// A threshold above 0 (the human grasp's quality): every grasp the planner accepts is
+/// certified above it by an independent evaluation, and the quality stage rejected
+/// force-closure grasps for being below it.
+#[test]
+fn a_positive_threshold_is_certified_for_every_accepted_grasp() {
+    let s = Setup::load(
+        &root().join("hands/dlr_hand_ii"),
+        &root().join("objects/cylinder.obj"),
+        SetupOptions {
+            min_quality: MinQuality::Human(root().join("objects/cylinder.human.json")),
+            ..SetupOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(s.min_quality > 0.0);
+    let plan = s.planner().unwrap().plan(&config(6, 3000, 0)).unwrap();
+    assert!(!plan.grasps.is_empty(), "{:?}", plan.diagnosis());
+    for g in &plan.grasps {
+        assert!(g.quality.lower > s.min_quality, "{:?} against {}", g.quality, s.min_quality);
+        recheck(&s, g);
+    }
+    let below = plan.rejected.iter().filter(|r| r.stage == Stage::Quality && r.reason.contains("threshold")).count();
+    assert!(below > 0, "no candidate was rejected for its quality: {:?}", plan.stages);
+}
+
+/// The rejection rate, and the diagnosis of a plan without grasps: the pipeline stage
+/// that rejected most (the measure's counters are not a stage), then the last stage that
+/// passed nothing, each with an example, and neither when nothing was rejected.
+#[test]
+fn the_diagnosis_names_the_stage_that_rejected_most_and_the_one_nothing_passed() {
+    let stage = |name: &str, tried: u64, passed: u64| StageStats {
+        name: name.into(),
+        tried,
+        passed,
+        seconds: 0.0,
+        examples: vec![format!("{name} said no")],
+    };
+    assert_eq!(stage("a", 40, 10).rejection_rate(), 0.75);
+    assert_eq!(stage("a", 40, 40).rejection_rate(), 0.0);
+    assert_eq!(stage("a", 0, 0).rejection_rate(), 0.0);
+    let mut plan = Plan {
+        grasps: Vec::new(),
+        stages: vec![
+            stage("contacts", 100, 70),
+            stage("constraints", 70, 40),
+            stage("force_closure", 40, 10),
+            stage("quality", 10, 0),
+            stage("edges", 0, 0),
+            stage("ik", 0, 0),
+            stage("collision", 0, 0),
+            stage("measure", 1000, 0),
+        ],
+        candidates: 100,
+        elapsed: Duration::from_millis(1500),
+        time_to_first: None,
+        time_to_each: Vec::new(),
+        stop: StopReason::Candidates,
+        rejected: Vec::new(),
+    };
+    let head = "no grasp in 100 candidates (1.50 s, stopped on candidates)";
+    assert_eq!(
+        plan.diagnosis().unwrap(),
+        format!(
+            "{head}; stage force_closure rejected 30 of 40, e.g. \"force_closure said no\"; \
+             nothing passed stage quality, e.g. \"quality said no\""
+        )
+    );
+    // A later stage with fewer rejections but more candidates is not the worst.
+    let mut other = plan.clone();
+    other.stages[..4].clone_from_slice(&[
+        stage("contacts", 100, 40),
+        stage("constraints", 40, 30),
+        stage("force_closure", 30, 10),
+        stage("quality", 10, 0),
+    ]);
+    assert_eq!(
+        other.diagnosis().unwrap(),
+        format!(
+            "{head}; stage contacts rejected 60 of 100, e.g. \"contacts said no\"; \
+             nothing passed stage quality, e.g. \"quality said no\""
+        )
+    );
+    // The stage that passed nothing also rejected most: it is named once.
+    plan.stages[3] = stage("quality", 50, 0);
+    assert_eq!(plan.diagnosis().unwrap(), format!("{head}; stage quality rejected 50 of 50, e.g. \"quality said no\""));
+    // Nothing was tried: no stage to blame.
+    for s in &mut plan.stages[..STAGE_NAMES.len()] {
+        *s = stage(&s.name.clone(), 0, 0);
+    }
+    plan.candidates = 0;
+    plan.stop = StopReason::TimeLimit;
+    assert_eq!(plan.diagnosis().unwrap(), "no grasp in 0 candidates (1.50 s, stopped on time_limit)");
+}
+
+/// Stage 2 refuses a pair of contacts closer or farther apart than the hand allows,
+/// naming the pair, and keeps both limits.
+#[test]
+fn the_gripper_constraints_refuse_pairs_outside_the_span_and_keep_its_ends() {
+    use crate::stages::GripperConstraints;
+    let k = GripperConstraints {
+        constraints: hand_kinematics::Constraints { min_contact_distance: 0.02, max_contact_distance: 0.1 },
+    };
+    let at = |xs: &[f64]| {
+        Grasp::new(xs.iter().map(|&x| Contact::new([x, 0.0, 0.0], [0.0, 0.0, 1.0]).unwrap()).collect()).unwrap()
+    };
+    for xs in [&[0.0, 0.02][..], &[0.0, 0.1], &[0.0, 0.05, 0.1]] {
+        assert_eq!(k.test(&at(xs)), Ok(()), "{xs:?}");
+    }
+    let e = k.test(&at(&[0.0, 0.01])).unwrap_err();
+    assert_eq!(e, "contacts 0 and 1 are 10.0 mm apart; the hand allows 20.0–100.0 mm");
+    let e = k.test(&at(&[0.0, 0.05, 0.16])).unwrap_err();
+    assert!(e.starts_with("contacts 0 and 2 are 160.0 mm apart"), "{e}");
+    let e = k.test(&at(&[0.0, 0.05, 0.06])).unwrap_err();
+    assert!(e.starts_with("contacts 1 and 2 are 10.0 mm apart"), "{e}");
+}
+
+/// Stage 5 refuses a contact nearer a sharp edge than its minimum, naming it, and keeps
+/// a contact at exactly the minimum.
+#[test]
+fn the_edge_check_refuses_contacts_near_an_edge_and_keeps_the_minimum() {
+    use crate::stages::EdgeCheck;
+    let (mesh, _) = load_object(&root().join("objects/cube.obj"), 1.0).unwrap();
+    let edges = std::sync::Arc::new(object::SharpEdges::new(&mesh, object::DEFAULT_SHARP_ANGLE));
+    let top = |x: f64| Contact::new([x, 0.0, 0.06], [0.0, 0.0, 1.0]).unwrap();
+    let check = EdgeCheck { edges: edges.clone(), min_distance: 0.005 };
+    // The top face's centre is 30 mm from its four edges.
+    assert!((edges.distance(&top(0.0).point()) - 0.03).abs() < 1e-12);
+    assert_eq!(check.test(&Grasp::new(vec![top(0.0), top(-0.01)]).unwrap()), Ok(()));
+    let e = check.test(&Grasp::new(vec![top(0.0), top(0.027)]).unwrap()).unwrap_err();
+    assert_eq!(e, "contact 1 is 3.0 mm from a sharp edge; the minimum is 5.0 mm");
+    let d = edges.distance(&top(0.025).point());
+    let exact = EdgeCheck { edges, min_distance: d };
+    assert_eq!(exact.test(&Grasp::new(vec![top(0.025)]).unwrap()), Ok(()));
+}
+
+/// Candidate seeds: for run seed 0, the SplitMix64 stream (its published first outputs);
+/// for any seed, distinct over many candidates and seeds.
+#[test]
+fn candidate_seeds_are_splitmix64_and_distinct() {
+    let reference = [0xe220_a839_7b1d_cdaf, 0x6e78_9e6a_a1b9_65f4, 0x06c4_5d18_8009_454f, 0xf88b_b8a8_724c_81ec];
+    for (i, &r) in reference.iter().enumerate() {
+        assert_eq!(candidate_seed(0, i as u64), r, "index {i}");
+    }
+    let mut seen = std::collections::HashSet::new();
+    for seed in [1, 2, 3, u64::MAX] {
+        for i in 0..10_000 {
+            assert!(seen.insert(candidate_seed(seed, i)), "seed {seed}, index {i} repeats");
+        }
+    }
+}
+
+/// The heuristic's directions include each pair's bisector: here two contacts share a
+/// normal tilted 55° one way and a third is tilted 55° the other way, so that neither
+/// the normals' mean (pulled toward the pair) nor any normal is within 90° − atan μ of
+/// all three, but the bisector of the two tilts, the z axis, is (cos 55° ≥ sin(atan ½)).
+#[test]
+fn the_cone_heuristic_finds_a_direction_only_a_bisector_proves() {
+    let friction = Friction::new(0.5).unwrap();
+    let a = 55f64.to_radians();
+    let (up, down) = ([0.0, a.sin(), a.cos()], [0.0, -a.sin(), a.cos()]);
+    let g = Grasp::new(vec![
+        Contact::new([0.0, 0.03, 0.0], up).unwrap(),
+        Contact::new([0.02, 0.03, 0.0], up).unwrap(),
+        Contact::new([0.0, -0.03, 0.0], down).unwrap(),
+    ])
+    .unwrap();
+    let e = ConeHeuristic { friction }.test(&g).unwrap_err();
+    assert!(e.contains("within 63.4° of [0.00, 0.00, 1.00]"), "{e}");
+    let exact =
+        wrench::SphereEvaluator::new(friction, TorqueReference::new([0.0; 3], 0.05).unwrap(), wrench::Method::Exact)
+            .unwrap();
+    assert!(matches!(exact.quality(&g).quality, Quality::NotForceClosure(_)));
 }
