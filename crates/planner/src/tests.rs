@@ -310,8 +310,16 @@ fn bad_input_gets_a_typed_error_naming_it() {
     assert!(e.contains("not a closed solid") && e.contains("open.obj") && e.contains("boundary_edges: 3"), "{e}");
     assert!(Setup::load(&hands.join("dlr_hand_ii"), &open, SetupOptions { tws: TaskSpace::Sphere, ..o() }).is_ok());
     for (what, opts) in [
-        ("mu", SetupOptions { mu: 0.0, ..o() }),
-        ("mu", SetupOptions { mu: f64::NAN, ..o() }),
+        ("mu is 0; it must be a positive, finite number", SetupOptions { mu: 0.0, ..o() }),
+        ("mu is -0.5; it must be a positive, finite number", SetupOptions { mu: -0.5, ..o() }),
+        ("mu is NaN; it must be a positive, finite number", SetupOptions { mu: f64::NAN, ..o() }),
+        ("mu is inf; it must be a positive, finite number", SetupOptions { mu: f64::INFINITY, ..o() }),
+        ("scale is 0; it must be a positive, finite number", SetupOptions { scale: 0.0, ..o() }),
+        ("scale is -1; it must be a positive, finite number", SetupOptions { scale: -1.0, ..o() }),
+        ("scale is inf; it must be a positive, finite number", SetupOptions { scale: f64::INFINITY, ..o() }),
+        ("min quality is -1", SetupOptions { min_quality: MinQuality::Value(-1.0), ..o() }),
+        ("min quality is inf", SetupOptions { min_quality: MinQuality::Value(f64::INFINITY), ..o() }),
+        ("rel_tol is 1;", SetupOptions { rel_tol: 1.0, ..o() }),
         ("edge distance", SetupOptions { edge_distance: -1.0, ..o() }),
         ("min quality", SetupOptions { min_quality: MinQuality::Value(f64::NAN), ..o() }),
         ("rel_tol", SetupOptions { rel_tol: 1.5, ..o() }),
@@ -328,6 +336,13 @@ fn bad_input_gets_a_typed_error_naming_it() {
         let e = text(Setup::load(&hands.join("dlr_hand_ii"), &objects.join("cube.obj"), opts));
         assert!(e.contains(what), "{e}");
     }
+    let zero = Setup::load(
+        &hands.join("dlr_hand_ii"),
+        &objects.join("cube.obj"),
+        SetupOptions { min_quality: MinQuality::Value(0.0), ..o() },
+    )
+    .unwrap();
+    assert_eq!(zero.min_quality, 0.0);
     let e = text(Setup::load(
         &hands.join("dlr_hand_ii"),
         &objects.join("cube.obj"),
@@ -363,6 +378,15 @@ fn better_than_human_sets_the_threshold_to_the_human_grasp() {
     let g = read_first_grasp(&root().join("objects/cylinder.human.json")).unwrap();
     let Quality::ForceClosure(b) = s.measure(&g) else { panic!() };
     assert_eq!(b, h.quality);
+    // The measure keeps the option's tolerance, here finer than the default.
+    let fine = Setup::load(
+        &root().join("hands/dlr_hand_ii"),
+        &root().join("objects/cylinder.obj"),
+        SetupOptions { rel_tol: 1e-7, ..SetupOptions::default() },
+    )
+    .unwrap();
+    let Quality::ForceClosure(f) = fine.measure(&g) else { panic!() };
+    assert!(f.gap() <= 1e-7 * f.upper && b.gap() > 1e-7 * b.upper, "{f:?}, {b:?}");
 }
 
 #[test]
@@ -380,6 +404,18 @@ fn plan_files_round_trip_with_joint_names() {
         (pose.translation.vector - plan.grasps[0].configuration.object_from_palm.translation.vector).norm() < 1e-12
     );
     assert_eq!(back.grasps[0].contacts[0].finger.as_deref(), Some("thumb"));
+    for (rotation, translation) in [
+        ([0.0; 4], [0.0; 3]),
+        ([1e-9, 0.0, 0.0, 0.0], [0.0; 3]),
+        ([0.0, 0.0, 0.0, 1.0], [f64::NAN, 0.0, 0.0]),
+        ([0.0, 0.0, f64::INFINITY, 1.0], [0.0; 3]),
+    ] {
+        let pose = PoseSpec { translation, rotation_xyzw: rotation };
+        let e = pose.isometry().unwrap_err().to_string();
+        assert!(e.contains("is not a finite pose"), "{e}");
+    }
+    let half = PoseSpec { translation: [0.0; 3], rotation_xyzw: [0.0, 0.0, 0.0, 2e-9] }.isometry().unwrap();
+    assert!(half.rotation.angle() < 1e-12);
     let mut bad = back.clone();
     bad.grasps[0].joints.insert("elbow".into(), 0.0);
     assert!(bad.joint_vector(0, &s.hand.model).unwrap_err().to_string().contains("elbow"));
@@ -541,6 +577,16 @@ fn an_object_in_the_wrong_unit_is_warned_about() {
             assert!(tiny.contains("drop --scale") && tiny.contains("e-"), "{tiny}");
         }
     }
+    // The thresholds themselves: at 0.25 m of span (a power of 2, so that the limits are
+    // exact), 3 spans is 0.75 m and 1 % is 2.5 mm; each limit is not yet a warning.
+    let v = nalgebra::Vector3::new;
+    assert!(size_warning(&v(0.76, 1.0, 1.0), 0.25, 1.0).is_some());
+    assert_eq!(size_warning(&v(0.75, 1.0, 1.0), 0.25, 1.0), None);
+    assert!(size_warning(&v(0.0024, 0.001, 0.001), 0.25, 1.0).is_some());
+    assert_eq!(size_warning(&v(0.0025, 0.001, 0.001), 0.25, 1.0), None);
+    // Sides of 1 cm and more in fixed point, smaller ones in scientific notation.
+    let w = size_warning(&v(0.01, 0.005, 0.001), 2.0, 1.0).unwrap();
+    assert!(w.starts_with("the object is 0.010 × 5.000e-3 × 1.000e-3 m (at --scale 1)"), "{w}");
 }
 
 /// The Barrett-like hand (one joint per finger) on the cube: a pad can only face a flat
