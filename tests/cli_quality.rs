@@ -308,3 +308,69 @@ fn a_files_torsion_makes_the_fingers_soft() {
     let library = wrench::SphereEvaluator::new(p.friction, p.reference, Method::Exact).unwrap().try_quality(&p.grasp);
     assert_eq!(library.unwrap().quality.bounds().lower, soft[1].lower);
 }
+
+/// A task wrench's scale is physical: the GWS's torques and the tasks' torques (N·m) are
+/// both divided by the torque length λ, so the measure is the same whatever λ. The
+/// example's tasks have torques, so a task torque scaled any other way shows.
+#[test]
+fn task_quality_does_not_depend_on_the_torque_length() {
+    // The example's tasks, and one about y, so that every torque axis has one.
+    let mut tasks = example().task_wrenches.unwrap();
+    tasks.push([0.0, 0.0, 0.0, 0.0, 0.03, 0.0]);
+    assert!((3..6).all(|axis| tasks.iter().any(|t| t[axis] != 0.0)));
+    // Each task alone, so that every one of them is measured, not only the weakest.
+    for (k, task) in tasks.iter().enumerate() {
+        let at = |lambda: f64| {
+            let input = QualityInput { torque_length: Some(lambda), task_wrenches: Some(vec![*task]), ..example() };
+            assert!(input.grasps.iter().all(|g| g.torque_length.is_none()));
+            evaluate(&input, &QualityOptions { tws: Tws::Wrenches, ..QualityOptions::default() }).unwrap()
+        };
+        let one = at(1.0);
+        for lambda in [0.05, 0.01] {
+            for (a, b) in one.iter().zip(&at(lambda)) {
+                assert_eq!(a.verdict, b.verdict, "task {k}, λ = {lambda}: {a:?} {b:?}");
+                if a.force_closure {
+                    let slack = 1e-9 * a.upper;
+                    assert!(
+                        a.lower <= b.upper + slack && b.lower <= a.upper + slack,
+                        "task {k}, λ = {lambda}: {a:?} {b:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Each line's `micros` is its grasp's own time: positive, and together no more than the
+/// run's wall time on one thread; for the sphere, the task and the OWS measures.
+#[test]
+fn each_line_is_timed_within_the_run() {
+    let input = example();
+    let ctx = cli::ObjectContext::load(
+        tests::workspace_root().join("objects/sphere.obj").to_str().unwrap(),
+        &cli::ObjectOptions { samples: 600, ..cli::ObjectOptions::default() },
+    )
+    .unwrap();
+    for tws in [Tws::Sphere, Tws::Wrenches, Tws::Ows] {
+        let options = QualityOptions { tws, threads: 1, ..QualityOptions::default() };
+        let start = std::time::Instant::now();
+        let lines = cli::evaluate_with_object(&input, &options, Some(&ctx)).unwrap();
+        let wall = start.elapsed().as_secs_f64() * 1e6;
+        let sum: f64 = lines.iter().map(|l| l.micros).sum();
+        // Every measure takes more than 0.1 µs (the measured times are 3 µs and more).
+        assert!(lines.iter().all(|l| l.micros > 0.1), "{tws:?}: {lines:?}");
+        assert!(sum <= wall, "{tws:?}: {sum} µs in {wall} µs");
+    }
+}
+
+/// The method names of `--method`.
+#[test]
+fn method_names_parse() {
+    let c = EdgeConvention::UnitNorm;
+    assert_eq!(cli::method("exact", 8, c), Some(Method::Exact));
+    assert_eq!(cli::method("l1", 8, c), Some(Method::L1 { edges: 8, convention: c }));
+    assert_eq!(cli::method("linf", 6, c), Some(Method::Linf { edges: 6, convention: c }));
+    for bad in ["l2", "Exact", ""] {
+        assert_eq!(cli::method(bad, 8, c), None, "{bad:?}");
+    }
+}

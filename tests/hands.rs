@@ -16,6 +16,14 @@ fn bundled_hands_load_with_sidecars() {
         assert_eq!(info.fingertips.iter().filter(|f| f.2).count(), 1, "{name}: one thumb");
         assert!(info.warnings.is_empty(), "{name}: {:?}", info.warnings);
         assert!(info.text().contains("DOF"));
+        // Each limited joint's line shows its range.
+        let text = info.text();
+        let limited: Vec<_> = info.joints.iter().filter_map(|j| j.lower.zip(j.upper).map(|r| (&j.name, r))).collect();
+        assert!(!limited.is_empty(), "{name}");
+        for (joint, (lo, hi)) in limited {
+            let line = text.lines().find(|l| l.trim_start().starts_with(&format!("joint {joint} "))).unwrap();
+            assert!(line.contains(&format!(" [{lo:.4}, {hi:.4}]")), "{name}: {line}");
+        }
     }
 }
 
@@ -196,4 +204,53 @@ fn a_urdf_without_fingers_gets_no_draft() {
     let model = hand_kinematics::HandModel::from_urdf_str(urdf, std::path::Path::new(".")).unwrap();
     let e = cli::draft_sidecar(&model, "block.urdf").unwrap_err();
     assert!(e.to_string().contains("robot block") && e.to_string().contains("movable joint"), "{e}");
+}
+
+/// `grasp hand` finds the one URDF in a folder, whatever else is there, and refuses a
+/// folder with none or two.
+#[test]
+fn the_urdf_of_a_folder_is_its_only_urdf() {
+    let dlr = cli::urdf_path(&hand_path("dlr_hand_ii")).unwrap();
+    assert_eq!(dlr.file_name().unwrap(), "dlr_hand_ii.urdf");
+    let dir = std::env::temp_dir().join(format!("grasp-urdf-path-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("notes.txt"), "").unwrap();
+    let e = cli::urdf_path(dir.to_str().unwrap()).unwrap_err();
+    assert!(matches!(e, cli::HandError::NoUrdf { found: 0, .. }), "{e}");
+    std::fs::write(dir.join("a.urdf"), "").unwrap();
+    assert_eq!(cli::urdf_path(dir.to_str().unwrap()).unwrap(), dir.join("a.urdf"));
+    std::fs::write(dir.join("b.urdf"), "").unwrap();
+    let e = cli::urdf_path(dir.to_str().unwrap()).unwrap_err();
+    assert!(matches!(e, cli::HandError::NoUrdf { found: 2, .. }), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The points of a primitive collision shape: a box's eight corners, a cylinder's and a
+/// capsule's ends on the axis (the capsule's a radius further out) and rims, placed by
+/// the shape's origin.
+#[test]
+fn shape_points_span_each_primitive() {
+    use hand_kinematics::{Geometry, Shape};
+    let at = |geometry| Shape { origin: nalgebra::Isometry3::translation(1.0, 0.0, 0.0), geometry };
+    let bounds = |points: Vec<nalgebra::Point3<f64>>| {
+        let lo = points.iter().fold(nalgebra::Vector3::repeat(f64::INFINITY), |m, p| m.inf(&p.coords));
+        let hi = points.iter().fold(nalgebra::Vector3::repeat(f64::NEG_INFINITY), |m, p| m.sup(&p.coords));
+        (lo, hi)
+    };
+    let close = |a: nalgebra::Vector3<f64>, b: [f64; 3]| (a - nalgebra::Vector3::from(b)).norm() < 1e-12;
+    let corners = cli::shape_points(&at(Geometry::Box { size: [0.02, 0.04, 0.06] })).unwrap();
+    assert_eq!(corners.len(), 8);
+    let (lo, hi) = bounds(corners.clone());
+    assert!(close(lo, [0.99, -0.02, -0.03]) && close(hi, [1.01, 0.02, 0.03]), "{lo} {hi}");
+    let distinct: std::collections::HashSet<[u64; 3]> =
+        corners.iter().map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]).collect();
+    assert_eq!(distinct.len(), 8);
+    let (lo, hi) = bounds(cli::shape_points(&at(Geometry::Cylinder { radius: 0.01, length: 0.04 })).unwrap());
+    assert!(close(lo, [0.99, -0.01, -0.02]) && close(hi, [1.01, 0.01, 0.02]), "{lo} {hi}");
+    let (lo, hi) = bounds(cli::shape_points(&at(Geometry::Capsule { radius: 0.01, length: 0.04 })).unwrap());
+    assert!(close(lo, [0.99, -0.01, -0.03]) && close(hi, [1.01, 0.01, 0.03]), "{lo} {hi}");
+    // A mesh's vertices, each axis scaled: the 60 mm cube standing on z = 0.
+    let path = tests::workspace_root().join("objects/cube.obj");
+    let (lo, hi) = bounds(cli::shape_points(&at(Geometry::Mesh { path, scale: [2.0, 3.0, 4.0] })).unwrap());
+    assert!(close(lo, [0.94, -0.09, 0.0]) && close(hi, [1.06, 0.09, 0.24]), "{lo} {hi}");
 }

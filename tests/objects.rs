@@ -93,3 +93,42 @@ fn an_ows_measure_that_fails_names_the_grasp() {
         assert!(e.starts_with("grasp 1: contact 0 is") && e.contains("torque lengths"), "{tws:?}: {e}");
     }
 }
+
+/// With an object, the sphere and task measures take torques about its centre of mass,
+/// unless the file gives a reference, which is kept.
+#[test]
+fn with_an_object_torques_default_to_its_centre_of_mass() {
+    let input = QualityInput::read(&path("cube.grasps.json")).unwrap();
+    assert!(input.reference.is_none() && input.grasps.iter().all(|g| g.reference.is_none()));
+    let ctx = ObjectContext::load(&path("cube.obj"), &small()).unwrap();
+    let com = ctx.mass.center_of_mass;
+    assert!((com.z - 0.03).abs() < 1e-12);
+    let untimed = |lines: Vec<cli::QualityLine>| -> Vec<_> {
+        lines.into_iter().map(|l| cli::QualityLine { micros: 0.0, ..l }).collect()
+    };
+    let options = QualityOptions::default();
+    let run = |reference: Option<[f64; 3]>, object| {
+        untimed(evaluate_with_object(&QualityInput { reference, ..input.clone() }, &options, object).unwrap())
+    };
+    let about_com = run(Some([com.x, com.y, com.z]), None);
+    let about_origin = run(None, None);
+    assert_eq!(run(None, Some(&ctx)), about_com);
+    assert_ne!(about_com, about_origin);
+    assert_eq!(run(Some([0.0; 3]), Some(&ctx)), about_origin);
+}
+
+/// `--tws ows-exact` measures the sampled OWS itself, as a task set: its lines name the
+/// weakest sample, and its values are above the enclosing ellipsoid's.
+#[test]
+fn the_exact_ows_is_measured_on_its_samples() {
+    let input = QualityInput::read(&path("cube.grasps.json")).unwrap();
+    let ctx = ObjectContext::load(&path("cube.obj"), &small()).unwrap();
+    let run = |tws| evaluate_with_object(&input, &QualityOptions { tws, ..QualityOptions::default() }, Some(&ctx));
+    let (ell, exact) = (run(Tws::Ows).unwrap(), run(Tws::OwsExact).unwrap());
+    for (e, x) in ell.iter().zip(&exact) {
+        assert!(e.worst_task.is_none() && x.worst_task.is_some_and(|t| t < ctx.ows.wrenches().len()), "{e:?} {x:?}");
+        if e.force_closure {
+            assert!(x.lower > e.upper, "{e:?} {x:?}");
+        }
+    }
+}

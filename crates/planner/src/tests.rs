@@ -414,8 +414,9 @@ fn plan_files_round_trip_with_joint_names() {
         let e = pose.isometry().unwrap_err().to_string();
         assert!(e.contains("is not a finite pose"), "{e}");
     }
-    let half = PoseSpec { translation: [0.0; 3], rotation_xyzw: [0.0, 0.0, 0.0, 2e-9] }.isometry().unwrap();
-    assert!(half.rotation.angle() < 1e-12);
+    // A quaternion just over the smallest norm is normalised, here to the identity.
+    let small = PoseSpec { translation: [0.0; 3], rotation_xyzw: [0.0, 0.0, 0.0, 2e-9] }.isometry().unwrap();
+    assert!(small.rotation.angle() < 1e-12);
     let mut bad = back.clone();
     bad.grasps[0].joints.insert("elbow".into(), 0.0);
     assert!(bad.joint_vector(0, &s.hand.model).unwrap_err().to_string().contains("elbow"));
