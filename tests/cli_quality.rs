@@ -357,7 +357,7 @@ fn each_line_is_timed_within_the_run() {
         let lines = cli::evaluate_with_object(&input, &options, Some(&ctx)).unwrap();
         let wall = start.elapsed().as_secs_f64() * 1e6;
         let sum: f64 = lines.iter().map(|l| l.micros).sum();
-        // Every measure takes more than 0.1 µs (the measured times are 3 µs and more).
+        // Every measure takes more than 0.1 µs: a time in s, or off by 10⁶, shows.
         assert!(lines.iter().all(|l| l.micros > 0.1), "{tws:?}: {lines:?}");
         assert!(sum <= wall, "{tws:?}: {sum} µs in {wall} µs");
     }

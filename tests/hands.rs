@@ -225,9 +225,9 @@ fn the_urdf_of_a_folder_is_its_only_urdf() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// The points of a primitive collision shape: a box's eight corners, a cylinder's and a
-/// capsule's ends on the axis (the capsule's a radius further out) and rims, placed by
-/// the shape's origin.
+/// The points of a collision shape: a box's eight corners, a cylinder's and a capsule's
+/// ends on the axis (the capsule's a radius further out) and rims, and a mesh's vertices
+/// scaled per axis, each placed by the shape's origin.
 #[test]
 fn shape_points_span_each_primitive() {
     use hand_kinematics::{Geometry, Shape};

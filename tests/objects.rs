@@ -94,8 +94,8 @@ fn an_ows_measure_that_fails_names_the_grasp() {
     }
 }
 
-/// With an object, the sphere and task measures take torques about its centre of mass,
-/// unless the file gives a reference, which is kept.
+/// With an object, the sphere measure takes torques about its centre of mass, unless
+/// the file gives a reference, which is kept.
 #[test]
 fn with_an_object_torques_default_to_its_centre_of_mass() {
     let input = QualityInput::read(&path("cube.grasps.json")).unwrap();
