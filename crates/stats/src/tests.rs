@@ -338,3 +338,79 @@ fn the_summary_rows_are_the_counts_ratios() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// One chunk of each kind against a recount made here, grasp by grasp, from the same
+/// seeded draws but with other evaluations. Force closure is decided by the exact sphere
+/// measure run to a value (rel. 10⁻⁶), not by the force-closure goal. Each Q_BF(OWS) is
+/// measured to rel. 10⁻⁹, with no histogram goal.
+/// - The force-closure counts must be equal.
+/// - The better-than-human count must be equal, except for tight values that straddle
+///   the threshold.
+/// - A chunk value's bounds hold the tight one and are narrower than `quality_rel_tol`,
+///   or lie in its bin. So below each bin edge the two histograms' counts may differ only
+///   by the tight values that close to that edge.
+/// - Each value's bounds are narrower than a bin or than `quality_rel_tol` of it, and so
+///   is their sum.
+#[test]
+fn a_chunk_is_the_grasp_by_grasp_count_of_its_draws() {
+    let config = StudyConfig { samples: 300, ..small() };
+    let object = PreparedObject::load(&objects_dir(), "cube", &config).unwrap();
+    let friction = Friction::new(config.mu).unwrap();
+    let reference = *object.ellipsoid.reference();
+    let sphere = wrench::SphereEvaluator::new(friction, reference, wrench::Method::Exact)
+        .unwrap()
+        .with_config(QualityConfig { rel_tol: 1e-6, ..Default::default() });
+    let n = config.chunk_len(0);
+    let seeded = |kind: CellKind| ChaCha8Rng::seed_from_u64(object_seed(config.seed, "cube", kind.code(), 0));
+
+    let kind = CellKind::ForceClosure { k: 3 };
+    let chunk = object.run_chunk(kind, 0, &config);
+    let mut rng = seeded(kind);
+    let (mut fc, mut undecided) = (0, 0);
+    for _ in 0..n {
+        match sphere.try_quality(&object.draw(3, &mut rng)).map(|r| r.quality) {
+            Ok(Quality::ForceClosure(_)) => fc += 1,
+            Ok(Quality::NotForceClosure(_)) => {}
+            _ => undecided += 1,
+        }
+    }
+    assert!(fc > 0 && fc < n, "{fc} of {n}");
+    assert_eq!((chunk.drawn, chunk.force_closure, chunk.undecided), (n, fc, undecided));
+
+    let chunk = object.run_chunk(CellKind::Quality, 0, &config);
+    let mut rng = seeded(CellKind::Quality);
+    let [h_lo, h_hi] = object.human_quality();
+    let threshold = 0.5 * (h_lo + h_hi);
+    let tight = QualityConfig { rel_tol: 1e-9, ..Default::default() };
+    let (mut drawn, mut values, mut better, mut straddling) = (0, Vec::new(), 0, 0);
+    while (values.len() as u64) < n {
+        let g = object.draw(4, &mut rng);
+        drawn += 1;
+        match ows_quality(&g, friction, &object.ellipsoid, &tight).unwrap().quality {
+            Quality::ForceClosure(b) => {
+                values.push(b.mid());
+                better += (b.lower > threshold) as u64;
+                straddling += (b.lower <= threshold && b.upper > threshold) as u64;
+            }
+            Quality::NotForceClosure(_) => {}
+            Quality::Undecided(b) => panic!("draw {drawn}: undecided {b:?}"),
+        }
+    }
+    assert_eq!((chunk.drawn, chunk.force_closure, chunk.undecided), (drawn, n, 0));
+    assert!(better > 0 && better < n, "{better} of {n}");
+    let settled = chunk.better_than_human + chunk.human_undecided;
+    assert!(chunk.better_than_human.abs_diff(better) <= straddling && settled <= better + straddling, "{chunk:?}");
+    let width = Q_MAX / BINS as f64;
+    let slack = 1.02 * config.quality_rel_tol;
+    let mut below = 0;
+    for edge in 1..BINS {
+        let e = edge as f64 * width;
+        below += chunk.histogram[edge - 1];
+        let expected = values.iter().filter(|&&q| q < e).count() as u64;
+        let near = values.iter().filter(|&&q| (q - e).abs() <= slack * q).count() as u64;
+        assert!(below.abs_diff(expected) <= near, "edge {e}: {below} below, {expected} tight values, {near} near it");
+    }
+    // A value stops in one bin, or converged: its width is under a bin or the tolerance.
+    let widest: f64 = values.iter().map(|q| (slack * q).max(width) * 1e12).sum();
+    assert!(chunk.width_sum_pico > 0 && (chunk.width_sum_pico as f64) <= widest, "{}", chunk.width_sum_pico);
+}
