@@ -18,6 +18,19 @@ fn setup(object: &str) -> Setup {
     .unwrap()
 }
 
+/// The DLR Hand II on `objects/<object>.obj`, planning above its human grasp's quality.
+fn above_human(object: &str) -> Setup {
+    Setup::load(
+        &root().join("hands/dlr_hand_ii"),
+        &root().join(format!("objects/{object}.obj")),
+        SetupOptions {
+            min_quality: MinQuality::Human(root().join(format!("objects/{object}.human.json"))),
+            ..SetupOptions::default()
+        },
+    )
+    .unwrap()
+}
+
 fn config(grasps: usize, max_candidates: u64, threads: usize) -> PlanConfig {
     PlanConfig {
         grasps,
@@ -364,15 +377,7 @@ fn bad_input_gets_a_typed_error_naming_it() {
 
 #[test]
 fn better_than_human_sets_the_threshold_to_the_human_grasp() {
-    let s = Setup::load(
-        &root().join("hands/dlr_hand_ii"),
-        &root().join("objects/cylinder.obj"),
-        SetupOptions {
-            min_quality: MinQuality::Human(root().join("objects/cylinder.human.json")),
-            ..SetupOptions::default()
-        },
-    )
-    .unwrap();
+    let s = above_human("cylinder");
     let h = s.human.as_ref().unwrap();
     assert_eq!(s.min_quality, h.quality.upper);
     let g = read_first_grasp(&root().join("objects/cylinder.human.json")).unwrap();
@@ -700,15 +705,7 @@ fn the_quality_stage_passes_only_a_lower_bound_above_the_threshold() {
 /// force-closure grasps for being below it.
 #[test]
 fn a_positive_threshold_is_certified_for_every_accepted_grasp() {
-    let s = Setup::load(
-        &root().join("hands/dlr_hand_ii"),
-        &root().join("objects/cylinder.obj"),
-        SetupOptions {
-            min_quality: MinQuality::Human(root().join("objects/cylinder.human.json")),
-            ..SetupOptions::default()
-        },
-    )
-    .unwrap();
+    let s = above_human("cylinder");
     assert!(s.min_quality > 0.0);
     let plan = s.planner().unwrap().plan(&config(6, 3000, 0)).unwrap();
     assert!(!plan.grasps.is_empty(), "{:?}", plan.diagnosis());
