@@ -9,26 +9,19 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// The DLR Hand II on `objects/<object>.obj` with these options.
+fn setup_with(object: &str, options: SetupOptions) -> Setup {
+    Setup::load(&root().join("hands/dlr_hand_ii"), &root().join(format!("objects/{object}.obj")), options).unwrap()
+}
+
 fn setup(object: &str) -> Setup {
-    Setup::load(
-        &root().join("hands/dlr_hand_ii"),
-        &root().join(format!("objects/{object}.obj")),
-        SetupOptions::default(),
-    )
-    .unwrap()
+    setup_with(object, SetupOptions::default())
 }
 
 /// The DLR Hand II on `objects/<object>.obj`, planning above its human grasp's quality.
 fn above_human(object: &str) -> Setup {
-    Setup::load(
-        &root().join("hands/dlr_hand_ii"),
-        &root().join(format!("objects/{object}.obj")),
-        SetupOptions {
-            min_quality: MinQuality::Human(root().join(format!("objects/{object}.human.json"))),
-            ..SetupOptions::default()
-        },
-    )
-    .unwrap()
+    let human = root().join(format!("objects/{object}.human.json"));
+    setup_with(object, SetupOptions { min_quality: MinQuality::Human(human), ..SetupOptions::default() })
 }
 
 fn config(grasps: usize, max_candidates: u64, threads: usize) -> PlanConfig {
@@ -156,12 +149,7 @@ fn every_accepted_grasp_passes_an_independent_recheck() {
     for (object, generator) in
         [("bottle", Generator::Hand), ("cylinder", Generator::Hand), ("cube", Generator::Uniform)]
     {
-        let s = Setup::load(
-            &root().join("hands/dlr_hand_ii"),
-            &root().join(format!("objects/{object}.obj")),
-            SetupOptions { generator, ..SetupOptions::default() },
-        )
-        .unwrap();
+        let s = setup_with(object, SetupOptions { generator, ..SetupOptions::default() });
         let plan = s.planner().unwrap().plan(&config(2, 3000, 0)).unwrap();
         assert!(!plan.grasps.is_empty(), "{object}: {:?}", plan.diagnosis());
         for g in &plan.grasps {
@@ -384,12 +372,7 @@ fn better_than_human_sets_the_threshold_to_the_human_grasp() {
     let Quality::ForceClosure(b) = s.measure(&g) else { panic!() };
     assert_eq!(b, h.quality);
     // The measure keeps the option's tolerance, here finer than the default.
-    let fine = Setup::load(
-        &root().join("hands/dlr_hand_ii"),
-        &root().join("objects/cylinder.obj"),
-        SetupOptions { rel_tol: 1e-7, ..SetupOptions::default() },
-    )
-    .unwrap();
+    let fine = setup_with("cylinder", SetupOptions { rel_tol: 1e-7, ..SetupOptions::default() });
     let Quality::ForceClosure(f) = fine.measure(&g) else { panic!() };
     assert!(f.gap() <= 1e-7 * f.upper && b.gap() > 1e-7 * b.upper, "{f:?}, {b:?}");
 }
@@ -661,8 +644,7 @@ fn a_sphere_tipped_thumb_pushes_toward_the_other_fingers() {
 #[test]
 fn grasps_of_an_object_on_a_table_stay_above_it() {
     let lowest = |table| {
-        let options = SetupOptions { table, ..SetupOptions::default() };
-        let s = Setup::load(&root().join("hands/dlr_hand_ii"), &root().join("objects/cube.obj"), options).unwrap();
+        let s = setup_with("cube", SetupOptions { table, ..SetupOptions::default() });
         let plan = s.planner().unwrap().plan(&config(10, 2_000, 2)).unwrap();
         assert_eq!(plan.grasps.len(), 10, "{:?}", plan.diagnosis());
         plan.grasps.iter().flat_map(|g| g.grasp.contacts().iter().map(|c| c.point().z)).fold(f64::INFINITY, f64::min)

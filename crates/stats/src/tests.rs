@@ -346,11 +346,10 @@ fn the_summary_rows_are_the_counts_ratios() {
 /// - The force-closure counts must be equal.
 /// - The better-than-human count must be equal, except for tight values that straddle
 ///   the threshold.
-/// - A chunk value's bounds hold the tight one and are narrower than `quality_rel_tol`,
-///   or lie in its bin. So below each bin edge the two histograms' counts may differ only
-///   by the tight values that close to that edge.
-/// - Each value's bounds are narrower than a bin or than `quality_rel_tol` of it, and so
-///   is their sum.
+/// - A chunk value's bounds hold the tight one and are narrower than `quality_rel_tol`
+///   of it, or lie in one bin. So below each bin edge the two histograms' counts may
+///   differ only by the tight values that close to that edge, and the widths sum to no
+///   more than a bin or the tolerance per value.
 #[test]
 fn a_chunk_is_the_grasp_by_grasp_count_of_its_draws() {
     let config = StudyConfig { samples: 300, ..small() };
