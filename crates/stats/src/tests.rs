@@ -413,3 +413,29 @@ fn a_chunk_is_the_grasp_by_grasp_count_of_its_draws() {
     let widest: f64 = values.iter().map(|q| (slack * q).max(width) * 1e12).sum();
     assert!(chunk.width_sum_pico > 0 && (chunk.width_sum_pico as f64) <= widest, "{}", chunk.width_sum_pico);
 }
+
+/// The study's `ows_samples` is the OWS sample count its ellipsoid is built from, drawn
+/// from the object's own seed: the prepared object's ellipsoid is the one rebuilt from
+/// that many samples and no other, and the human grasp is measured against it.
+#[test]
+fn the_ellipsoid_is_built_from_the_configured_ows_samples() {
+    let mesh = Mesh::load(objects_dir().join("cube.obj"), Default::default()).unwrap();
+    let rebuilt = |samples: usize| {
+        let mut rng = ChaCha8Rng::seed_from_u64(object_seed(1, "cube", 999, 0));
+        let ows = ObjectWrenchSpace::sample(&mesh, &OwsConfig { samples, ..Default::default() }, &mut rng).unwrap();
+        OwsEllipsoid::new(&ows, None).unwrap()
+    };
+    // Neither count is the OWS sampler's default of 5,000.
+    let (few, more) = (rebuilt(200), rebuilt(800));
+    assert_ne!(few, more, "the sample count shapes the ellipsoid");
+    for (samples, expected) in [(200, few), (800, more)] {
+        let config = StudyConfig { seed: 1, ows_samples: samples, ..small() };
+        let object = PreparedObject::load(&objects_dir(), "cube", &config).unwrap();
+        assert_eq!(object.ellipsoid, expected, "{samples} samples");
+        let human = object.human.grasp().unwrap();
+        let tight = QualityConfig { rel_tol: 1e-6, max_iterations: 20_000, ..Default::default() };
+        let report = ows_quality(&human, Friction::new(config.mu).unwrap(), &expected, &tight).unwrap();
+        let Quality::ForceClosure(b) = report.quality else { panic!("{:?}", report.quality) };
+        assert_eq!(object.human_quality(), [b.lower, b.upper], "{samples} samples");
+    }
+}
