@@ -350,10 +350,14 @@ fn the_summary_rows_are_the_counts_ratios() {
 ///   of it, or lie in one bin. So below each bin edge the two histograms' counts may
 ///   differ only by the tight values that close to that edge, and the widths sum to no
 ///   more than a bin or the tolerance per value.
+/// - The real human grasp's interval is 10⁻⁶ wide, and no value of the chunk straddles
+///   it. So the chunk is run again with a made-up interval from the 30th to the 70th
+///   percentile of the tight values: every value in it is refined against the midpoint,
+///   and the count must again be the tight values' above it.
 #[test]
 fn a_chunk_is_the_grasp_by_grasp_count_of_its_draws() {
     let config = StudyConfig { samples: 300, ..small() };
-    let object = PreparedObject::load(&objects_dir(), "cube", &config).unwrap();
+    let mut object = PreparedObject::load(&objects_dir(), "cube", &config).unwrap();
     let friction = Friction::new(config.mu).unwrap();
     let reference = *object.ellipsoid.reference();
     let sphere = wrench::SphereEvaluator::new(friction, reference, wrench::Method::Exact)
@@ -378,27 +382,29 @@ fn a_chunk_is_the_grasp_by_grasp_count_of_its_draws() {
 
     let chunk = object.run_chunk(CellKind::Quality, 0, &config);
     let mut rng = seeded(CellKind::Quality);
-    let [h_lo, h_hi] = object.human_quality();
-    let threshold = 0.5 * (h_lo + h_hi);
     let tight = QualityConfig { rel_tol: 1e-9, ..Default::default() };
-    let (mut drawn, mut values, mut better, mut straddling) = (0, Vec::new(), 0, 0);
-    while (values.len() as u64) < n {
+    let (mut drawn, mut bounds) = (0, Vec::new());
+    while (bounds.len() as u64) < n {
         let g = object.draw(4, &mut rng);
         drawn += 1;
         match ows_quality(&g, friction, &object.ellipsoid, &tight).unwrap().quality {
-            Quality::ForceClosure(b) => {
-                values.push(b.mid());
-                better += (b.lower > threshold) as u64;
-                straddling += (b.lower <= threshold && b.upper > threshold) as u64;
-            }
+            Quality::ForceClosure(b) => bounds.push(b),
             Quality::NotForceClosure(_) => {}
             Quality::Undecided(b) => panic!("draw {drawn}: undecided {b:?}"),
         }
     }
+    let values: Vec<f64> = bounds.iter().map(|b| b.mid()).collect();
     assert_eq!((chunk.drawn, chunk.force_closure, chunk.undecided), (drawn, n, 0));
-    assert!(better > 0 && better < n, "{better} of {n}");
-    let settled = chunk.better_than_human + chunk.human_undecided;
-    assert!(chunk.better_than_human.abs_diff(better) <= straddling && settled <= better + straddling, "{chunk:?}");
+    // The chunk's better-than-human count against the tight values', for its human interval.
+    let check_better = |chunk: &Counts, [h_lo, h_hi]: [f64; 2]| {
+        let threshold = 0.5 * (h_lo + h_hi);
+        let better = bounds.iter().filter(|b| b.lower > threshold).count() as u64;
+        let straddling = bounds.iter().filter(|b| b.lower <= threshold && b.upper > threshold).count() as u64;
+        assert!(better > 0 && better < n, "{better} of {n}");
+        let settled = chunk.better_than_human + chunk.human_undecided;
+        assert!(chunk.better_than_human.abs_diff(better) <= straddling && settled <= better + straddling, "{chunk:?}");
+    };
+    check_better(&chunk, object.human_quality());
     let width = Q_MAX / BINS as f64;
     let slack = 1.02 * config.quality_rel_tol;
     let mut below = 0;
@@ -412,6 +418,16 @@ fn a_chunk_is_the_grasp_by_grasp_count_of_its_draws() {
     // A value stops in one bin, or converged: its width is under a bin or the tolerance.
     let widest: f64 = values.iter().map(|q| (slack * q).max(width) * 1e12).sum();
     assert!(chunk.width_sum_pico > 0 && (chunk.width_sum_pico as f64) <= widest, "{}", chunk.width_sum_pico);
+
+    let mut sorted = values.clone();
+    sorted.sort_by(f64::total_cmp);
+    let wide = [sorted[sorted.len() * 3 / 10], sorted[sorted.len() * 7 / 10]];
+    let inside = values.iter().filter(|&&q| q > wide[0] && q < wide[1]).count();
+    assert!(inside > 50, "{inside} values inside {wide:?}");
+    object.human_q = wide;
+    let again = object.run_chunk(CellKind::Quality, 0, &config);
+    assert_eq!((again.drawn, again.force_closure, again.undecided), (drawn, n, 0));
+    check_better(&again, wide);
 }
 
 /// The study's `ows_samples` is the OWS sample count its ellipsoid is built from, drawn
