@@ -56,6 +56,21 @@ fn results_do_not_depend_on_the_thread_count_and_shards_merge_exactly() {
         }
         assert_eq!(c.counts.chunks, vec![0, 1, 2]);
     }
+    // Each cell is its own object's: the chunks counted on that object add up to it, and
+    // a quality cell carries that object's human grasp.
+    for name in &config.objects {
+        let object = PreparedObject::load(&objects_dir(), name, &config).unwrap();
+        for c in a.iter().filter(|c| &c.object == name) {
+            let mut expected = Counts::default();
+            for chunk in 0..3 {
+                expected.add(&object.run_chunk(c.kind, chunk, &config));
+            }
+            assert_eq!(c.counts.without_timings(), expected.without_timings(), "{name} {:?}", c.kind);
+            let quality = c.kind == CellKind::Quality;
+            assert_eq!(c.human, quality.then(|| object.human_quality()), "{name} {:?}", c.kind);
+            assert_eq!(c.human_type, quality.then(|| object.human.grasp_type.clone()), "{name} {:?}", c.kind);
+        }
+    }
     // Shards 0/2 and 1/2, merged, equal the unsharded run.
     let dirs: Vec<PathBuf> = (0..2).map(|i| tmp(&format!("shard{i}"))).collect();
     for (i, d) in dirs.iter().enumerate() {
@@ -131,6 +146,14 @@ fn bad_options_are_typed_errors() {
         (StudyConfig { samples: 0, ..small() }, "--samples"),
         (StudyConfig { shard: (2, 2), ..small() }, "--shard"),
         (StudyConfig { contacts: vec![1], ..small() }, "--contacts"),
+        (StudyConfig { contacts: vec![3, 13], ..small() }, "13 contacts"),
+        (StudyConfig { shard: (0, 0), ..small() }, "0/0"),
+        (StudyConfig { mu: f64::INFINITY, ..small() }, "--mu"),
+        (StudyConfig { objects: vec![], ..small() }, "--objects"),
+        (StudyConfig { quality_rel_tol: 0.0, ..small() }, "--quality-rel-tol"),
+        (StudyConfig { quality_rel_tol: 1.0, ..small() }, "got 1"),
+        (StudyConfig { quality_rel_tol: -0.5, ..small() }, "--quality-rel-tol"),
+        (StudyConfig { quality_rel_tol: f64::NAN, ..small() }, "--quality-rel-tol"),
     ] {
         let e = run(&config, &options(&dir, 1)).unwrap_err().to_string();
         assert!(e.contains(what), "{e}");
@@ -141,6 +164,10 @@ fn bad_options_are_typed_errors() {
     // MAX_THREADS is refused.
     let e = run(&small(), &options(&dir, grasp::MAX_THREADS + 1)).unwrap_err().to_string();
     assert!(e.contains("--threads") && e.contains(&(grasp::MAX_THREADS + 1).to_string()), "{e}");
+    // MAX_THREADS itself is accepted.
+    let one = StudyConfig { objects: vec!["cube".into()], contacts: vec![3], samples: 10, ows_samples: 200, ..small() };
+    let cells = run(&one, &options(&dir, grasp::MAX_THREADS)).unwrap();
+    assert_eq!(cells.iter().map(|c| c.counts.drawn).min(), Some(10));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -351,9 +378,10 @@ fn the_summary_rows_are_the_counts_ratios() {
 ///   differ only by the tight values that close to that edge, and the widths sum to no
 ///   more than a bin or the tolerance per value.
 /// - The real human grasp's interval is 10⁻⁶ wide, and no value of the chunk straddles
-///   it. So the chunk is run again with a made-up interval from the 30th to the 70th
-///   percentile of the tight values: every value in it is refined against the midpoint,
-///   and the count must again be the tight values' above it.
+///   it. So the chunk is run again with a made-up interval that reaches down to the
+///   30th percentile of the tight values, its midpoint just above the median value:
+///   every value in it is refined against the midpoint, and the count must again be the
+///   tight values' above it, with none left undecided.
 #[test]
 fn a_chunk_is_the_grasp_by_grasp_count_of_its_draws() {
     let config = StudyConfig { samples: 300, ..small() };
@@ -403,6 +431,7 @@ fn a_chunk_is_the_grasp_by_grasp_count_of_its_draws() {
         assert!(better > 0 && better < n, "{better} of {n}");
         let settled = chunk.better_than_human + chunk.human_undecided;
         assert!(chunk.better_than_human.abs_diff(better) <= straddling && settled <= better + straddling, "{chunk:?}");
+        assert!(chunk.human_undecided <= straddling, "{} undecided", chunk.human_undecided);
     };
     check_better(&chunk, object.human_quality());
     let width = Q_MAX / BINS as f64;
@@ -421,13 +450,25 @@ fn a_chunk_is_the_grasp_by_grasp_count_of_its_draws() {
 
     let mut sorted = values.clone();
     sorted.sort_by(f64::total_cmp);
-    let wide = [sorted[sorted.len() * 3 / 10], sorted[sorted.len() * 7 / 10]];
+    // The midpoint 10⁻⁵ above the median value: only a refinement to the straddle's own
+    // tolerance (10⁻⁹), not to the default one, settles that grasp as not better.
+    let (lo, median) = (sorted[sorted.len() * 3 / 10], sorted[sorted.len() / 2]);
+    let wide = [lo, 2.0 * median * (1.0 + 1e-5) - lo];
     let inside = values.iter().filter(|&&q| q > wide[0] && q < wide[1]).count();
     assert!(inside > 50, "{inside} values inside {wide:?}");
     object.human_q = wide;
     let again = object.run_chunk(CellKind::Quality, 0, &config);
     assert_eq!((again.drawn, again.force_closure, again.undecided), (drawn, n, 0));
     check_better(&again, wide);
+
+    // The histogram's values stop at the study's tolerance: a looser one leaves them wider.
+    let loose = object.run_chunk(CellKind::Quality, 0, &StudyConfig { quality_rel_tol: 0.2, ..config.clone() });
+    assert!(
+        loose.width_sum_pico > 3 * again.width_sum_pico,
+        "{} against {}",
+        loose.width_sum_pico,
+        again.width_sum_pico
+    );
 }
 
 /// The study's `ows_samples` is the OWS sample count its ellipsoid is built from, drawn
@@ -454,4 +495,144 @@ fn the_ellipsoid_is_built_from_the_configured_ows_samples() {
         let Quality::ForceClosure(b) = report.quality else { panic!("{:?}", report.quality) };
         assert_eq!(object.human_quality(), [b.lower, b.upper], "{samples} samples");
     }
+}
+
+/// The full study is the chapter's §6.5: 10⁶ candidates of 3, 4 and 5 contacts per
+/// object at μ = 0.5 (figs. 6.14 and 6.15), over every bundled object, one shard. The
+/// quick study is the same with 10³ candidates per cell.
+#[test]
+fn the_default_studies_are_the_chapters() {
+    let full = StudyConfig::full();
+    assert_eq!((full.samples, full.contacts.as_slice(), full.mu, full.shard), (1_000_000, &[3, 4, 5][..], 0.5, (0, 1)));
+    for name in &full.objects {
+        assert!(
+            objects_dir().join(format!("{name}.obj")).exists()
+                && objects_dir().join(format!("{name}.human.json")).exists(),
+            "{name}"
+        );
+    }
+    assert_eq!(full.objects.len(), StudyConfig::DEFAULT_OBJECTS.len());
+    assert_eq!(StudyConfig::quick(), StudyConfig { samples: 1000, ..full });
+}
+
+/// Counts add field by field: histograms of different lengths add bin by bin into the
+/// longer one, and the chunk lists merge sorted.
+#[test]
+fn counts_add_field_by_field() {
+    let a = Counts {
+        drawn: 10,
+        force_closure: 7,
+        undecided: 1,
+        histogram: vec![1, 2],
+        better_than_human: 3,
+        human_undecided: 2,
+        width_sum_pico: 40,
+        chunks: vec![4, 0],
+        cpu_seconds: 0.5,
+    };
+    let b = Counts {
+        drawn: 20,
+        force_closure: 11,
+        undecided: 5,
+        histogram: vec![10, 20, 30],
+        better_than_human: 6,
+        human_undecided: 1,
+        width_sum_pico: 100,
+        chunks: vec![2],
+        cpu_seconds: 0.25,
+    };
+    let sum = Counts {
+        drawn: 30,
+        force_closure: 18,
+        undecided: 6,
+        histogram: vec![11, 22, 30],
+        better_than_human: 9,
+        human_undecided: 3,
+        width_sum_pico: 140,
+        chunks: vec![0, 2, 4],
+        cpu_seconds: 0.75,
+    };
+    for (x, y) in [(&a, &b), (&b, &a)] {
+        let mut total = x.clone();
+        total.add(y);
+        assert_eq!(total, sum);
+    }
+    let mut empty = Counts::default();
+    empty.add(&b);
+    assert_eq!(empty, Counts { chunks: vec![2], ..b.clone() });
+}
+
+/// Every cell and chunk of an object draws from its own stream: the seeds of the
+/// kinds a study can have, over a few chunks and two objects and master seeds, are all
+/// distinct.
+#[test]
+fn every_cell_and_chunk_has_its_own_seed() {
+    let kinds: Vec<CellKind> = (2..=12).map(|k| CellKind::ForceClosure { k }).chain([CellKind::Quality]).collect();
+    let mut seeds = std::collections::HashSet::new();
+    for seed in [1, 2] {
+        for name in ["cube", "cone"] {
+            for kind in &kinds {
+                for chunk in 0..4 {
+                    assert!(
+                        seeds.insert(object_seed(seed, name, kind.code(), chunk)),
+                        "{seed} {name} {kind:?} {chunk}"
+                    );
+                }
+            }
+        }
+    }
+    // The OWS samples (code 999) draw from a stream of their own too.
+    assert!(seeds.insert(object_seed(1, "cube", 999, 0)));
+}
+
+/// The seeds are value-stable, so that a study is reproducible from its master seed on
+/// any platform: FNV-1a of the object's name (checked here against its published test
+/// vectors), mixed with the seed, cell and chunk, through SplitMix64's output function
+/// (whose first outputs from seed 0, at the states γ and 2γ, are published).
+#[test]
+fn object_seeds_are_fnv_1a_and_splitmix64() {
+    let fnv = |s: &str| s.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3));
+    assert_eq!(
+        [fnv(""), fnv("a"), fnv("foobar")],
+        [0xcbf2_9ce4_8422_2325, 0xaf63_dc4c_8601_ec8c, 0x8594_4171_f739_67e8]
+    );
+    const GAMMA: u64 = 0x9e37_79b9_7f4a_7c15;
+    const CHUNK_MIX: u64 = 0xbf58_476d_1ce4_e5b9;
+    let (first, second) = (0xe220_a839_7b1d_cdaf, 0x6e78_9e6a_a1b9_65f4);
+    for name in ["cube", "mug"] {
+        // Master seeds that cancel the name's hash, so that the mixed state is γ or 2γ.
+        let h = fnv(name).rotate_left(17);
+        assert_eq!(object_seed(h, name, 1, 0), first, "{name}");
+        assert_eq!(object_seed(h, name, 2, 0), second, "{name}");
+        assert_eq!(object_seed(h ^ CHUNK_MIX ^ GAMMA, name, 0, 1), first, "{name}");
+        let two = |x: u64| x.wrapping_mul(2);
+        assert_eq!(object_seed(h ^ two(CHUNK_MIX) ^ two(GAMMA), name, 0, 2), second, "{name}");
+        assert_eq!(object_seed(h ^ two(GAMMA) ^ 3u64.wrapping_mul(GAMMA), name, 3, 0), second, "{name}");
+    }
+}
+
+/// Contact placement on the 60 mm cube standing on z = 0, against its closed form: an
+/// axis ray at azimuth θ (|θ| ≤ 45°) leaves through the face x = 30 mm at y = 30 mm ·
+/// tan θ, with normal +x, and a ray from below at distance d along azimuth φ meets the
+/// bottom at (d cos φ, d sin φ, 0), with normal −z.
+#[test]
+fn contacts_are_placed_where_the_rays_meet_the_cube() {
+    let mesh = Mesh::load(objects_dir().join("cube.obj"), Default::default()).unwrap();
+    let close = |a: [f64; 3], b: [f64; 3]| (0..3).all(|i| (a[i] - b[i]).abs() < 1e-12);
+    for (deg, z) in [(0.0, 0.03), (30.0, 0.01), (-40.0, 0.05)] {
+        let (p, n) = human::place(&mesh, deg, z).unwrap();
+        let y = 0.03 * f64::to_radians(deg).tan();
+        assert!(close(p, [0.03, y, z]) && close(n, [1.0, 0.0, 0.0]), "{deg}°: {p:?} {n:?}");
+    }
+    // At 90° the ray leaves through y = 30 mm.
+    let (p, n) = human::place(&mesh, 90.0, 0.02).unwrap();
+    assert!(close(p, [0.0, 0.03, 0.02]) && close(n, [0.0, 1.0, 0.0]), "{p:?} {n:?}");
+    for (deg, d) in [(90.0, 0.01), (30.0, 0.02), (200.0, 0.015)] {
+        let (p, n) = human::place(&mesh, deg, -d).unwrap();
+        let a = f64::to_radians(deg);
+        assert!(close(p, [d * a.cos(), d * a.sin(), 0.0]) && close(n, [0.0, 0.0, -1.0]), "{deg}°: {p:?} {n:?}");
+    }
+    // A ray that misses the object places nothing.
+    assert_eq!(human::place(&mesh, 0.0, 0.1), None);
+    assert_eq!(human::place(&mesh, 0.0, -0.05), None);
 }
