@@ -428,6 +428,154 @@ fn the_render_draws_every_part_and_the_gltf_holds_them() {
     assert_eq!(len as usize, triangles * 3 * 2 * 12);
     assert_eq!(render::base64(b"foobar"), "Zm9vYmFy");
     assert_eq!(render::base64(b"fo"), "Zm8=");
+    check_gltf(&scene);
+}
+
+/// Standard base64 (RFC 4648) decoded, for the glTF buffer.
+fn unbase64(text: &str) -> Vec<u8> {
+    let value = |c: u8| match c {
+        b'A'..=b'Z' => c - b'A',
+        b'a'..=b'z' => c - b'a' + 26,
+        b'0'..=b'9' => c - b'0' + 52,
+        b'+' => 62,
+        b'/' => 63,
+        _ => panic!("not base64: {c}"),
+    };
+    let mut out = Vec::new();
+    for chunk in text.as_bytes().chunks(4) {
+        let pad = chunk.iter().filter(|&&c| c == b'=').count();
+        let n = chunk[..4 - pad].iter().enumerate().fold(0u32, |n, (i, &c)| n | (value(c) as u32) << (18 - 6 * i));
+        out.extend(&n.to_be_bytes()[1..4 - pad]);
+    }
+    out
+}
+
+/// Reads a scene's glTF back: each part's positions are its triangles' corners in f32,
+/// its normals the unit normals of their windings, its bounds those of its positions,
+/// and the root node turns the object frame's z up into glTF's y up.
+fn check_gltf(scene: &render::Scene) {
+    let doc: serde_json::Value = serde_json::from_str(&scene.to_gltf()).unwrap();
+    let uri = doc["buffers"][0]["uri"].as_str().unwrap();
+    let buffer = unbase64(uri.strip_prefix("data:application/octet-stream;base64,").unwrap());
+    assert_eq!(buffer.len() as u64, doc["buffers"][0]["byteLength"].as_u64().unwrap());
+    let floats = |accessor: u64| -> Vec<[f32; 3]> {
+        let a = &doc["accessors"][accessor as usize];
+        assert_eq!((a["componentType"].as_u64(), a["type"].as_str()), (Some(5126), Some("VEC3")));
+        let view = &doc["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
+        let start = view["byteOffset"].as_u64().unwrap() as usize;
+        let bytes = &buffer[start..start + view["byteLength"].as_u64().unwrap() as usize];
+        let values: Vec<f32> = bytes.chunks(4).map(|b| f32::from_le_bytes(b.try_into().unwrap())).collect();
+        assert_eq!(values.len() as u64, 3 * a["count"].as_u64().unwrap());
+        values.chunks(3).map(|v| [v[0], v[1], v[2]]).collect()
+    };
+    for (i, part) in scene.parts.iter().enumerate() {
+        let mesh = &doc["meshes"][i];
+        assert_eq!(mesh["name"], part.name.as_str());
+        let primitive = &mesh["primitives"][0];
+        let positions = floats(primitive["attributes"]["POSITION"].as_u64().unwrap());
+        let normals = floats(primitive["attributes"]["NORMAL"].as_u64().unwrap());
+        let corners: Vec<[f32; 3]> =
+            part.triangles.iter().flatten().map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
+        assert_eq!(positions, corners, "{}", part.name);
+        for (t, n) in part.triangles.iter().zip(normals.chunks(3)) {
+            let Some(winding) = (t[1] - t[0]).cross(&(t[2] - t[0])).try_normalize(1e-18) else { continue };
+            for m in n {
+                let m = nalgebra::Vector3::new(m[0] as f64, m[1] as f64, m[2] as f64);
+                assert!((m - winding).norm() < 1e-6, "{}: normal {m:?}, winding {winding:?}", part.name);
+            }
+        }
+        let accessor = &doc["accessors"][primitive["attributes"]["POSITION"].as_u64().unwrap() as usize];
+        for k in 0..3 {
+            let lo = positions.iter().map(|p| p[k]).fold(f32::INFINITY, f32::min);
+            let hi = positions.iter().map(|p| p[k]).fold(f32::NEG_INFINITY, f32::max);
+            assert_eq!((accessor["min"][k].as_f64(), accessor["max"][k].as_f64()), (Some(lo as f64), Some(hi as f64)));
+        }
+        let material = &doc["materials"][primitive["material"].as_u64().unwrap() as usize];
+        let color: Vec<f64> =
+            (0..3).map(|k| material["pbrMetallicRoughness"]["baseColorFactor"][k].as_f64().unwrap()).collect();
+        assert_eq!(color, part.color, "{}", part.name);
+    }
+    let root = &doc["nodes"][doc["scenes"][0]["nodes"][0].as_u64().unwrap() as usize];
+    let q: Vec<f64> = (0..4).map(|k| root["rotation"][k].as_f64().unwrap()).collect();
+    let turn = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[3], q[0], q[1], q[2]));
+    assert!((turn * nalgebra::Vector3::z() - nalgebra::Vector3::y()).norm() < 1e-12, "{q:?}");
+    let children: Vec<u64> = root["children"].as_array().unwrap().iter().map(|c| c.as_u64().unwrap()).collect();
+    let meshes: Vec<u64> = children.iter().map(|&c| doc["nodes"][c as usize]["mesh"].as_u64().unwrap()).collect();
+    assert_eq!(meshes, (0..scene.parts.len() as u64).collect::<Vec<_>>());
+}
+
+/// A closed surface with outward windings: its signed volume by the divergence theorem,
+/// and the number of edges not met once each way (0 when closed and consistently wound).
+/// Corners are compared on a 1 nm grid.
+fn closed_volume(triangles: &[[nalgebra::Point3<f64>; 3]]) -> (f64, usize) {
+    let key = |p: &nalgebra::Point3<f64>| [p.x, p.y, p.z].map(|x| (x * 1e9).round() as i64);
+    let mut edges: std::collections::HashMap<([i64; 3], [i64; 3]), i64> = Default::default();
+    let mut volume = 0.0;
+    for t in triangles {
+        volume += t[0].coords.dot(&t[1].coords.cross(&t[2].coords)) / 6.0;
+        for i in 0..3 {
+            let (a, b) = (key(&t[i]), key(&t[(i + 1) % 3]));
+            if a < b {
+                *edges.entry((a, b)).or_default() += 1;
+            } else if b < a {
+                *edges.entry((b, a)).or_default() -= 1;
+            }
+        }
+    }
+    (volume, edges.values().filter(|&&c| c != 0).count())
+}
+
+/// The drawn shapes are closed, wound outward, and of the volume of their polyhedra:
+/// exact for the box, the 24-sided cylinder, the friction cone and a scaled mesh, and
+/// just below the true volume for the inscribed sphere and capsule.
+#[test]
+fn drawn_shapes_are_closed_outward_and_of_their_volume() {
+    use hand_kinematics::Geometry;
+    use std::f64::consts::PI;
+    let polygon = |r: f64, n: f64| 0.5 * n * r * r * (2.0 * PI / n).sin();
+    let (r, l) = (0.01, 0.04);
+    let exact = [
+        (Geometry::Box { size: [0.02, 0.03, 0.05] }, 0.02 * 0.03 * 0.05),
+        (Geometry::Cylinder { radius: r, length: l }, polygon(r, 24.0) * l),
+    ];
+    for (g, expected) in exact {
+        let (v, open) = closed_volume(&render::geometry_triangles(&g).unwrap());
+        assert_eq!(open, 0, "{g:?}");
+        assert!((v / expected - 1.0).abs() < 1e-12, "{g:?}: {v} against {expected}");
+    }
+    let sphere = 4.0 / 3.0 * PI * r.powi(3);
+    let inscribed = [
+        (Geometry::Sphere { radius: r }, sphere),
+        (Geometry::Capsule { radius: r, length: l }, sphere + PI * r * r * l),
+    ];
+    for (g, smooth) in inscribed {
+        let (v, open) = closed_volume(&render::geometry_triangles(&g).unwrap());
+        assert_eq!(open, 0, "{g:?}");
+        assert!(v < smooth && v > 0.97 * smooth, "{g:?}: {v} against {smooth}");
+    }
+    // A friction cone: apex at the contact, opening along the axis, base radius h·tan(half).
+    let (apex, axis, h, half) =
+        (nalgebra::Point3::new(0.1, -0.2, 0.3), nalgebra::Vector3::new(1.0, 2.0, -2.0), 0.03, 0.4);
+    let cone = render::cone(apex, axis, h, half, 24);
+    let (v, open) = closed_volume(&cone);
+    assert_eq!(open, 0);
+    let expected = polygon(h * half.tan(), 24.0) * h / 3.0;
+    assert!((v / expected - 1.0).abs() < 1e-9, "cone: {v} against {expected}");
+    let a = axis.normalize();
+    for p in cone.iter().flatten() {
+        let along = (p - apex).dot(&a);
+        let across = ((p - apex) - a * along).norm();
+        assert!(along.abs() < 1e-15 || (along - h).abs() < 1e-15, "{p:?} is {along} m along the axis");
+        assert!(across <= h * half.tan() * (1.0 + 1e-12) && (along > 0.0 || across < 1e-15), "{p:?}");
+    }
+    // A mesh, scaled per axis: the object's own volume times the scales' product.
+    let path = root().join("objects/cube.obj");
+    let mesh = object::Mesh::load(&path, Default::default()).unwrap();
+    let (unit, open) = closed_volume(&(0..mesh.triangles().len()).map(|t| mesh.corners(t)).collect::<Vec<_>>());
+    assert!(open == 0 && unit > 0.0, "{unit}, {open} open edges");
+    let scaled = render::geometry_triangles(&Geometry::Mesh { path, scale: [1.0, 2.0, 3.0] }).unwrap();
+    let (v, open) = closed_volume(&scaled);
+    assert!(open == 0 && (v / (6.0 * unit) - 1.0).abs() < 1e-12, "{v} against 6 × {unit}, {open} open edges");
 }
 
 fn sphere_grasp(points: &[(f64, f64)]) -> Grasp {
