@@ -207,6 +207,13 @@ fn the_same_seed_gives_the_same_plan_on_any_thread_count() {
         )
     };
     assert_eq!(key(&a), key(&b));
+    // The hand generator's yield, a floor well below what it gives now (at 32693ee: 118
+    // of 120 candidates generated, 54 of 54 reached by the IK, 51 of 54 clear, 51
+    // accepted): its search steers clear of collisions and unreachable poses, which the
+    // later stages would otherwise reject. Deterministic: the run is seeded.
+    let rate = |k: Stage| a.stages[k as usize].passed as f64 / a.stages[k as usize].tried.max(1) as f64;
+    assert!(rate(Stage::Contacts) >= 0.9 && rate(Stage::Ik) >= 0.9 && rate(Stage::Collision) >= 0.8, "{:?}", a.stages);
+    assert!(a.grasps.len() >= 30, "{} of 120 accepted", a.grasps.len());
     // Another seed draws other candidates.
     let c = planner.plan(&PlanConfig { seed: 2, ..config(200, 120, 2) }).unwrap();
     assert_ne!(key(&a).1, key(&c).1);
@@ -994,4 +1001,159 @@ fn the_cone_heuristic_finds_a_direction_only_a_bisector_proves() {
         wrench::SphereEvaluator::new(friction, TorqueReference::new([0.0; 3], 0.05).unwrap(), wrench::Method::Exact)
             .unwrap();
     assert!(matches!(exact.quality(&g).quality, Quality::NotForceClosure(_)));
+}
+
+/// The hands' anatomy, against their URDFs: which links lead to one finger's tip only
+/// (the rest are the palm), and which independent joints move one finger only (a joint
+/// two fingers share, such as the Barrett spread or the jaw's mimicked slide, is
+/// nobody's).
+#[test]
+fn each_finger_owns_its_links_and_joints() {
+    use crate::stages::{finger_chains, link_owners};
+    type Expected<'a> = (&'a str, &'a [(&'a str, &'a [&'a str], &'a [&'a str])], &'a [&'a str]);
+    let hands: [Expected; 3] = [
+        (
+            "dlr_hand_ii",
+            &[
+                (
+                    "thumb",
+                    &[
+                        "thumb_base",
+                        "thumb_knuckle",
+                        "thumb_proximal",
+                        "thumb_middle",
+                        "thumb_distal_link",
+                        "thumb_tip",
+                    ],
+                    &["thumb_palm", "thumb_abduction", "thumb_flexion", "thumb_medial"],
+                ),
+                (
+                    "index",
+                    &["index_knuckle", "index_proximal", "index_middle", "index_distal_link", "index_tip"],
+                    &["index_abduction", "index_flexion", "index_medial"],
+                ),
+                (
+                    "middle",
+                    &["middle_knuckle", "middle_proximal", "middle_middle", "middle_distal_link", "middle_tip"],
+                    &["middle_abduction", "middle_flexion", "middle_medial"],
+                ),
+                (
+                    "ring",
+                    &["ring_knuckle", "ring_proximal", "ring_middle", "ring_distal_link", "ring_tip"],
+                    &["ring_abduction", "ring_flexion", "ring_medial"],
+                ),
+            ],
+            &["palm"],
+        ),
+        (
+            "barrett_bh8_like",
+            &[
+                ("thumb", &["f3_base", "f3_link1", "f3_link2", "f3_tip"], &["f3_proximal"]),
+                ("finger1", &["f1_base", "f1_link1", "f1_link2", "f1_tip"], &["f1_proximal"]),
+                ("finger2", &["f2_base", "f2_link1", "f2_link2", "f2_tip"], &["f2_proximal"]),
+            ],
+            &["palm"],
+        ),
+        (
+            "parallel_jaw",
+            &[("left", &["left_finger", "left_pad"], &[]), ("right", &["right_finger", "right_pad"], &[])],
+            &["base"],
+        ),
+    ];
+    for (name, fingers, palm_links) in hands {
+        let hand = hand_kinematics::Hand::load(root().join("hands").join(name)).unwrap();
+        let links = |owned: &[bool]| -> Vec<String> {
+            let mut v: Vec<String> =
+                hand.model.links().iter().zip(owned).filter(|(_, o)| **o).map(|(l, _)| l.name.clone()).collect();
+            v.sort();
+            v
+        };
+        let sorted = |names: &[&str]| {
+            let mut v: Vec<String> = names.iter().map(|s| s.to_string()).collect();
+            v.sort();
+            v
+        };
+        let (owned, palm) = link_owners(&hand);
+        let chains = finger_chains(&hand);
+        assert_eq!(hand.fingers.len(), fingers.len(), "{name}");
+        assert_eq!(links(&palm), sorted(palm_links), "{name}");
+        for (f, (finger, own_links, own_joints)) in fingers.iter().enumerate() {
+            assert_eq!(hand.fingers[f].spec.name, *finger, "{name}");
+            assert_eq!(links(&owned[f]), sorted(own_links), "{name} {finger}");
+            let joints: Vec<&str> =
+                chains[f].iter().map(|&d| hand.model.joints()[hand.model.dofs()[d]].name.as_str()).collect();
+            assert_eq!(joints, *own_joints, "{name} {finger}");
+        }
+    }
+}
+
+/// The closing directions against finite differences of the forward kinematics (not
+/// the Jacobian the code uses): over the same postures, a joint's mean fingertip motion
+/// toward its target (the thumb's tip, or for the thumb the other tips' centroid),
+/// against its mean motion, gives its sign by the `CLOSING_BIAS` rule. Checked on
+/// the DLR Hand II, on it reduced to the thumb and the index finger (two fingers still
+/// close), and on the Barrett-like hand; and the opposing postures face the other tips.
+#[test]
+fn closing_directions_agree_with_finite_differences() {
+    use crate::stages::{CLOSING_BIAS, CLOSING_SAMPLES, OPPOSITION_ANGLE, closing_directions, finger_chains};
+    use crate::stages::{POSTURES, opposition_postures};
+    let dlr = hand_kinematics::Hand::load(root().join("hands/dlr_hand_ii")).unwrap();
+    let mut two = dlr.clone();
+    two.fingers.truncate(2);
+    assert!(two.fingers[0].spec.thumb && !two.fingers[1].spec.thumb);
+    let barrett = hand_kinematics::Hand::load(root().join("hands/barrett_bh8_like")).unwrap();
+    for (label, hand) in [("DLR", &dlr), ("DLR thumb and index", &two), ("Barrett", &barrett)] {
+        let thumb = hand.fingers.iter().position(|f| f.spec.thumb).unwrap();
+        let chains = finger_chains(hand);
+        let postures = opposition_postures(hand, thumb);
+        assert!(!postures.is_empty() && postures.len() <= POSTURES, "{label}: {} postures", postures.len());
+        let tips = |q: &[f64]| -> Vec<nalgebra::Point3<f64>> {
+            let poses = hand.model.forward(q).unwrap();
+            hand.fingers.iter().map(|f| f.tip_in_root(&poses)).collect()
+        };
+        let n = hand.fingers.len();
+        let centroid = |t: &[nalgebra::Point3<f64>], f: usize| -> nalgebra::Vector3<f64> {
+            (0..n).filter(|&g| g != f).map(|g| t[g].coords).sum::<nalgebra::Vector3<f64>>() / (n - 1) as f64
+        };
+        for q in &postures {
+            let poses = hand.model.forward(q).unwrap();
+            let t = tips(q);
+            let finger = &hand.fingers[thumb];
+            let facing = poses[finger.link].rotation * finger.direction().unwrap();
+            let angle = facing.angle(&(centroid(&t, thumb) - t[thumb].coords));
+            assert!(angle <= OPPOSITION_ANGLE + 1e-12, "{label}: the thumb is {angle} rad off");
+        }
+        let closing = closing_directions(hand, thumb, &chains, &postures);
+        let h = 1e-6;
+        let mut decided = 0;
+        for (f, chain) in chains.iter().enumerate() {
+            for (c, &d) in chain.iter().enumerate() {
+                let (mut toward, mut magnitude) = (0.0, 0.0);
+                for q in postures.iter().take(CLOSING_SAMPLES) {
+                    let t = tips(q);
+                    let target = if f == thumb { centroid(&t, f) } else { t[thumb].coords };
+                    let inward = (target - t[f].coords).normalize();
+                    let mut moved = q.clone();
+                    moved[d] += h;
+                    let v = (tips(&moved)[f] - t[f]) / h;
+                    toward += v.dot(&inward);
+                    magnitude += v.norm();
+                }
+                let share = toward / magnitude;
+                if (share.abs() - CLOSING_BIAS).abs() < 1e-3 {
+                    continue;
+                }
+                let expected = if share >= CLOSING_BIAS {
+                    1
+                } else if share <= -CLOSING_BIAS {
+                    -1
+                } else {
+                    0
+                };
+                assert_eq!(closing[f][c], expected, "{label}: finger {f}, joint {d}, share {share}");
+                decided += 1;
+            }
+        }
+        assert!(decided > 0, "{label}");
+    }
 }
