@@ -1102,7 +1102,37 @@ fn closing_directions_agree_with_finite_differences() {
     two.fingers.truncate(2);
     assert!(two.fingers[0].spec.thumb && !two.fingers[1].spec.thumb);
     let barrett = hand_kinematics::Hand::load(root().join("hands/barrett_bh8_like")).unwrap();
-    for (label, hand) in [("DLR", &dlr), ("DLR thumb and index", &two), ("Barrett", &barrett)] {
+    // The DLR Hand II with the index finger's flexion axis and limits reversed: that
+    // joint now closes as its value decreases.
+    let dir = std::env::temp_dir().join(format!("planner-reversed-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(root().join("hands/dlr_hand_ii/hand.toml"), dir.join("hand.toml")).unwrap();
+    let urdf = std::fs::read_to_string(root().join("hands/dlr_hand_ii/dlr_hand_ii.urdf")).unwrap();
+    let joint = "<joint name=\"index_flexion\" type=\"revolute\">";
+    let (head, tail) = urdf.split_once(joint).unwrap();
+    let tail = tail.replacen("<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 -1 0\"/>", 1).replacen(
+        "lower=\"0\" upper=\"1.57079633\"",
+        "lower=\"-1.57079633\" upper=\"0\"",
+        1,
+    );
+    std::fs::write(dir.join("dlr_hand_ii.urdf"), format!("{head}{joint}{tail}")).unwrap();
+    let reversed = hand_kinematics::Hand::load(&dir).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let index = reversed.fingers.iter().position(|f| f.spec.name == "index").unwrap();
+    let flexion = finger_chains(&reversed)[index]
+        .iter()
+        .position(|&d| reversed.model.joints()[reversed.model.dofs()[d]].name == "index_flexion")
+        .unwrap();
+    let thumb = reversed.fingers.iter().position(|f| f.spec.thumb).unwrap();
+    let postures = opposition_postures(&reversed, thumb);
+    let closing = closing_directions(&reversed, thumb, &finger_chains(&reversed), &postures);
+    assert_eq!(closing[index][flexion], -1, "{closing:?}");
+    for (label, hand) in [
+        ("DLR", &dlr),
+        ("DLR thumb and index", &two),
+        ("Barrett", &barrett),
+        ("DLR, index flexion reversed", &reversed),
+    ] {
         let thumb = hand.fingers.iter().position(|f| f.spec.thumb).unwrap();
         let chains = finger_chains(hand);
         let postures = opposition_postures(hand, thumb);
