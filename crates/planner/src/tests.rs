@@ -424,6 +424,26 @@ fn the_render_draws_every_part_and_the_gltf_holds_them() {
     let scene = render::Scene::of_grasp(&s, &plan.grasps[0]).unwrap();
     let links_with_shapes = s.hand.model.links().iter().filter(|l| !l.collision.is_empty()).count();
     assert_eq!(scene.parts.len(), 1 + links_with_shapes + s.hand.fingers.len());
+    // Each finger's cone has its own colour, drawn over the rest; a link of one finger
+    // only is that colour lightened, (c + 1/2)/2, and the palm's links are grey.
+    let part = |name: &str| scene.parts.iter().find(|p| p.name == name).unwrap();
+    let cones: Vec<&render::Part> = s.hand.fingers.iter().map(|f| part(&format!("cone {}", f.spec.name))).collect();
+    for (i, a) in cones.iter().enumerate() {
+        assert!(a.overlay && cones[..i].iter().all(|b| b.color != a.color), "{}: {:?}", a.name, a.color);
+    }
+    let (owned, palm) = crate::stages::link_owners(&s.hand);
+    for (l, link) in s.hand.model.links().iter().enumerate().filter(|(_, l)| !l.collision.is_empty()) {
+        let p = part(&link.name);
+        assert!(!p.overlay, "{}", link.name);
+        let expected = match owned.iter().position(|own| own[l]) {
+            Some(f) => cones[f].color.map(|c| 0.5 * c + 0.25),
+            None => {
+                assert!(palm[l], "{}", link.name);
+                [0.35, 0.35, 0.38]
+            }
+        };
+        assert_eq!(p.color, expected, "{}", link.name);
+    }
     let image = scene.render(160, 120);
     assert_eq!(image.len(), 160 * 120 * 3);
     let white = image.chunks(3).filter(|p| p == &[255, 255, 255]).count();
@@ -580,9 +600,93 @@ fn drawn_shapes_are_closed_outward_and_of_their_volume() {
     let mesh = object::Mesh::load(&path, Default::default()).unwrap();
     let (unit, open) = closed_volume(&(0..mesh.triangles().len()).map(|t| mesh.corners(t)).collect::<Vec<_>>());
     assert!(open == 0 && unit > 0.0, "{unit}, {open} open edges");
-    let scaled = render::geometry_triangles(&Geometry::Mesh { path, scale: [1.0, 2.0, 3.0] }).unwrap();
+    let scale = [2.0, 3.0, 0.5];
+    let scaled = render::geometry_triangles(&Geometry::Mesh { path, scale }).unwrap();
     let (v, open) = closed_volume(&scaled);
-    assert!(open == 0 && (v / (6.0 * unit) - 1.0).abs() < 1e-12, "{v} against 6 × {unit}, {open} open edges");
+    assert!(open == 0 && (v / (3.0 * unit) - 1.0).abs() < 1e-12, "{v} against 3 × {unit}, {open} open edges");
+    // Scaled about the mesh's own origin: the 60 mm cube on z = 0 spans ±30 mm and 0 to 60 mm.
+    let scene = render::Scene {
+        parts: vec![render::Part { name: "mesh".into(), color: [0.5; 3], triangles: scaled, overlay: false }],
+    };
+    let (lo, hi) = scene.bounds();
+    for k in 0..3 {
+        let (l, h) = if k < 2 { (-0.03, 0.03) } else { (0.0, 0.06) };
+        assert!((lo[k] - l * scale[k]).abs() < 1e-12 && (hi[k] - h * scale[k]).abs() < 1e-12, "axis {k}: {lo} {hi}");
+    }
+    // No degenerate triangles where a profile meets the axis: the cylinder is its 24
+    // bottom and 24 top triangles and 48 on its side.
+    let cylinder = render::geometry_triangles(&Geometry::Cylinder { radius: r, length: l }).unwrap();
+    assert_eq!(cylinder.len(), 96);
+    assert!(cylinder.iter().all(|t| (t[1] - t[0]).cross(&(t[2] - t[0])).norm() > 1e-9));
+    // The unit vector perpendicular to an axis, for the three axes and others.
+    let mut axes =
+        vec![nalgebra::Vector3::x(), nalgebra::Vector3::y(), nalgebra::Vector3::z(), -nalgebra::Vector3::x()];
+    axes.extend((0..20).map(|i| {
+        let t = i as f64 * 0.7;
+        nalgebra::Vector3::new(t.cos(), (1.3 * t).sin(), (0.4 * t).cos()).normalize()
+    }));
+    for a in axes {
+        let u = render::perpendicular(&a);
+        assert!((u.norm() - 1.0).abs() < 1e-12 && u.dot(&a).abs() < 1e-12, "{a:?}: {u:?}");
+    }
+}
+
+/// The table: a square at its height, a fifth of the scene's larger horizontal extent
+/// beyond it on every side, drawn from both faces.
+#[test]
+fn the_table_spans_the_scene_with_a_margin_and_has_two_faces() {
+    let corner = |x: f64, y: f64, z: f64| nalgebra::Point3::new(x, y, z);
+    let tri = [corner(-0.01, 0.02, 0.05), corner(0.04, 0.02, 0.1), corner(-0.01, 0.12, 0.07)];
+    let mut scene = render::Scene {
+        parts: vec![render::Part { name: "object".into(), color: [0.5; 3], triangles: vec![tri], overlay: false }],
+    };
+    scene.add_table(-0.02);
+    let table = scene.parts.last().unwrap();
+    assert_eq!((table.name.as_str(), table.overlay, table.triangles.len()), ("table", false, 4));
+    // x spans 0.05 m and y 0.1 m: the margin is 0.02 m.
+    let (lo, hi) = scene.bounds();
+    let expected = [(-0.03, 0.06), (0.0, 0.14)];
+    for (k, (l, h)) in expected.into_iter().enumerate() {
+        assert!((lo[k] - l).abs() < 1e-15 && (hi[k] - h).abs() < 1e-15, "axis {k}: {lo} {hi}");
+    }
+    assert!(table.triangles.iter().flatten().all(|p| p.z == -0.02));
+    let up = table.triangles.iter().filter(|t| (t[1] - t[0]).cross(&(t[2] - t[0])).z > 0.0).count();
+    let area: f64 = table.triangles.iter().map(|t| (t[1] - t[0]).cross(&(t[2] - t[0])).norm() / 2.0).sum();
+    assert_eq!(up, 2, "two triangles face up, two down");
+    assert!((area - 2.0 * 0.09 * 0.14).abs() < 1e-15, "{area}");
+}
+
+/// A PNG is the rendered image, read back by the png crate; a zero size is a typed error.
+#[test]
+fn a_png_holds_the_render_and_a_zero_size_is_refused() {
+    let tri = [
+        nalgebra::Point3::new(0.0, 0.0, 0.0),
+        nalgebra::Point3::new(0.1, 0.0, 0.0),
+        nalgebra::Point3::new(0.0, 0.1, 0.1),
+    ];
+    let scene = render::Scene {
+        parts: vec![render::Part {
+            name: "object".into(),
+            color: [0.2, 0.4, 0.8],
+            triangles: vec![tri],
+            overlay: false,
+        }],
+    };
+    let path = std::env::temp_dir().join(format!("planner-render-{}.png", std::process::id()));
+    for (w, h) in [(0, 10), (10, 0), (0, 0)] {
+        let e = scene.write_png(&path, w, h).unwrap_err().to_string();
+        assert!(e.contains(&format!("{w}×{h}")), "{e}");
+    }
+    scene.write_png(&path, 40, 30).unwrap();
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut data = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut data).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    assert_eq!((info.width, info.height, info.color_type), (40, 30, png::ColorType::Rgb));
+    let image = scene.render(40, 30);
+    assert_eq!(&data[..info.buffer_size()], &image[..]);
+    assert!(image.chunks(3).any(|p| p != [255, 255, 255]), "the triangle is drawn");
 }
 
 fn sphere_grasp(points: &[(f64, f64)]) -> Grasp {

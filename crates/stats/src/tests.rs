@@ -382,6 +382,8 @@ fn the_summary_rows_are_the_counts_ratios() {
 ///   30th percentile of the tight values, its midpoint just above the median value:
 ///   every value in it is refined against the midpoint, and the count must again be the
 ///   tight values' above it, with none left undecided.
+/// - At a looser tolerance (0.2 instead of 10⁻²) the chunk's widths sum to more than
+///   three times as much: the study's tolerance reaches the measure.
 #[test]
 fn a_chunk_is_the_grasp_by_grasp_count_of_its_draws() {
     let config = StudyConfig { samples: 300, ..small() };
@@ -511,7 +513,14 @@ fn the_default_studies_are_the_chapters() {
             "{name}"
         );
     }
-    assert_eq!(full.objects.len(), StudyConfig::DEFAULT_OBJECTS.len());
+    let mut bundled: Vec<String> = std::fs::read_dir(objects_dir())
+        .unwrap()
+        .filter_map(|e| e.unwrap().file_name().to_str()?.strip_suffix(".obj").map(String::from))
+        .collect();
+    bundled.sort();
+    let mut studied = full.objects.clone();
+    studied.sort();
+    assert_eq!(studied, bundled);
     assert_eq!(StudyConfig::quick(), StudyConfig { samples: 1000, ..full });
 }
 
@@ -519,39 +528,21 @@ fn the_default_studies_are_the_chapters() {
 /// longer one, and the chunk lists merge sorted.
 #[test]
 fn counts_add_field_by_field() {
-    let a = Counts {
-        drawn: 10,
-        force_closure: 7,
-        undecided: 1,
-        histogram: vec![1, 2],
-        better_than_human: 3,
-        human_undecided: 2,
-        width_sum_pico: 40,
-        chunks: vec![4, 0],
-        cpu_seconds: 0.5,
+    // [drawn, force closure, undecided, better than human, human undecided, width sum].
+    let made_up = |n: [u64; 6], histogram: &[u64], chunks: &[u64], cpu_seconds: f64| Counts {
+        drawn: n[0],
+        force_closure: n[1],
+        undecided: n[2],
+        histogram: histogram.to_vec(),
+        better_than_human: n[3],
+        human_undecided: n[4],
+        width_sum_pico: n[5],
+        chunks: chunks.to_vec(),
+        cpu_seconds,
     };
-    let b = Counts {
-        drawn: 20,
-        force_closure: 11,
-        undecided: 5,
-        histogram: vec![10, 20, 30],
-        better_than_human: 6,
-        human_undecided: 1,
-        width_sum_pico: 100,
-        chunks: vec![2],
-        cpu_seconds: 0.25,
-    };
-    let sum = Counts {
-        drawn: 30,
-        force_closure: 18,
-        undecided: 6,
-        histogram: vec![11, 22, 30],
-        better_than_human: 9,
-        human_undecided: 3,
-        width_sum_pico: 140,
-        chunks: vec![0, 2, 4],
-        cpu_seconds: 0.75,
-    };
+    let a = made_up([10, 7, 1, 3, 2, 40], &[1, 2], &[4, 0], 0.5);
+    let b = made_up([20, 11, 5, 6, 1, 100], &[10, 20, 30], &[2], 0.25);
+    let sum = made_up([30, 18, 6, 9, 3, 140], &[11, 22, 30], &[0, 2, 4], 0.75);
     for (x, y) in [(&a, &b), (&b, &a)] {
         let mut total = x.clone();
         total.add(y);
@@ -559,7 +550,7 @@ fn counts_add_field_by_field() {
     }
     let mut empty = Counts::default();
     empty.add(&b);
-    assert_eq!(empty, Counts { chunks: vec![2], ..b.clone() });
+    assert_eq!(empty, b);
 }
 
 /// Every cell and chunk of an object draws from its own stream: the seeds of the
