@@ -635,25 +635,27 @@ fn drawn_shapes_are_closed_outward_and_of_their_volume() {
 /// beyond it on every side, drawn from both faces.
 #[test]
 fn the_table_spans_the_scene_with_a_margin_and_has_two_faces() {
-    let corner = |x: f64, y: f64, z: f64| nalgebra::Point3::new(x, y, z);
-    let tri = [corner(-0.01, 0.02, 0.05), corner(0.04, 0.02, 0.1), corner(-0.01, 0.12, 0.07)];
-    let mut scene = render::Scene {
-        parts: vec![render::Part { name: "object".into(), color: [0.5; 3], triangles: vec![tri], overlay: false }],
-    };
-    scene.add_table(-0.02);
-    let table = scene.parts.last().unwrap();
-    assert_eq!((table.name.as_str(), table.overlay, table.triangles.len()), ("table", false, 4));
-    // x spans 0.05 m and y 0.1 m: the margin is 0.02 m.
-    let (lo, hi) = scene.bounds();
-    let expected = [(-0.03, 0.06), (0.0, 0.14)];
-    for (k, (l, h)) in expected.into_iter().enumerate() {
-        assert!((lo[k] - l).abs() < 1e-15 && (hi[k] - h).abs() < 1e-15, "axis {k}: {lo} {hi}");
+    // The scene spans 0.05 m one way and 0.1 m the other, along y and then along x: the
+    // margin is 0.02 m either way.
+    for swap in [false, true] {
+        let corner =
+            |x: f64, y: f64, z: f64| if swap { nalgebra::Point3::new(y, x, z) } else { nalgebra::Point3::new(x, y, z) };
+        let tri = [corner(-0.01, 0.02, 0.05), corner(0.04, 0.02, 0.1), corner(-0.01, 0.12, 0.07)];
+        let mut scene = render::Scene {
+            parts: vec![render::Part { name: "object".into(), color: [0.5; 3], triangles: vec![tri], overlay: false }],
+        };
+        scene.add_table(-0.02);
+        let table = scene.parts.last().unwrap();
+        assert_eq!((table.name.as_str(), table.overlay, table.triangles.len()), ("table", false, 4));
+        let (lo, hi) = scene.bounds();
+        let (lo_expected, hi_expected) = (corner(-0.03, 0.0, -0.02), corner(0.06, 0.14, 0.1));
+        assert!((lo - lo_expected).norm() < 1e-15 && (hi - hi_expected).norm() < 1e-15, "{lo} {hi}");
+        assert!(table.triangles.iter().flatten().all(|p| p.z == -0.02));
+        let up = table.triangles.iter().filter(|t| (t[1] - t[0]).cross(&(t[2] - t[0])).z > 0.0).count();
+        let area: f64 = table.triangles.iter().map(|t| (t[1] - t[0]).cross(&(t[2] - t[0])).norm() / 2.0).sum();
+        assert_eq!(up, 2, "two triangles face up, two down");
+        assert!((area - 2.0 * 0.09 * 0.14).abs() < 1e-15, "{area}");
     }
-    assert!(table.triangles.iter().flatten().all(|p| p.z == -0.02));
-    let up = table.triangles.iter().filter(|t| (t[1] - t[0]).cross(&(t[2] - t[0])).z > 0.0).count();
-    let area: f64 = table.triangles.iter().map(|t| (t[1] - t[0]).cross(&(t[2] - t[0])).norm() / 2.0).sum();
-    assert_eq!(up, 2, "two triangles face up, two down");
-    assert!((area - 2.0 * 0.09 * 0.14).abs() < 1e-15, "{area}");
 }
 
 /// A PNG is the rendered image, read back by the png crate; a zero size is a typed error.
