@@ -363,7 +363,98 @@ fn the_summary_rows_are_the_counts_ratios() {
         );
         assert!(csv.lines().any(|l| l == line), "{line}");
     }
+    check_figures(&dir, [ratio, 0.5], [(fc_lo, fc_hi), wilson(500, 1000)]);
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The SVG elements `<tag …/>` with their attributes.
+fn svg_elements(svg: &str, tag: &str) -> Vec<std::collections::HashMap<String, String>> {
+    svg.split(&format!("<{tag} "))
+        .skip(1)
+        .map(|rest| {
+            let body = &rest[..rest.find("/>").unwrap()];
+            body.split("\" ")
+                .filter_map(|kv| kv.trim().split_once("=\""))
+                .map(|(k, v)| (k.to_string(), v.trim_end_matches('"').to_string()))
+                .collect()
+        })
+        .collect()
+}
+
+/// A polyline's points, flattened: x₀, y₀, x₁, y₁, …
+fn points(text: &str) -> Vec<f64> {
+    text.split([' ', ',']).filter(|t| !t.is_empty()).map(|t| t.parse().unwrap()).collect()
+}
+
+/// The figures of `the_summary_rows_are_the_counts_ratios`' made-up cells, read back from
+/// their SVG (pixels are whole, so each check allows a pixel or two):
+/// - fig. 6.14: the k = 3 and k = 4 bars, left to right, on one baseline, with heights in
+///   the ratio of their force-closure ratios, each one's 95 % interval drawn over it, and
+///   the object's name once under them;
+/// - fig. 6.15: the histogram's two bins (3 and 40) with heights 500 : 300, 37 bin widths
+///   apart, and the human grasp's line at Q = 0.175 between them.
+fn check_figures(dir: &Path, ratios: [f64; 2], intervals: [(f64, f64); 2]) {
+    let svg = std::fs::read_to_string(dir.join("fig6_14_force_closure.svg")).unwrap();
+    let rects = svg_elements(&svg, "rect");
+    let num = |e: &std::collections::HashMap<String, String>, k: &str| e[k].parse::<f64>().unwrap();
+    // The bars are wide; the legend's swatches are 14 px.
+    let bar = |fill: &str| {
+        let bars: Vec<_> = rects.iter().filter(|r| r["fill"] == fill && num(r, "width") > 50.0).collect();
+        assert_eq!(bars.len(), 1, "{fill}: {bars:?}");
+        let r = bars[0];
+        (num(r, "x"), num(r, "x") + num(r, "width"), num(r, "y"), num(r, "y") + num(r, "height"))
+    };
+    let (b3, b4) = (bar("#1F77B4"), bar("#FF7F0E"));
+    assert!(b3.1 <= b4.0 && (b3.3 - b4.3).abs() <= 1.0, "{b3:?} {b4:?}");
+    let (h3, h4) = (b3.3 - b3.2, b4.3 - b4.2);
+    assert!((h3 / h4 - ratios[0] / ratios[1]).abs() < 2.0 / h4, "{h3} : {h4}");
+    let lines = svg_elements(&svg, "polyline");
+    for (((x0, x1, top, bottom), &(lo, hi)), ratio) in [b3, b4].into_iter().zip(&intervals).zip(ratios) {
+        let px = (bottom - top) / ratio;
+        let found = lines.iter().any(|l| {
+            let p = points(&l["points"]);
+            l["stroke"] == "#000000"
+                && p.len() == 4
+                && p[0] == p[2]
+                && p[0] > x0
+                && p[0] < x1
+                && (bottom - p[1] - lo * px).abs() <= 2.0
+                && (bottom - p[3] - hi * px).abs() <= 2.0
+        });
+        assert!(found, "no interval {lo}–{hi} over the bar at {x0}–{x1}");
+    }
+    // The object's name labels its group of bars once, centred under it.
+    let labels: Vec<f64> = svg
+        .split("<text ")
+        .skip(1)
+        .filter(|t| t.contains(">\ncube\n</text>"))
+        .map(|t| t.split("x=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(labels.len() == 1 && labels[0] > b3.0 && labels[0] < b4.1, "{labels:?} under {b3:?} {b4:?}");
+
+    let svg = std::fs::read_to_string(dir.join("fig6_15_quality.svg")).unwrap();
+    let bins: Vec<_> = svg_elements(&svg, "rect")
+        .into_iter()
+        .filter(|r| r["fill"] == "#1F77B4" && r["opacity"] != "1")
+        .map(|r| (num(&r, "x"), num(&r, "width"), num(&r, "height")))
+        .collect();
+    assert_eq!(bins.len(), 2, "{bins:?}");
+    let (a, b) = (bins[0], bins[1]);
+    assert!((a.2 / b.2 - 5.0 / 3.0).abs() < 2.0 / b.2, "{a:?} {b:?}");
+    let bin_px = (b.0 - a.0) / 37.0;
+    assert!((a.1 - bin_px).abs() <= 1.0 && (b.1 - bin_px).abs() <= 1.0, "{a:?} {b:?}");
+    // The human grasp's line is vertical; its legend swatch is horizontal.
+    let vertical: Vec<f64> = svg_elements(&svg, "polyline")
+        .into_iter()
+        .filter(|l| l["stroke"] == "#D62728" && l["stroke-width"] == "3")
+        .map(|l| points(&l["points"]))
+        .filter(|p| p.len() == 4 && p[0] == p[2])
+        .map(|p| p[0])
+        .collect();
+    assert_eq!(vertical.len(), 1, "{vertical:?}");
+    let x = vertical[0];
+    let expected = a.0 + (0.175 / (Q_MAX / BINS as f64) - 3.0) * bin_px;
+    assert!((x - expected).abs() <= 2.0, "the human line at {x} px, not {expected}");
 }
 
 /// One chunk of each kind against a recount made here, grasp by grasp, from the same
