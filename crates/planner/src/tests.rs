@@ -554,7 +554,9 @@ fn closed_volume(triangles: &[[nalgebra::Point3<f64>; 3]]) -> (f64, usize) {
 
 /// The drawn shapes are closed, wound outward, and of the volume of their polyhedra:
 /// exact for the box, the 24-sided cylinder, the friction cone and a scaled mesh, and
-/// just below the true volume for the inscribed sphere and capsule.
+/// just below the true volume for the inscribed sphere and capsule. Also: the scaled
+/// mesh's bounds, no degenerate cap triangles on the cylinder, and `perpendicular`
+/// unit and orthogonal to the axes and other directions.
 #[test]
 fn drawn_shapes_are_closed_outward_and_of_their_volume() {
     use hand_kinematics::Geometry;
@@ -1229,15 +1231,12 @@ fn closing_directions_agree_with_finite_differences() {
         .iter()
         .position(|&d| reversed.model.joints()[reversed.model.dofs()[d]].name == "index_flexion")
         .unwrap();
-    let thumb = reversed.fingers.iter().position(|f| f.spec.thumb).unwrap();
-    let postures = opposition_postures(&reversed, thumb);
-    let closing = closing_directions(&reversed, thumb, &finger_chains(&reversed), &postures);
-    assert_eq!(closing[index][flexion], -1, "{closing:?}");
-    for (label, hand) in [
-        ("DLR", &dlr),
-        ("DLR thumb and index", &two),
-        ("Barrett", &barrett),
-        ("DLR, index flexion reversed", &reversed),
+    // Each hand, and a sign it must give whatever the finite differences say.
+    for (label, hand, required) in [
+        ("DLR", &dlr, None),
+        ("DLR thumb and index", &two, None),
+        ("Barrett", &barrett, None),
+        ("DLR, index flexion reversed", &reversed, Some((index, flexion, -1))),
     ] {
         let thumb = hand.fingers.iter().position(|f| f.spec.thumb).unwrap();
         let chains = finger_chains(hand);
@@ -1260,6 +1259,9 @@ fn closing_directions_agree_with_finite_differences() {
             assert!(angle <= OPPOSITION_ANGLE + 1e-12, "{label}: the thumb is {angle} rad off");
         }
         let closing = closing_directions(hand, thumb, &chains, &postures);
+        if let Some((f, c, sign)) = required {
+            assert_eq!(closing[f][c], sign, "{label}: {closing:?}");
+        }
         let h = 1e-6;
         let mut decided = 0;
         for (f, chain) in chains.iter().enumerate() {
