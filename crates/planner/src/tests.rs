@@ -693,6 +693,152 @@ fn a_png_holds_the_render_and_a_zero_size_is_refused() {
     assert!(image.chunks(3).any(|p| p != [255, 255, 255]), "the triangle is drawn");
 }
 
+/// The twelve triangles of the box `[lo, hi]`, counter-clockwise from outside, or
+/// clockwise when `inward`.
+fn cuboid(lo: [f64; 3], hi: [f64; 3], inward: bool) -> Vec<[nalgebra::Point3<f64>; 3]> {
+    let corner = |i: usize| {
+        nalgebra::Point3::new(
+            if i & 1 == 0 { lo[0] } else { hi[0] },
+            if i & 2 == 0 { lo[1] } else { hi[1] },
+            if i & 4 == 0 { lo[2] } else { hi[2] },
+        )
+    };
+    // Each face as four corners counter-clockwise seen from outside.
+    let faces = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let mut out = Vec::new();
+    for f in faces {
+        let [a, b, c, d] = f.map(corner);
+        for t in [[a, b, c], [a, c, d]] {
+            out.push(if inward { [t[0], t[2], t[1]] } else { t });
+        }
+    }
+    out
+}
+
+/// The rasteriser against a ray caster written here. The scene has a box partly hidden
+/// by a smaller one wound inward, two overlays inside the box (hidden from it in depth,
+/// one in front of the other), a triangle of zero area and a plate facing away from the
+/// light. In three image sizes every pixel must be the colour of the nearest surface hit
+/// by the rays through its 2×2 samples, overlays first. The shading (ambient 0.35, the
+/// light's Lambert term clamped at 0) and the sRGB transfer are restated here, not
+/// derived. Every part but the degenerate one is seen, and every corner of the scene is
+/// in view.
+#[test]
+fn the_render_is_the_ray_cast_of_its_scene() {
+    use nalgebra::{Point3, Vector3};
+    let part =
+        |name: &str, color: [f64; 3], triangles, overlay| render::Part { name: name.into(), color, triangles, overlay };
+    let mut parts = vec![
+        part("box", [0.8, 0.3, 0.2], cuboid([0.0; 3], [0.1; 3], false), false),
+        // In front of the box, seen from the camera's side, wound inward.
+        part("front", [0.2, 0.7, 0.3], cuboid([0.1, 0.05, 0.0], [0.14, 0.09, 0.05], true), false),
+        // Inside the box, so hidden by it in depth; the first overlaps the second.
+        part(
+            "near overlay",
+            [0.1, 0.2, 0.9],
+            render::cone(Point3::new(0.07, 0.06, 0.05), Vector3::x(), 0.02, 0.5, 12),
+            true,
+        ),
+        part("far overlay", [0.9, 0.8, 0.1], cuboid([0.02, 0.02, 0.03], [0.06, 0.08, 0.07], false), true),
+    ];
+    let degenerate = [Point3::new(0.0, 0.0, 0.1), Point3::new(0.05, 0.05, 0.1), Point3::new(0.1, 0.1, 0.1)];
+    parts.push(part("degenerate", [0.0; 3], vec![degenerate], true));
+    // The camera of `Scene::render`: 35° azimuth, 25° elevation, a 35° field of view
+    // holding the bounding sphere, 2×2 samples per pixel.
+    let (az, el, fov) = (35f64.to_radians(), 25f64.to_radians(), 35f64.to_radians());
+    let dir = Vector3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
+    let forward = -dir;
+    let right = forward.cross(&Vector3::z()).normalize();
+    let up = right.cross(&forward);
+    let light = (dir + up * 0.5 + right * 0.3).normalize();
+    // A plate turned a little toward the camera and away from the light: shaded 0.35.
+    let n = (dir * 0.2 - up - right * 0.6).normalize();
+    assert!(n.dot(&light) < -0.1);
+    let (a, b) = (n.cross(&Vector3::z()).normalize() * 0.015, n.cross(&n.cross(&Vector3::z())).normalize() * 0.015);
+    let c = Point3::new(0.05, 0.12, 0.12);
+    let plate = vec![[c - a - b, c + a - b, c + a + b], [c - a - b, c + a + b, c - a + b]];
+    parts.push(part("plate", [0.6, 0.6, 0.9], plate, false));
+    let scene = render::Scene { parts };
+    let (lo, hi) = scene.bounds();
+    for (width, height) in [(64, 48), (40, 60), (33, 33)] {
+        let (w, h) = (2 * width, 2 * height);
+        let center = nalgebra::center(&lo, &hi);
+        let radius = (hi - lo).norm() / 2.0;
+        let eye = center + dir * (radius / (fov / 2.0).sin());
+        let focal = (w.min(h) as f64 / 2.0) / (fov / 2.0).tan();
+        for i in 0..8 {
+            let c = Point3::new([lo.x, hi.x][i & 1], [lo.y, hi.y][(i >> 1) & 1], [lo.z, hi.z][i >> 2]);
+            let d = c - eye;
+            let (x, y) = (d.dot(&right) / d.dot(&forward) * focal, d.dot(&up) / d.dot(&forward) * focal);
+            assert!(x.abs() < w as f64 / 2.0 && y.abs() < h as f64 / 2.0, "corner {c} out of view");
+        }
+        // The nearest hit along a ray (Möller–Trumbore), over overlays first.
+        let cast = |ray: &Vector3<f64>| -> (Option<usize>, [f64; 3]) {
+            for overlay in [true, false] {
+                let mut best: Option<(f64, usize, [f64; 3])> = None;
+                for (i, p) in scene.parts.iter().enumerate().filter(|(_, p)| p.overlay == overlay) {
+                    for t in &p.triangles {
+                        let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
+                        let q = ray.cross(&e2);
+                        let det = e1.dot(&q);
+                        if det.abs() < 1e-15 {
+                            continue;
+                        }
+                        let s = eye - t[0];
+                        let (u, v) = (s.dot(&q) / det, ray.dot(&s.cross(&e1)) / det);
+                        let depth = e2.dot(&s.cross(&e1)) / det;
+                        if u < 0.0 || v < 0.0 || u + v > 1.0 || depth <= 0.0 || best.is_some_and(|b| b.0 <= depth) {
+                            continue;
+                        }
+                        let n = e1.cross(&e2).normalize();
+                        let n = if n.dot(&ray) > 0.0 { -n } else { n };
+                        best = Some((depth, i, p.color.map(|c| c * (0.35 + 0.65 * n.dot(&light).max(0.0)))));
+                    }
+                }
+                if let Some((_, i, color)) = best {
+                    return (Some(i), color);
+                }
+            }
+            (None, [1.0; 3])
+        };
+        let srgb = |v: f64| {
+            let s = if v <= 0.0031308 { 12.92 * v } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 };
+            (s * 255.0).round() as u8
+        };
+        let image = scene.render(width, height);
+        let mut wrong = Vec::new();
+        let mut colours = std::collections::BTreeSet::new();
+        let mut hits = vec![0; scene.parts.len() + 1];
+        for y in 0..height {
+            for x in 0..width {
+                let mut sum = [0.0; 3];
+                for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                    let (px, py) = ((2 * x + dx) as f64 + 0.5, (2 * y + dy) as f64 + 0.5);
+                    let ray = forward + right * ((px - w as f64 / 2.0) / focal) - up * ((py - h as f64 / 2.0) / focal);
+                    let (part, c) = cast(&ray);
+                    hits[part.unwrap_or(scene.parts.len())] += 1;
+                    (0..3).for_each(|i| sum[i] += c[i] / 4.0);
+                }
+                let expected = sum.map(srgb);
+                let k = 3 * (y * width + x);
+                if image[k..k + 3] != expected {
+                    wrong.push((x, y, expected, [image[k], image[k + 1], image[k + 2]]));
+                }
+                colours.insert(expected);
+            }
+        }
+        assert!(
+            wrong.is_empty(),
+            "{width}×{height}: {} pixels differ, first {:?}",
+            wrong.len(),
+            &wrong[..wrong.len().min(3)]
+        );
+        assert!(colours.len() > 12, "{width}×{height}: only {} colours", colours.len());
+        // Every part is seen but the degenerate one, and so is the background.
+        assert!(hits[..4].iter().chain(&hits[5..]).all(|&n| n > 20) && hits[4] == 0, "{width}×{height}: {hits:?}");
+    }
+}
+
 fn sphere_grasp(points: &[(f64, f64)]) -> Grasp {
     Grasp::new(
         points
