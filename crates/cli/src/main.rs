@@ -259,6 +259,37 @@ enum ObjectCommand {
     },
 }
 
+/// Set once a write to standard output met a reader that had closed the pipe.
+static STDOUT_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Writes to standard output, which a reader may close early (`grasp plan | head -1`).
+/// From then on what is printed is dropped and the run goes on, so that a plan still
+/// writes its files; `print!` would panic. Other write errors are returned.
+fn say(text: std::fmt::Arguments) -> Result<(), cli::Error> {
+    use std::sync::atomic::Ordering;
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return Ok(());
+    }
+    let mut stdout = std::io::stdout().lock();
+    match stdout.write_fmt(text).and_then(|()| stdout.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+            Ok(())
+        }
+        r => r.map_err(cli::Error::Output),
+    }
+}
+
+/// `print!` through [`say`].
+macro_rules! say {
+    ($($arg:tt)*) => { say(format_args!($($arg)*)) };
+}
+
+/// `println!` through [`say`].
+macro_rules! sayln {
+    ($($arg:tt)*) => { say(format_args!("{}\n", format_args!($($arg)*))) };
+}
+
 fn object_options(a: &ObjectArgs, gravity: bool, reference: Option<[f64; 3]>) -> cli::ObjectOptions {
     cli::ObjectOptions {
         scale: a.scale,
@@ -326,11 +357,11 @@ fn plan(a: &PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
     let planner = setup.planner()?;
     let stages_built = built.elapsed();
     let result = planner.plan(&config)?;
-    print!("{}", cli::plan::summary(&setup, stages_built, &result));
+    say!("{}", cli::plan::summary(&setup, stages_built, &result))?;
     let file = planner::PlanFile::new(&setup, &result, a.seed);
     if let Some(path) = &a.output {
         write(path, &(serde_json::to_string_pretty(&file)? + "\n"))?;
-        println!("wrote {path}");
+        sayln!("wrote {path}")?;
     }
     if let Some(path) = &a.rejected {
         let mut text = String::new();
@@ -339,7 +370,7 @@ fn plan(a: &PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
             text += "\n";
         }
         write(path, &text)?;
-        println!("wrote {} rejected candidates to {path}", result.rejected.len());
+        sayln!("wrote {} rejected candidates to {path}", result.rejected.len())?;
     }
     if a.render.is_some() || a.gltf.is_some() {
         if result.grasps.is_empty() {
@@ -348,11 +379,11 @@ fn plan(a: &PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
         let scene = planner::render::Scene::of_grasp(&setup, &result.grasps[0])?;
         if let Some(path) = &a.render {
             scene.write_png(std::path::Path::new(path), 960, 720)?;
-            println!("wrote {path}");
+            sayln!("wrote {path}")?;
         }
         if let Some(path) = &a.gltf {
             scene.write_gltf(std::path::Path::new(path))?;
-            println!("wrote {path}");
+            sayln!("wrote {path}")?;
         }
     }
     Ok(())
@@ -365,9 +396,9 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             let h = cli::LoadedHand::load(&path)?;
             let info = cli::HandInfo::new(&h);
             if json {
-                println!("{}", serde_json::to_string_pretty(&info)?);
+                sayln!("{}", serde_json::to_string_pretty(&info)?)?;
             } else {
-                print!("{}", info.text());
+                say!("{}", info.text())?;
             }
             Ok(())
         }
@@ -376,7 +407,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             let model = hand_kinematics::HandModel::from_urdf_file(&urdf)?;
             // The sidecar goes next to the URDF, which it names by file name.
             let name = urdf.file_name().map_or_else(|| urdf.display().to_string(), |f| f.to_string_lossy().into());
-            print!("{}", cli::draft_sidecar(&model, &name)?);
+            say!("{}", cli::draft_sidecar(&model, &name)?)?;
             Ok(())
         }
         Command::Hand { command: HandCommand::Fk { path, joints } } => {
@@ -399,7 +430,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                 let pose = poses[link];
                 let x = pose * nalgebra::Point3::from(p);
                 let r = pose.rotation.coords;
-                println!(
+                sayln!(
                     "{{\"finger\":{:?},\"link\":{:?},\"point\":[{:.6},{:.6},{:.6}],\"rotation_xyzw\":[{:.6},{:.6},{:.6},{:.6}]}}",
                     name,
                     h.model.links()[link].name,
@@ -410,7 +441,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                     r[1],
                     r[2],
                     r[3]
-                );
+                )?;
             }
             Ok(())
         }
@@ -422,9 +453,9 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             let ctx = cli::ObjectContext::load(&file, &object_options(&o, false, None))?;
             let info = cli::ObjectInfo::new(&file, &ctx);
             if json {
-                println!("{}", serde_json::to_string_pretty(&info)?);
+                sayln!("{}", serde_json::to_string_pretty(&info)?)?;
             } else {
-                print!("{}", info.text());
+                say!("{}", info.text())?;
             }
             Ok(())
         }

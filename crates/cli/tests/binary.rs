@@ -75,3 +75,176 @@ fn a_reader_that_leaves_early_ends_the_run_quietly() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success() && err.is_empty(), "{:?}: {err}", out.status);
 }
+
+fn root() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A file name of this test process in the temporary folder.
+fn temp(name: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("grasp-binary-{}-{name}", std::process::id()))
+}
+
+/// Runs `grasp plan` on the bottle with `args` (300 candidates unless they say): its
+/// stdout, and the plan file it wrote.
+fn plan(name: &str, args: &[&str]) -> (String, serde_json::Value) {
+    let bottle = root().join("objects/bottle.obj");
+    let json = temp(&format!("{name}.json"));
+    let out = grasp()
+        .args(["plan", "--object", bottle.to_str().unwrap(), "--grasps", "1"])
+        .args(["--output", json.to_str().unwrap()])
+        .args(if args.contains(&"--max-candidates") { &[][..] } else { &["--max-candidates", "300"][..] })
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    let file = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    std::fs::remove_file(&json).unwrap();
+    (String::from_utf8(out.stdout).unwrap(), file)
+}
+
+/// The summary table's stage rows: name, tried, CPU time in ms and µs per try.
+fn stage_rows(summary: &str) -> Vec<(String, f64, f64, f64)> {
+    let rows: Vec<(String, f64, f64, f64)> = summary
+        .lines()
+        .skip_while(|l| !l.starts_with("stage"))
+        .skip(1)
+        .take_while(|l| !l.trim().is_empty())
+        .map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            assert_eq!((f.len(), f[5], f[7]), (8, "ms", "µs"), "{l}");
+            (f[0].to_string(), f[1].parse().unwrap(), f[4].parse().unwrap(), f[6].parse().unwrap())
+        })
+        .collect();
+    assert_eq!(rows.len(), 8, "{summary}");
+    rows
+}
+
+/// Every `grasp plan` option reaches the planner: a bad value of each number is refused
+/// naming it; the plan file records μ, γ, the threshold and the task space; `--render`
+/// and `--gltf` each write their file alone; a table above the object stops every
+/// candidate unless collisions are off; the uniform generator places other contacts;
+/// `--better-than-human` takes the object's human grasp or the file given. The summary's
+/// µs per try is its CPU time over its tries.
+#[test]
+fn every_plan_option_reaches_the_planner() {
+    let bottle = root().join("objects/bottle.obj");
+    for (arg, words) in [
+        ("--mu=-1", "mu is -1"),
+        ("--scale=0", "scale is 0"),
+        ("--edge-distance=-1", "edge distance is -1"),
+        ("--torsion=-1", "got -1 m"),
+        ("--min-quality=-1", "min quality is -1"),
+    ] {
+        let out = grasp().args(["plan", "--object", bottle.to_str().unwrap(), arg]).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{arg}: {err}");
+        assert!(err.contains(words), "{arg}: {err}");
+    }
+    let png = temp("plan.png");
+    let args = ["--mu", "0.7", "--torsion", "0.001", "--tws", "sphere", "--min-quality", "0.001"];
+    let (summary, file) = plan("options", &[&args[..], &["--render", png.to_str().unwrap()]].concat());
+    assert_eq!((file["mu"].as_f64(), file["torsion"].as_f64()), (Some(0.7), Some(0.001)));
+    assert_eq!(file["min_quality"].as_f64(), Some(0.001));
+    let quality = &file["grasps"][0]["quality"];
+    assert_eq!(quality["tws"], "sphere");
+    assert!(quality["lower"].as_f64().unwrap() > 0.001, "{quality}");
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    std::fs::remove_file(&png).unwrap();
+    let gltf = temp("plan.gltf");
+    plan("gltf", &["--gltf", gltf.to_str().unwrap()]);
+    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&gltf).unwrap()).unwrap();
+    assert_eq!(doc["asset"]["version"], "2.0");
+    std::fs::remove_file(&gltf).unwrap();
+    // The bottle stands on z = 0 and is 0.2 m tall: a table at 0.5 m is above it all.
+    let (summary_above, above) = plan("table", &["--table", "0.5"]);
+    assert_eq!((above["grasps"].as_array().unwrap().len(), above["candidates"].as_u64()), (0, Some(300)));
+    let (_, off) = plan("no-collision", &["--table", "0.5", "--no-collision"]);
+    assert_eq!(off["grasps"].as_array().unwrap().len(), 1);
+    for text in [&summary, &summary_above] {
+        for (name, tried, ms, per) in stage_rows(text) {
+            let expected = if tried > 0.0 { ms * 1e3 / tried } else { 0.0 };
+            // CPU time is printed to 0.1 ms, the time per try to 1 µs.
+            let slack = if tried > 0.0 { 50.0 / tried + 0.5 } else { 0.0 };
+            assert!((per - expected).abs() <= slack, "{name}: {per} µs per try, {ms} ms over {tried}");
+        }
+    }
+    // The first candidate's contacts, from each generator with the same seed.
+    let first = |generator: &str| {
+        let rejected = temp(&format!("{generator}.jsonl"));
+        plan(generator, &["--generator", generator, "--max-candidates", "3", "--rejected", rejected.to_str().unwrap()]);
+        let text = std::fs::read_to_string(&rejected).unwrap();
+        std::fs::remove_file(&rejected).unwrap();
+        let line: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+        assert_eq!(line["candidate"], 0);
+        line["contacts"].clone()
+    };
+    assert_ne!(first("hand"), first("uniform"));
+    // The bottle's own human grasp, and another with the thumb moved down.
+    let human = root().join("objects/bottle.human.json");
+    let (_, own) = plan("human", &["--better-than-human"]);
+    let (_, named) = plan("human-named", &["--better-than-human", human.to_str().unwrap()]);
+    let mut moved: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&human).unwrap()).unwrap();
+    moved["grasps"][0]["contacts"][0]["point"][2] = serde_json::json!(0.06);
+    let moved_path = temp("moved.human.json");
+    std::fs::write(&moved_path, moved.to_string()).unwrap();
+    let (_, other) = plan("human-moved", &["--better-than-human", moved_path.to_str().unwrap()]);
+    std::fs::remove_file(&moved_path).unwrap();
+    let threshold = |f: &serde_json::Value| f["min_quality"].as_f64().unwrap();
+    assert!(threshold(&own) > 0.0 && threshold(&own) == threshold(&named), "{own} {named}");
+    assert!((threshold(&other) - threshold(&own)).abs() > 1e-3 * threshold(&own), "{}", threshold(&other));
+}
+
+/// A reader that closes the pipe after the first line of `grasp plan` or `grasp hand
+/// info` ends their printing quietly, and a plan still writes its file.
+#[test]
+fn plan_and_hand_info_end_quietly_on_a_closed_pipe() {
+    let bottle = root().join("objects/bottle.obj");
+    let json = temp("piped.json");
+    let hand = root().join("hands/dlr_hand_ii");
+    for args in [
+        vec!["plan", "--object", bottle.to_str().unwrap(), "--grasps", "1", "--output", json.to_str().unwrap()],
+        vec!["hand", "info", hand.to_str().unwrap()],
+    ] {
+        let mut child = grasp().args(&args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+        // The pipe is closed before the command writes anything.
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success() && err.is_empty(), "{args:?}: {:?}: {err}", out.status);
+    }
+    assert!(std::fs::read_to_string(&json).unwrap().contains("\"grasps\""));
+    std::fs::remove_file(&json).unwrap();
+}
+
+/// `grasp hand fk` warns about joint values outside their limits, and only then; `grasp
+/// quality --object` warns about an open mesh, and only then; `--threads` takes up to
+/// `MAX_THREADS`.
+#[test]
+fn warnings_are_given_when_they_apply() {
+    let hand = root().join("hands/dlr_hand_ii");
+    for (joints, warned) in [("index_flexion=3", true), ("index_flexion=0.3", false)] {
+        let out = grasp().args(["hand", "fk", hand.to_str().unwrap(), "--joints", joints]).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{joints}: {err}");
+        assert_eq!(err.contains("warning: the joint values are outside the limits"), warned, "{joints}: {err}");
+    }
+    // The bundled 60 mm cube, and the same without its top.
+    let corners = "v -0.03 -0.03 0\nv 0.03 -0.03 0\nv 0.03 0.03 0\nv -0.03 0.03 0\n\
+                   v -0.03 -0.03 0.06\nv 0.03 -0.03 0.06\nv 0.03 0.03 0.06\nv -0.03 0.03 0.06\n";
+    let faces = "f 1 3 2\nf 1 4 3\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+    let open = temp("open.obj");
+    std::fs::write(&open, format!("{corners}{faces}")).unwrap();
+    let grasps = root().join("objects/cube.grasps.json");
+    for (object, warned) in [(open.clone(), true), (root().join("objects/cube.obj"), false)] {
+        let args = ["quality", "--input", grasps.to_str().unwrap(), "--object", object.to_str().unwrap()];
+        let out = grasp().args(args).args(["--tws", "sphere"]).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{object:?}: {err}");
+        assert_eq!(err.contains("is not a closed solid"), warned, "{object:?}: {err}");
+    }
+    std::fs::remove_file(&open).unwrap();
+    let most = grasp::MAX_THREADS.to_string();
+    let out = grasp().args(["quality", "--input", &example(), "--threads", &most]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
