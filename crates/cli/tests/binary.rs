@@ -196,9 +196,10 @@ fn every_plan_option_reaches_the_planner() {
 }
 
 /// A reader that closes the pipe after the first line of `grasp plan` or `grasp hand
-/// info` ends their printing quietly, and a plan still writes its file.
+/// info` ends their printing quietly, and a plan still writes its file; another write
+/// error ends the run with a message.
 #[test]
-fn plan_and_hand_info_end_quietly_on_a_closed_pipe() {
+fn a_closed_pipe_is_quiet_and_a_full_disk_is_an_error() {
     let bottle = root().join("objects/bottle.obj");
     let json = temp("piped.json");
     let hand = root().join("hands/dlr_hand_ii");
@@ -215,6 +216,16 @@ fn plan_and_hand_info_end_quietly_on_a_closed_pipe() {
     }
     assert!(std::fs::read_to_string(&json).unwrap().contains("\"grasps\""));
     std::fs::remove_file(&json).unwrap();
+    // Any other write error is an error: Linux's /dev/full refuses every write.
+    match std::fs::File::create("/dev/full") {
+        Ok(full) => {
+            let out = grasp().args(["hand", "info", hand.to_str().unwrap()]).stdout(full).output().unwrap();
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{err}");
+            assert!(err.contains("cannot write") && err.contains("No space left"), "{err}");
+        }
+        Err(e) => println!("skipped the /dev/full check: {e}"),
+    }
 }
 
 /// `grasp hand fk` warns about joint values outside their limits, and only then; `grasp
