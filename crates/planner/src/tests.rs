@@ -730,8 +730,9 @@ fn the_render_is_the_ray_cast_of_its_scene() {
         |name: &str, color: [f64; 3], triangles, overlay| render::Part { name: name.into(), color, triangles, overlay };
     let mut parts = vec![
         part("box", [0.8, 0.3, 0.2], cuboid([0.0; 3], [0.1; 3], false), false),
-        // In front of the box, seen from the camera's side, wound inward.
-        part("front", [0.2, 0.7, 0.3], cuboid([0.1, 0.05, 0.0], [0.14, 0.09, 0.05], true), false),
+        // In front of the box, seen from the camera's side, wound inward; its blue, shaded,
+        // straddles the end of sRGB's linear segment (0.0031308).
+        part("front", [0.2, 0.7, 0.004], cuboid([0.1, 0.05, 0.0], [0.14, 0.09, 0.05], true), false),
         // Inside the box, so hidden by it in depth; the first overlaps the second.
         part(
             "near overlay",
