@@ -386,6 +386,43 @@ fn points(text: &str) -> Vec<f64> {
     text.split([' ', ',']).filter(|t| !t.is_empty()).map(|t| t.parse().unwrap()).collect()
 }
 
+/// A chart's frame read back from its SVG: the ends of its axis lines (the first long
+/// vertical and horizontal black strokes of width 1), as `(left, right, bottom, top)` in
+/// pixels.
+fn axis_lines(svg: &str) -> (f64, f64, f64, f64) {
+    let lines: Vec<Vec<f64>> = svg_elements(svg, "polyline")
+        .into_iter()
+        .filter(|l| l["stroke"] == "#000000" && l["stroke-width"] == "1")
+        .map(|l| points(&l["points"]))
+        .filter(|p| p.len() == 4)
+        .collect();
+    let y = lines.iter().find(|p| p[0] == p[2] && (p[1] - p[3]).abs() > 100.0).unwrap();
+    let x = lines.iter().find(|p| p[1] == p[3] && (p[0] - p[2]).abs() > 100.0).unwrap();
+    (x[0].min(x[2]), x[0].max(x[2]), y[1].max(y[3]), y[1].min(y[3]))
+}
+
+/// The value at a pixel along an axis, from its numbered tick labels: the y axis's are
+/// right-aligned (placed by `y`), the x axis's centred (placed by `x`).
+fn tick_value(svg: &str, y_axis: bool, px: f64) -> f64 {
+    let (anchor, at) = if y_axis { ("end", "y") } else { ("middle", "x") };
+    let ticks: Vec<(f64, f64)> = svg
+        .split("<text ")
+        .skip(1)
+        .filter_map(|t| {
+            let (head, rest) = t.split_once('>')?;
+            let value: f64 = rest.split("</text>").next()?.trim().parse().ok()?;
+            let attr = |k: &str| head.split(&format!("{k}=\"")).nth(1)?.split('"').next();
+            if attr("text-anchor")? != anchor {
+                return None;
+            }
+            Some((attr(at)?.parse().ok()?, value))
+        })
+        .collect();
+    assert!(ticks.len() >= 2, "{ticks:?}");
+    let ((p0, v0), (p1, v1)) = (ticks[0], ticks[ticks.len() - 1]);
+    v0 + (px - p0) * (v1 - v0) / (p1 - p0)
+}
+
 /// The figures of `the_summary_rows_are_the_counts_ratios`' made-up cells, read back from
 /// their SVG (pixels are whole, so each check allows a pixel or two):
 /// - fig. 6.14: the k = 3 and k = 4 bars, left to right, on one baseline, with heights in
@@ -431,6 +468,28 @@ fn check_figures(dir: &Path, ratios: [f64; 2], intervals: [(f64, f64); 2]) {
         .map(|t| t.split("x=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap())
         .collect();
     assert!(labels.len() == 1 && labels[0] > b3.0 && labels[0] < b4.1, "{labels:?} under {b3:?} {b4:?}");
+    // The layout: the object's slot is the x axis (0 to 1); its bars start a tenth in,
+    // each 0.4 of it apart and 0.9 of that wide; the y axis is in percent and reaches
+    // 15 % above the highest interval; the legend's swatches are 14 × 12 px.
+    let (left, right, _, top) = axis_lines(&svg);
+    let slot = right - left;
+    for (b, start) in [(b3, 0.1), (b4, 0.5)] {
+        assert!((b.0 - left - start * slot).abs() <= 1.5 && (b.1 - b.0 - 0.36 * slot).abs() <= 1.5, "{b:?} in {slot}");
+    }
+    let percent_per_px = tick_value(&svg, true, 0.0) - tick_value(&svg, true, 1.0);
+    for (b, ratio) in [(b3, ratios[0]), (b4, ratios[1])] {
+        assert!((tick_value(&svg, true, b.2) - 100.0 * ratio).abs() <= 1.5 * percent_per_px, "{b:?}: {ratio}");
+    }
+    let highest = 100.0 * intervals[0].1.max(intervals[1].1);
+    let y_top = tick_value(&svg, true, top);
+    assert!(
+        (y_top - 1.15 * highest).abs() <= 1.5 * percent_per_px,
+        "the y axis ends at {y_top} %, not 1.15 × {highest}"
+    );
+    for fill in ["#1F77B4", "#FF7F0E"] {
+        let swatches = rects.iter().filter(|r| r["fill"] == fill && r["width"] == "14" && r["height"] == "12").count();
+        assert_eq!(swatches, 1, "{fill}");
+    }
 
     let svg = std::fs::read_to_string(dir.join("fig6_15_quality.svg")).unwrap();
     let bins: Vec<_> = svg_elements(&svg, "rect")
@@ -455,6 +514,26 @@ fn check_figures(dir: &Path, ratios: [f64; 2], intervals: [(f64, f64); 2]) {
     let x = vertical[0];
     let expected = a.0 + (0.175 / (Q_MAX / BINS as f64) - 3.0) * bin_px;
     assert!((x - expected).abs() <= 2.0, "the human line at {x} px, not {expected}");
+    // The layout: the bins' heights are densities of unit area, n / (800 · bin width),
+    // the y axis reaching 10 % above the highest; the x axis runs from 0 to the end of the
+    // last bin, or to 1.1 times the human grasp's Q if that is farther; one row of
+    // panels is 330 px high; the legend's swatch is 12 × 10 px.
+    let width = Q_MAX / BINS as f64;
+    let (left, right, bottom, top) = axis_lines(&svg);
+    let per_px = tick_value(&svg, true, 0.0) - tick_value(&svg, true, 1.0);
+    let highest = 500.0 / (800.0 * width);
+    let bin_top = tick_value(&svg, true, bottom - a.2);
+    assert!((bin_top - highest).abs() <= 1.5 * per_px, "the highest bin at {bin_top}, not {highest}");
+    let y_top = tick_value(&svg, true, top);
+    assert!((y_top - 1.1 * highest).abs() <= 1.5 * per_px, "the y axis ends at {y_top}, not 1.1 × {highest}");
+    let q_per_px = tick_value(&svg, false, 1.0) - tick_value(&svg, false, 0.0);
+    assert!(tick_value(&svg, false, left).abs() <= 1.5 * q_per_px);
+    let x_end = tick_value(&svg, false, right);
+    let expected = (41.0 * width).max(1.1 * 0.175).min(Q_MAX);
+    assert!((x_end - expected).abs() <= 1.5 * q_per_px, "the x axis ends at {x_end}, not {expected}");
+    assert!(svg.contains(r#"<svg width="1200" height="330""#));
+    let swatch = |r: &&std::collections::HashMap<String, String>| r["width"] == "12" && r["height"] == "10";
+    assert_eq!(svg_elements(&svg, "rect").iter().filter(|r| r["fill"] == "#1F77B4").filter(swatch).count(), 1);
 }
 
 /// One chunk of each kind against a recount made here, grasp by grasp, from the same
