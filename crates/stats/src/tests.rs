@@ -429,7 +429,10 @@ fn tick_value(svg: &str, y_axis: bool, px: f64) -> f64 {
 ///   the ratio of their force-closure ratios, each one's 95 % interval drawn over it, and
 ///   the object's name once under them;
 /// - fig. 6.15: the histogram's two bins (3 and 40) with heights 500 : 300, 37 bin widths
-///   apart, and the human grasp's line at Q = 0.175 between them.
+///   apart, and the human grasp's line at Q = 0.175 between them;
+/// - both figures' layout, read from their axis lines and tick labels: where the bars sit
+///   in their slot and what their tops read, the density scale, the axes' ranges, the
+///   legends' swatches and the height of a row of panels.
 fn check_figures(dir: &Path, ratios: [f64; 2], intervals: [(f64, f64); 2]) {
     let svg = std::fs::read_to_string(dir.join("fig6_14_force_closure.svg")).unwrap();
     let rects = svg_elements(&svg, "rect");
