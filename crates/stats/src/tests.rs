@@ -532,7 +532,7 @@ fn check_figures(dir: &Path, ratios: [f64; 2], intervals: [(f64, f64); 2]) {
     let q_per_px = tick_value(&svg, false, 1.0) - tick_value(&svg, false, 0.0);
     assert!(tick_value(&svg, false, left).abs() <= 1.5 * q_per_px);
     let x_end = tick_value(&svg, false, right);
-    let expected = (41.0 * width).max(1.1 * 0.175).min(Q_MAX);
+    let expected = (41.0 * width).clamp(1.1 * 0.175, Q_MAX);
     assert!((x_end - expected).abs() <= 1.5 * q_per_px, "the x axis ends at {x_end}, not {expected}");
     assert!(svg.contains(r#"<svg width="1200" height="330""#));
     let swatch = |r: &&std::collections::HashMap<String, String>| r["width"] == "12" && r["height"] == "10";
