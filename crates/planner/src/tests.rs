@@ -792,7 +792,7 @@ fn the_render_is_the_ray_cast_of_its_scene() {
                             continue;
                         }
                         let n = e1.cross(&e2).normalize();
-                        let n = if n.dot(&ray) > 0.0 { -n } else { n };
+                        let n = if n.dot(ray) > 0.0 { -n } else { n };
                         best = Some((depth, i, p.color.map(|c| c * (0.35 + 0.65 * n.dot(&light).max(0.0)))));
                     }
                 }
