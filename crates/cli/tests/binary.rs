@@ -1,5 +1,5 @@
-//! The `grasp` binary's own behaviour: exit codes, messages, and a reader that leaves
-//! early.
+//! The `grasp` binary's own behaviour: exit codes, messages, that options reach the
+//! planner, warnings, and a reader that leaves early.
 
 use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
@@ -8,9 +8,13 @@ fn grasp() -> Command {
     Command::new(env!("CARGO_BIN_EXE_grasp"))
 }
 
+/// The workspace root.
+fn root() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
 fn example() -> String {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    root.join("objects/sphere_r50mm.grasps.json").display().to_string()
+    root().join("objects/sphere_r50mm.grasps.json").display().to_string()
 }
 
 /// Options that cannot apply (they would change nothing) end the run with exit code 2
@@ -29,7 +33,7 @@ fn options_that_cannot_apply_exit_with_a_message() {
         assert!(err.contains(words), "{args:?}: {err}");
         assert!(out.stdout.is_empty(), "{args:?}");
     }
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let root = root();
     let cube = root.join("objects/cube.obj").display().to_string();
     let cube_grasps = root.join("objects/cube.grasps.json").display().to_string();
     for (args, words) in [
@@ -74,10 +78,6 @@ fn a_reader_that_leaves_early_ends_the_run_quietly() {
     std::fs::remove_file(&path).ok();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success() && err.is_empty(), "{:?}: {err}", out.status);
-}
-
-fn root() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 /// A file name of this test process in the temporary folder.
@@ -156,7 +156,7 @@ fn every_plan_option_reaches_the_planner() {
     let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&gltf).unwrap()).unwrap();
     assert_eq!(doc["asset"]["version"], "2.0");
     std::fs::remove_file(&gltf).unwrap();
-    // The bottle stands on z = 0 and is 0.2 m tall: a table at 0.5 m is above it all.
+    // The bottle stands on z = 0 and is 0.25 m tall: a table at 0.5 m is above it all.
     let (summary_above, above) = plan("table", &["--table", "0.5"]);
     assert_eq!((above["grasps"].as_array().unwrap().len(), above["candidates"].as_u64()), (0, Some(300)));
     let (_, off) = plan("no-collision", &["--table", "0.5", "--no-collision"]);
@@ -195,8 +195,8 @@ fn every_plan_option_reaches_the_planner() {
     assert!((threshold(&other) - threshold(&own)).abs() > 1e-3 * threshold(&own), "{}", threshold(&other));
 }
 
-/// A reader that closes the pipe after the first line of `grasp plan` or `grasp hand
-/// info` ends their printing quietly, and a plan still writes its file; another write
+/// A reader that closes the pipe before `grasp plan` or `grasp hand info` prints
+/// anything ends their printing quietly, and a plan still writes its file; another write
 /// error ends the run with a message.
 #[test]
 fn a_closed_pipe_is_quiet_and_a_full_disk_is_an_error() {
