@@ -742,6 +742,11 @@ fn the_render_is_the_ray_cast_of_its_scene() {
         ),
         part("far overlay", [0.9, 0.8, 0.1], cuboid([0.02, 0.02, 0.03], [0.06, 0.08, 0.07], false), true),
     ];
+    // The boxes are closed, outward or inward as asked.
+    for (inward, volume) in [(false, 1e-3), (true, -1e-3)] {
+        let (v, open) = closed_volume(&cuboid([0.0; 3], [0.1; 3], inward));
+        assert!(open == 0 && (v - volume).abs() < 1e-15, "{v}, {open} open edges");
+    }
     let degenerate = [Point3::new(0.0, 0.0, 0.1), Point3::new(0.05, 0.05, 0.1), Point3::new(0.1, 0.1, 0.1)];
     parts.push(part("degenerate", [0.0; 3], vec![degenerate], true));
     // The camera of `Scene::render`: 35° azimuth, 25° elevation, a 35° field of view
