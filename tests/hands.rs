@@ -254,3 +254,55 @@ fn shape_points_span_each_primitive() {
     let (lo, hi) = bounds(cli::shape_points(&at(Geometry::Mesh { path, scale: [2.0, 3.0, 4.0] })).unwrap());
     assert!(close(lo, [0.94, -0.09, 0.0]) && close(hi, [1.06, 0.09, 0.24]), "{lo} {hi}");
 }
+
+/// A drafted fingertip sphere has half the thickness of the finger's end: here box
+/// fingers of 20 × 12 mm, each rolled about its own axis by another angle, with a thin
+/// rod on the axis 2 mm beyond the box, so that the finger's far end is on its axis. The
+/// section's principal axes are the box's at any roll, so every tip is a sphere of
+/// radius 6 mm, centred on the axis one radius short of the end.
+#[test]
+fn a_drafted_tip_is_as_thick_as_its_finger_at_any_roll() {
+    let (a, b, length, beyond) = (0.020, 0.012, 0.06, 0.002);
+    let rolls = [0.5, 1.1, 1.9];
+    let fingers: String = rolls
+        .iter()
+        .enumerate()
+        .map(|(i, roll)| {
+            let y = 0.04 * i as f64 - 0.04;
+            let rod = length + beyond;
+            format!(
+                r#"<joint name="flex{i}" type="revolute"><parent link="base"/><child link="finger{i}"/>
+  <origin xyz="0 {y} 0.02" rpy="0 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="1.5" effort="1" velocity="1"/></joint>
+<link name="finger{i}">
+  <collision><origin xyz="0 0 {h}" rpy="0 0 {roll}"/><geometry><box size="{a} {b} {length}"/></geometry></collision>
+  <collision><origin xyz="0 0 {r}" rpy="0 0 0"/><geometry><cylinder radius="0.0001" length="{rod}"/></geometry></collision>
+</link>
+"#,
+                h = length / 2.0,
+                r = rod / 2.0,
+            )
+        })
+        .collect();
+    let urdf = format!(
+        r#"<robot name="boxes"><link name="base"><collision><geometry><box size="0.05 0.12 0.02"/></geometry></collision></link>
+{fingers}</robot>"#
+    );
+    let dir = std::env::temp_dir().join(format!("hands-draft-boxes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("boxes.urdf");
+    std::fs::write(&path, &urdf).unwrap();
+    let model = hand_kinematics::HandModel::from_urdf_file(&path).unwrap();
+    let draft = cli::draft_sidecar(&model, "boxes.urdf").unwrap();
+    let sidecar = write_sidecar("draft-boxes", &draft, &path);
+    let hand = hand_kinematics::Hand::load(sidecar.join("hand.toml")).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::remove_dir_all(&sidecar).ok();
+    assert_eq!(hand.fingers.len(), rolls.len(), "{draft}");
+    let radius = b / 2.0;
+    for f in &hand.fingers {
+        let hand_kinematics::Tip::Sphere { center, radius: r } = f.spec.tip else { panic!("{:?}", f.spec.tip) };
+        assert!((r - radius).abs() < 1e-9, "{}: radius {r}", f.spec.tip_link);
+        let expected = [0.0, 0.0, length + beyond - radius];
+        assert!(center.iter().zip(expected).all(|(c, e)| (c - e).abs() < 1e-9), "{}: {center:?}", f.spec.tip_link);
+    }
+}
