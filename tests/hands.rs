@@ -259,7 +259,8 @@ fn shape_points_span_each_primitive() {
 /// fingers of 20 × 12 mm, each rolled about its own axis by another angle, with a thin
 /// rod on the axis 2 mm beyond the box, so that the finger's far end is on its axis. The
 /// section's principal axes are the box's at any roll, so every tip is a sphere of
-/// radius 6 mm, centred on the axis one radius short of the end.
+/// radius 6 mm, centred on the axis one radius short of the end. A leaf fixed to the palm
+/// (a camera) is no finger.
 #[test]
 fn a_drafted_tip_is_as_thick_as_its_finger_at_any_roll() {
     let (a, b, length, beyond) = (0.020, 0.012, 0.06, 0.002);
@@ -285,6 +286,8 @@ fn a_drafted_tip_is_as_thick_as_its_finger_at_any_roll() {
         .collect();
     let urdf = format!(
         r#"<robot name="boxes"><link name="base"><collision><geometry><box size="0.05 0.12 0.02"/></geometry></collision></link>
+<joint name="mount" type="fixed"><parent link="base"/><child link="camera"/><origin xyz="0 0 -0.03" rpy="0 0 0"/></joint>
+<link name="camera"><collision><geometry><box size="0.01 0.01 0.01"/></geometry></collision></link>
 {fingers}</robot>"#
     );
     let dir = std::env::temp_dir().join(format!("hands-draft-boxes-{}", std::process::id()));
