@@ -800,3 +800,51 @@ fn contacts_are_placed_where_the_rays_meet_the_cube() {
     assert_eq!(human::place(&mesh, 0.0, 0.1), None);
     assert_eq!(human::place(&mesh, 0.0, -0.05), None);
 }
+
+/// Fig. 6.14 with three objects: each object's name labels its own slot of the x axis,
+/// once and at the slot's middle, and its bar starts a tenth into that slot.
+#[test]
+fn each_object_labels_its_own_slot_of_fig_6_14() {
+    let objects = ["cube", "sphere", "torus"];
+    let cells: Vec<Cell> = objects
+        .iter()
+        .enumerate()
+        .map(|(i, o)| Cell {
+            object: (*o).into(),
+            kind: CellKind::ForceClosure { k: 3 },
+            counts: Counts { drawn: 1000, force_closure: 200 + 100 * i as u64, chunks: vec![0], ..Default::default() },
+            human: None,
+            human_type: None,
+            wall_seconds: 1.0,
+        })
+        .collect();
+    let dir = tmp("three-objects");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = StudyConfig {
+        objects: objects.iter().map(|o| o.to_string()).collect(),
+        contacts: vec![3],
+        ..StudyConfig::quick()
+    };
+    write_outputs(&dir, &config, &cells).unwrap();
+    let svg = std::fs::read_to_string(dir.join("fig6_14_force_closure.svg")).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let (left, right, _, _) = axis_lines(&svg);
+    let slot = (right - left) / 3.0;
+    let bars: Vec<f64> = svg_elements(&svg, "rect")
+        .iter()
+        .filter(|r| r["fill"] == "#1F77B4" && r["width"].parse::<f64>().unwrap() > 50.0)
+        .map(|r| r["x"].parse().unwrap())
+        .collect();
+    assert_eq!(bars.len(), 3, "{bars:?}");
+    for (i, name) in objects.iter().enumerate() {
+        let at: Vec<f64> = svg
+            .split("<text ")
+            .skip(1)
+            .filter(|t| t.contains(&format!(">\n{name}\n</text>")))
+            .map(|t| t.split("x=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap())
+            .collect();
+        let middle = left + (i as f64 + 0.5) * slot;
+        assert!(at.len() == 1 && (at[0] - middle).abs() <= 1.5, "{name} at {at:?}, not {middle}");
+        assert!((bars[i] - left - (i as f64 + 0.1) * slot).abs() <= 1.5, "{name}'s bar at {}", bars[i]);
+    }
+}
