@@ -386,6 +386,15 @@ fn points(text: &str) -> Vec<f64> {
     text.split([' ', ',']).filter(|t| !t.is_empty()).map(|t| t.parse().unwrap()).collect()
 }
 
+/// The `x` of every SVG text element that reads `text`.
+fn text_positions(svg: &str, text: &str) -> Vec<f64> {
+    svg.split("<text ")
+        .skip(1)
+        .filter(|t| t.contains(&format!(">\n{text}\n</text>")))
+        .map(|t| t.split("x=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap())
+        .collect()
+}
+
 /// A chart's frame read back from its SVG: the ends of its axis lines (the first long
 /// vertical and horizontal black strokes of width 1), as `(left, right, bottom, top)` in
 /// pixels.
@@ -464,12 +473,7 @@ fn check_figures(dir: &Path, ratios: [f64; 2], intervals: [(f64, f64); 2]) {
         assert!(found, "no interval {lo}–{hi} over the bar at {x0}–{x1}");
     }
     // The object's name labels its group of bars once, centred under it.
-    let labels: Vec<f64> = svg
-        .split("<text ")
-        .skip(1)
-        .filter(|t| t.contains(">\ncube\n</text>"))
-        .map(|t| t.split("x=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap())
-        .collect();
+    let labels = text_positions(&svg, "cube");
     assert!(labels.len() == 1 && labels[0] > b3.0 && labels[0] < b4.1, "{labels:?} under {b3:?} {b4:?}");
     // The layout: the object's slot is the x axis (0 to 1); its bars start a tenth in,
     // each 0.4 of it apart and 0.9 of that wide; the y axis is in percent and reaches
@@ -837,12 +841,7 @@ fn each_object_labels_its_own_slot_of_fig_6_14() {
         .collect();
     assert_eq!(bars.len(), 3, "{bars:?}");
     for (i, name) in objects.iter().enumerate() {
-        let at: Vec<f64> = svg
-            .split("<text ")
-            .skip(1)
-            .filter(|t| t.contains(&format!(">\n{name}\n</text>")))
-            .map(|t| t.split("x=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap())
-            .collect();
+        let at = text_positions(&svg, name);
         let middle = left + (i as f64 + 0.5) * slot;
         assert!(at.len() == 1 && (at[0] - middle).abs() <= 1.5, "{name} at {at:?}, not {middle}");
         assert!((bars[i] - left - (i as f64 + 0.1) * slot).abs() <= 1.5, "{name}'s bar at {}", bars[i]);
