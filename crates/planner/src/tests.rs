@@ -693,26 +693,18 @@ fn a_png_holds_the_render_and_a_zero_size_is_refused() {
     assert!(image.chunks(3).any(|p| p != [255, 255, 255]), "the triangle is drawn");
 }
 
-/// The twelve triangles of the box `[lo, hi]`, counter-clockwise from outside, or
-/// clockwise when `inward`.
+/// The box `[lo, hi]` as the renderer draws a box shape (counter-clockwise from outside,
+/// as `drawn_shapes_are_closed_outward_and_of_their_volume` checks), or clockwise when
+/// `inward`.
 fn cuboid(lo: [f64; 3], hi: [f64; 3], inward: bool) -> Vec<[nalgebra::Point3<f64>; 3]> {
-    let corner = |i: usize| {
-        nalgebra::Point3::new(
-            if i & 1 == 0 { lo[0] } else { hi[0] },
-            if i & 2 == 0 { lo[1] } else { hi[1] },
-            if i & 4 == 0 { lo[2] } else { hi[2] },
-        )
-    };
-    // Each face as four corners counter-clockwise seen from outside.
-    let faces = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
-    let mut out = Vec::new();
-    for f in faces {
-        let [a, b, c, d] = f.map(corner);
-        for t in [[a, b, c], [a, c, d]] {
-            out.push(if inward { [t[0], t[2], t[1]] } else { t });
-        }
-    }
-    out
+    let size = [0, 1, 2].map(|k| hi[k] - lo[k]);
+    let centre = nalgebra::Vector3::from([0, 1, 2].map(|k| (lo[k] + hi[k]) / 2.0));
+    render::geometry_triangles(&hand_kinematics::Geometry::Box { size })
+        .unwrap()
+        .into_iter()
+        .map(|t| t.map(|p| p + centre))
+        .map(|t| if inward { [t[0], t[2], t[1]] } else { t })
+        .collect()
 }
 
 /// The rasteriser against a ray caster written here. The scene has a box partly hidden
