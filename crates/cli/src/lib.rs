@@ -62,8 +62,9 @@ pub enum Error {
     /// A linearised GWS was asked for with a TWS that measures the exact one.
     #[error("--method {method} applies to --tws sphere and wrenches; --tws {tws} measures the exact GWS")]
     MethodNeedsSphere { method: &'static str, tws: &'static str },
-    /// The results could not be written.
-    #[error("cannot write the results: {0}")]
+    /// Standard output refused a write (other than a reader closing the pipe, which
+    /// `grasp` takes as having all it wanted).
+    #[error("cannot write to standard output: {0}")]
     Output(std::io::Error),
 }
 

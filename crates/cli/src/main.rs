@@ -280,6 +280,19 @@ fn say(text: std::fmt::Arguments) -> Result<(), cli::Error> {
     }
 }
 
+/// Writes a line to standard error. `eprintln!` would panic on a reader that closed
+/// the pipe (`grasp plan 2>&1 | head -1`); here a failed write is dropped, since a
+/// warning or an error message has nowhere else to go, and the run and its exit code
+/// are kept.
+fn tell(text: std::fmt::Arguments) {
+    let _ = writeln!(std::io::stderr().lock(), "{text}");
+}
+
+/// `eprintln!` through [`tell`].
+macro_rules! tell {
+    ($($arg:tt)*) => { tell(format_args!($($arg)*)) };
+}
+
 /// `print!` through [`say`].
 macro_rules! say {
     ($($arg:tt)*) => { say(format_args!($($arg)*)) };
@@ -351,7 +364,7 @@ fn plan(a: &PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
     config.validate()?;
     let setup = planner::Setup::load(&hand, &object, options)?;
     if let Some(w) = setup.size_warning() {
-        eprintln!("warning: {w}");
+        tell!("warning: {w}");
     }
     let built = std::time::Instant::now();
     let planner = setup.planner()?;
@@ -414,7 +427,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             let h = cli::LoadedHand::load(&path)?;
             let q = cli::parse_joints(&h.model, &joints)?;
             if !h.model.within_limits(&q, 1e-9)? {
-                eprintln!("warning: the joint values are outside the limits");
+                tell!("warning: the joint values are outside the limits");
             }
             let poses = h.model.forward(&q)?;
             let rows: Vec<(String, usize, nalgebra::Vector3<f64>)> = match &h.hand {
@@ -513,10 +526,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                     let gravity = matches!(tws, TwsArg::OwsGravity);
                     let ctx = cli::ObjectContext::load(path, &object_options(&o, gravity, file.reference))?;
                     if !ctx.report.is_closed_solid() {
-                        eprintln!(
-                            "warning: {path} is not a closed solid; r is its surface centroid ({:?})",
-                            ctx.report
-                        );
+                        tell!("warning: {path} is not a closed solid; r is its surface centroid ({:?})", ctx.report);
                     }
                     Some(ctx)
                 }
@@ -542,7 +552,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            tell!("error: {e}");
             ExitCode::from(2)
         }
     }

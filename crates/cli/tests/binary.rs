@@ -197,7 +197,8 @@ fn every_plan_option_reaches_the_planner() {
 
 /// A reader that closes the pipe before `grasp plan` or `grasp hand info` prints
 /// anything ends their printing quietly, and a plan still writes its file; another write
-/// error ends the run with a message.
+/// error ends the run with a message. A closed standard error loses only the warnings
+/// and the error message.
 #[test]
 fn a_closed_pipe_is_quiet_and_a_full_disk_is_an_error() {
     let bottle = root().join("objects/bottle.obj");
@@ -216,13 +217,24 @@ fn a_closed_pipe_is_quiet_and_a_full_disk_is_an_error() {
     }
     assert!(std::fs::read_to_string(&json).unwrap().contains("\"grasps\""));
     std::fs::remove_file(&json).unwrap();
+    // A closed standard error drops the warning, keeps the output and the exit code, and
+    // an error's exit code too.
+    for (joints, code, lines) in [("index_flexion=3", 0, 4), ("no_such_joint=1", 2, 0)] {
+        let args = ["hand", "fk", hand.to_str().unwrap(), "--joints", joints];
+        let mut child = grasp().args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+        drop(child.stderr.take());
+        let out = child.wait_with_output().unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(code), "{joints}: {text}");
+        assert_eq!(text.lines().count(), lines, "{joints}: {text}");
+    }
     // Any other write error is an error: Linux's /dev/full refuses every write.
     match std::fs::File::create("/dev/full") {
         Ok(full) => {
             let out = grasp().args(["hand", "info", hand.to_str().unwrap()]).stdout(full).output().unwrap();
             let err = String::from_utf8_lossy(&out.stderr);
             assert_eq!(out.status.code(), Some(2), "{err}");
-            assert!(err.contains("cannot write") && err.contains("No space left"), "{err}");
+            assert!(err.contains("cannot write to standard output: No space left"), "{err}");
         }
         Err(e) => println!("skipped the /dev/full check: {e}"),
     }
