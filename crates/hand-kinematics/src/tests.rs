@@ -532,3 +532,139 @@ fn a_sidecars_torsion_is_checked() {
     let soft = Hand::new(h.model.clone(), Sidecar { torsion: 0.004, ..sidecar }, ".".into()).unwrap();
     assert_eq!(soft.torsion, 0.004);
 }
+
+/// URDF geometry must have positive finite sizes up to [`MAX_LENGTH`] (that bound
+/// included), and a mesh's scale a positive finite ratio; a bad one is refused, naming
+/// the link, what is wrong and the value.
+#[test]
+fn link_geometry_is_checked_by_name_and_value() {
+    let link = |geometry: &str| {
+        format!(
+            r#"<robot name="r"><link name="pad"><collision><geometry>{geometry}</geometry></collision></link></robot>"#
+        )
+    };
+    for (geometry, what, value) in [
+        (r#"<sphere radius="0"/>"#, "radius", 0.0),
+        (r#"<sphere radius="-0.01"/>"#, "radius", -0.01),
+        (r#"<cylinder radius="0.01" length="0"/>"#, "length", 0.0),
+        (r#"<box size="0.01 -1 0.01"/>"#, "box size", -1.0),
+        (r#"<mesh filename="x.stl" scale="1 0 1"/>"#, "mesh scale", 0.0),
+        (r#"<mesh filename="x.stl" scale="1 -2 1"/>"#, "mesh scale", -2.0),
+    ] {
+        let e = bad(&link(geometry));
+        assert!(
+            matches!(&e, Error::BadGeometry { link, what: w, value: v } if link == "pad" && w == what && *v == value),
+            "{geometry}: {e}"
+        );
+    }
+    for geometry in
+        [r#"<sphere radius="NaN"/>"#, r#"<sphere radius="inf"/>"#, r#"<mesh filename="x.stl" scale="1 NaN 1"/>"#]
+    {
+        let e = bad(&link(geometry));
+        assert!(matches!(&e, Error::BadGeometry { link, .. } if link == "pad"), "{geometry}: {e}");
+    }
+    let big = format!("{MAX_LENGTH:e}");
+    let m = HandModel::from_urdf_str(&link(&format!(r#"<box size="{big} 1 1"/>"#)), Path::new(".")).unwrap();
+    assert_eq!(m.links()[0].collision[0].geometry, Geometry::Box { size: [MAX_LENGTH, 1.0, 1.0] });
+    let e = bad(&link(&format!(r#"<capsule radius="0.01" length="{:e}"/>"#, 2.0 * MAX_LENGTH)));
+    assert!(matches!(&e, Error::TooLong { what, .. } if what == r#"link "pad": length"#), "{e}");
+}
+
+/// A continuous joint has no limits whatever its `<limit>` says, and its random values
+/// spread over [−π, π); a fixed joint has none either, even with a `<limit>` that would be
+/// bad on a moving joint, and keeps a unit axis even when its file gives `0 0 0`.
+#[test]
+fn joint_kinds_take_their_own_limits_and_axes() {
+    let urdf = r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/><link name="d"/>
+      <joint name="spin" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 2"/><limit lower="0" upper="0" effort="1" velocity="1"/></joint>
+      <joint name="weld" type="fixed"><parent link="b"/><child link="c"/><axis xyz="0 0 0"/><limit lower="1" upper="-1" effort="1" velocity="1"/></joint>
+      <joint name="glue" type="fixed"><parent link="c"/><child link="d"/><axis xyz="0 3 0"/></joint></robot>"#;
+    let m = HandModel::from_urdf_str(urdf, Path::new(".")).unwrap();
+    let [spin, weld, glue] = [0, 1, 2].map(|i| &m.joints()[i]);
+    assert_eq!((spin.kind, spin.lower, spin.upper), (JointKind::Continuous, f64::NEG_INFINITY, f64::INFINITY));
+    assert_eq!(spin.axis.into_inner(), Vector3::z());
+    assert_eq!((weld.kind, weld.lower, weld.upper), (JointKind::Fixed, 0.0, 0.0));
+    assert_eq!(weld.axis.into_inner(), Vector3::x());
+    assert_eq!(glue.axis.into_inner(), Vector3::y());
+    assert_eq!(m.limits(), vec![(f64::NEG_INFINITY, f64::INFINITY)]);
+    assert!(m.within_limits(&[100.0], 0.0).unwrap());
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let draws: Vec<f64> = (0..2000).map(|_| m.random_configuration(&mut rng)[0]).collect();
+    let pi = std::f64::consts::PI;
+    assert!(draws.iter().all(|&x| (-pi..pi).contains(&x)), "{draws:?}");
+    let (lo, hi) = draws.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    assert!(lo < -0.99 * pi && hi > 0.99 * pi, "[{lo}, {hi}]");
+}
+
+/// The root is the link no joint has as child, wherever the file lists it; the leaves
+/// are the links no joint has as parent.
+#[test]
+fn the_root_and_the_leaves_come_from_the_joints() {
+    let urdf = r#"<robot name="r"><link name="tip1"/><link name="mid"/><link name="palm"/><link name="tip2"/>
+      <joint name="j1" type="fixed"><parent link="mid"/><child link="tip1"/></joint>
+      <joint name="j0" type="fixed"><parent link="palm"/><child link="mid"/></joint>
+      <joint name="j2" type="fixed"><parent link="palm"/><child link="tip2"/></joint></robot>"#;
+    let m = HandModel::from_urdf_str(urdf, Path::new(".")).unwrap();
+    let name = |l: usize| m.links()[l].name.as_str();
+    assert_eq!(name(m.root()), "palm");
+    assert_eq!(m.leaf_links().into_iter().map(name).collect::<Vec<_>>(), ["tip1", "tip2"]);
+}
+
+/// A mimic joint's value is `multiplier · q + offset`, through a chain of mimics too,
+/// in the joint values, the limits check and the forward kinematics.
+#[test]
+fn a_mimic_applies_its_multiplier_and_offset() {
+    let urdf = r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/><link name="d"/>
+      <joint name="drive" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="follow" type="prismatic"><parent link="b"/><child link="c"/><axis xyz="1 0 0"/><limit lower="0" upper="0.1" effort="1" velocity="1"/><mimic joint="drive" multiplier="0.02" offset="0.03"/></joint>
+      <joint name="next" type="prismatic"><parent link="c"/><child link="d"/><axis xyz="1 0 0"/><limit lower="0" upper="0.1" effort="1" velocity="1"/><mimic joint="follow" multiplier="-2" offset="0.1"/></joint></robot>"#;
+    let m = HandModel::from_urdf_str(urdf, Path::new(".")).unwrap();
+    let v = m.joint_values(&[0.5]).unwrap();
+    let follow = 0.02 * 0.5 + 0.03;
+    let next = -2.0 * follow + 0.1;
+    assert!((v[1] - follow).abs() < 1e-15 && (v[2] - next).abs() < 1e-15, "{v:?}");
+    // The drive turns the slides about z: d lies at follow + next along b's x axis.
+    let poses = m.forward(&[0.5]).unwrap();
+    let expected = (follow + next) * Vector3::new(0.5f64.cos(), 0.5f64.sin(), 0.0);
+    assert!((poses[3].translation.vector - expected).norm() < 1e-15, "{:?}", poses[3].translation);
+    // At q = 1 `follow` is 0.05 and `next` is 0: within limits; at q = −1, `follow` is
+    // 0.01 and `next` 0.08; at q = 1.5 (beyond the drive) not.
+    assert!(m.within_limits(&[1.0], 1e-12).unwrap() && m.within_limits(&[-1.0], 1e-12).unwrap());
+    assert!(!m.within_limits(&[1.5], 1e-12).unwrap());
+}
+
+/// The span is the largest fingertip distance over the configurations drawn: for the
+/// parallel jaw, whose pads are `2q` apart at slide `q`, twice the largest slide drawn
+/// from the same generator, and at most its 80 mm opening.
+#[test]
+fn the_span_is_the_widest_pair_of_tips_drawn() {
+    let h = hand("parallel_jaw");
+    let rng = ChaCha8Rng::seed_from_u64(9);
+    let span = h.span(&mut rng.clone(), 50);
+    let mut same = rng;
+    let widest = (0..50).map(|_| h.model.random_configuration(&mut same)[0]).fold(0.0, f64::max);
+    assert!((span - 2.0 * widest).abs() < 1e-15, "{span} against 2 × {widest}");
+    assert!(span > 0.07 && span <= 0.08, "{span}");
+    assert_eq!(h.span(&mut ChaCha8Rng::seed_from_u64(9), 0), 0.0);
+}
+
+/// A finger's `max_force` must be positive and finite; a sidecar writes `torsion` only
+/// when it is not 0, and reads back what it wrote.
+#[test]
+fn a_sidecar_checks_its_forces_and_writes_what_it_read() {
+    let h = hand("parallel_jaw");
+    let text = std::fs::read_to_string(hands_dir().join("parallel_jaw/hand.toml")).unwrap();
+    let sidecar: Sidecar = toml::from_str(&text).unwrap();
+    for bad in [0.0, -1.0, f64::INFINITY, f64::NAN] {
+        let mut s = sidecar.clone();
+        s.fingers[1].max_force = bad;
+        let e = Hand::new(h.model.clone(), s, ".".into()).unwrap_err();
+        assert!(e.to_string().contains(&format!("finger right max_force must be positive, got {bad}")), "{e}");
+    }
+    for torsion in [0.0, 0.002] {
+        let s = Sidecar { torsion, ..sidecar.clone() };
+        let written = toml::to_string(&s).unwrap();
+        assert_eq!(written.contains("torsion"), torsion != 0.0, "{written}");
+        assert_eq!(toml::from_str::<Sidecar>(&written).unwrap(), s);
+    }
+}
