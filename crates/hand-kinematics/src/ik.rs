@@ -740,6 +740,7 @@ impl HandConfigurator for IkSolver {
 #[cfg(test)]
 mod library_tests {
     use super::*;
+    use nalgebra::Unit;
 
     proptest::proptest! {
         /// The hand-written Cholesky solve and normal equations against nalgebra's LU and
@@ -767,6 +768,370 @@ mod library_tests {
     fn cholesky_refuses_an_indefinite_matrix() {
         let a = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
         assert!(cholesky_solve(a, &DVector::from_row_slice(&[1.0, 1.0])).is_none());
+        // Singular (a zero pivot) is refused too, not divided by.
+        let a = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 1.0, 1.0]);
+        assert!(cholesky_solve(a, &DVector::from_row_slice(&[1.0, 1.0])).is_none());
+    }
+
+    fn hand(name: &str) -> Hand {
+        Hand::load(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../hands").join(name)).unwrap()
+    }
+
+    fn random_rotation(rng: &mut ChaCha8Rng) -> UnitQuaternion<f64> {
+        use rand::RngExt;
+        UnitQuaternion::from_scaled_axis(Vector3::from_fn(|_, _| rng.random_range(-2.0..2.0)))
+    }
+
+    /// The sum of squared distances from `fit · from` to `to`.
+    fn misfit(fit: &Isometry3<f64>, from: &[Vector3<f64>], to: &[Vector3<f64>]) -> f64 {
+        from.iter().zip(to).map(|(a, b)| (fit * Point3::from(*a) - Point3::from(*b)).norm_squared()).sum()
+    }
+
+    /// The rigid fit recovers a rigid motion exactly, with or without a preferred
+    /// rotation; given a mirror image, it still returns a rotation, and no worse a fit than
+    /// any of 20,000 random rotations; and on points along a line it takes, of the
+    /// rotations that fit, the one nearest the preferred rotation.
+    #[test]
+    fn kabsch_fits_rigid_motions_and_never_reflects() {
+        use rand::RngExt;
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..20 {
+            let from: Vec<Vector3<f64>> =
+                (0..5).map(|_| Vector3::from_fn(|_, _| rng.random_range(-0.1..0.1))).collect();
+            let motion = Isometry3::from_parts(
+                Translation3::from(Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0))),
+                random_rotation(&mut rng),
+            );
+            let to: Vec<Vector3<f64>> = from.iter().map(|a| (motion * Point3::from(*a)).coords).collect();
+            for near in [None, Some(random_rotation(&mut rng))] {
+                let fit = kabsch(&from, &to, near.as_ref());
+                assert!(misfit(&fit, &from, &to) < 1e-24, "{fit} against {motion}");
+            }
+            // The mirror image: no rotation maps it, and the fit must not reflect.
+            let mirrored: Vec<Vector3<f64>> = to.iter().map(|b| Vector3::new(-b.x, b.y, b.z)).collect();
+            let fit = kabsch(&from, &mirrored, None);
+            assert!((fit.rotation.to_rotation_matrix().matrix().determinant() - 1.0).abs() < 1e-12);
+            let n = from.len() as f64;
+            let (cf, ct) = (from.iter().sum::<Vector3<f64>>() / n, mirrored.iter().sum::<Vector3<f64>>() / n);
+            let sampled = (0..20_000)
+                .map(|_| {
+                    let r = random_rotation(&mut rng);
+                    misfit(&Isometry3::from_parts(Translation3::from(ct - r * cf), r), &from, &mirrored)
+                })
+                .fold(f64::INFINITY, f64::min);
+            let best = misfit(&fit, &from, &mirrored);
+            assert!(best <= sampled * (1.0 + 1e-12), "{best} against {sampled}");
+        }
+        // Nearly on a line but determined (second singular value about 10⁻⁴ of the
+        // first, above KABSCH_FREE): no pull, the exact fit.
+        for _ in 0..20 {
+            let d = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
+            let side = d.cross(&Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0))).normalize();
+            let from: Vec<Vector3<f64>> = [(-0.05, 1.0), (0.0, -1.0), (0.02, 1.0), (0.06, -1.0)]
+                .iter()
+                .map(|&(t, e)| d * t + side * (5e-4 * e))
+                .collect();
+            let motion = Isometry3::from_parts(Translation3::new(0.2, -0.1, 0.3), random_rotation(&mut rng));
+            let to: Vec<Vector3<f64>> = from.iter().map(|a| (motion * Point3::from(*a)).coords).collect();
+            let fit = kabsch(&from, &to, Some(&random_rotation(&mut rng)));
+            // The pull would leave about (KABSCH_PULL · 0.08 m)² ≈ 6·10⁻⁹ m².
+            let off = misfit(&fit, &from, &to);
+            assert!(off < 1e-18, "{off} m²: {fit} against {motion}");
+        }
+        // Points on a line: the turn about it is free. The fit keeps the line, and the
+        // turn nearest the preferred rotation `r0`: with `R(θ)` the motion's rotation
+        // turned by θ about the line's image `a`, tr(R(θ) r0ᵀ) = α + β cos θ + γ sin θ is
+        // largest at θ = atan2(γ, β).
+        for _ in 0..20 {
+            let d = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
+            let from: Vec<Vector3<f64>> = [-0.05, 0.0, 0.02, 0.06].iter().map(|&t| d * t).collect();
+            let (rot, r0) = (random_rotation(&mut rng), random_rotation(&mut rng));
+            let shift = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let to: Vec<Vector3<f64>> = from.iter().map(|a| rot * a + shift).collect();
+            let fit = kabsch(&from, &to, Some(&r0));
+            // The pull moves the determined part by about KABSCH_PULL rad.
+            let c = from.iter().sum::<Vector3<f64>>() / 4.0;
+            let spread = from.iter().map(|a| (a - c).norm_squared()).sum::<f64>().sqrt();
+            let off = misfit(&fit, &from, &to).sqrt();
+            assert!(off < 3.0 * KABSCH_PULL * spread, "{off} m off, spread {spread} m");
+            let a = Unit::new_normalize(rot * d);
+            let turned = |theta: f64| UnitQuaternion::from_axis_angle(&a, theta) * rot;
+            let trace = |q: UnitQuaternion<f64>| {
+                (q.to_rotation_matrix().matrix() * r0.to_rotation_matrix().matrix().transpose()).trace()
+            };
+            let (c0, c1, c2) =
+                (trace(turned(0.0)), trace(turned(std::f64::consts::FRAC_PI_2)), trace(turned(std::f64::consts::PI)));
+            // α + β = c0, α − β = c2, α + γ = c1.
+            let (alpha, beta) = ((c0 + c2) / 2.0, (c0 - c2) / 2.0);
+            let best = turned((c1 - alpha).atan2(beta));
+            assert!(
+                fit.rotation.angle_to(&best) < 5e-3,
+                "{} rad from the nearest fitting turn",
+                fit.rotation.angle_to(&best)
+            );
+        }
+    }
+
+    /// The library's ranking against a brute force: every entry's mismatch recomputed from
+    /// its own forward kinematics, sorted, ties by index.
+    #[test]
+    fn the_library_ranks_every_entry_by_its_mismatch() {
+        use rand::RngExt;
+        for name in ["dlr_hand_ii", "barrett_bh8_like"] {
+            let hand = hand(name);
+            let solver = IkSolver::new(hand.clone(), IkConfig::default());
+            let library = &solver.library;
+            let mut rng = ChaCha8Rng::seed_from_u64(2);
+            let k = hand.fingers.len();
+            for (trial, assignment) in assignments(k, k).into_iter().step_by(5).take(4).enumerate() {
+                let q = hand.model.random_configuration(&mut rng);
+                let palm =
+                    Isometry3::new(Vector3::from_fn(|_, _| rng.random_range(-0.1..0.1)), Vector3::new(0.3, 1.0, -2.0));
+                let mut contacts = hand.pad_contacts(&q, &palm).unwrap();
+                // Fewer contacts than fingers on odd trials.
+                contacts.truncate(if trial % 2 == 1 { k - 1 } else { k });
+                let assignment = &assignment[..contacts.len()];
+                let targets = solver.targets(&contacts, assignment);
+                let mut brute: Vec<(f64, usize)> = library
+                    .q
+                    .iter()
+                    .enumerate()
+                    .map(|(e, q)| {
+                        let poses = hand.model.forward(q).unwrap();
+                        let tip = |f: usize| hand.fingers[f].tip_in_root(&poses);
+                        let dir =
+                            |f: usize| hand.fingers[f].direction().map(|d| poses[hand.fingers[f].link].rotation * d);
+                        let mut score = 0.0;
+                        for i in 0..targets.len() {
+                            for j in i + 1..targets.len() {
+                                let (f, g) = (assignment[i], assignment[j]);
+                                let want = (targets[i].point - targets[j].point).norm();
+                                score += ((tip(f) - tip(g)).norm() - want).powi(2);
+                                if let (Some(a), Some(b), Some(x), Some(y)) =
+                                    (targets[i].inward, targets[j].inward, dir(f), dir(g))
+                                {
+                                    score += LIBRARY_DIRECTION_LENGTH.powi(2) * (x.dot(&y) - a.dot(&b)).powi(2);
+                                }
+                            }
+                        }
+                        (score, e)
+                    })
+                    .collect();
+                brute.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                for count in [1, LIBRARY_STARTS, 50] {
+                    let best = library.best(&targets, assignment, count);
+                    assert_eq!(best.len(), count);
+                    for (got, want) in best.iter().zip(&brute) {
+                        assert_eq!(got.1, want.1, "{name}, {assignment:?}: {best:?}");
+                        assert!((got.0 - want.0).abs() <= 1e-12 * (1.0 + want.0), "{got:?} against {want:?}");
+                    }
+                }
+            }
+            // Equal scores keep the library's order: every entry scores 0 for one target.
+            let one = solver.targets(&hand.pad_contacts(&library.q[0], &Isometry3::identity()).unwrap()[..1], &[0]);
+            assert_eq!(library.best(&one, &[0], 3), vec![(0.0, 0), (0.0, 1), (0.0, 2)]);
+        }
+    }
+
+    /// Every ordered choice of `k` distinct fingers out of `n`, once each: `n!/(n−k)!`.
+    #[test]
+    fn assignments_are_the_ordered_choices_of_distinct_fingers() {
+        for n in 1..=5usize {
+            for k in 0..=n {
+                let got = assignments(n, k);
+                let mut brute: Vec<Vec<usize>> = vec![vec![]];
+                for _ in 0..k {
+                    brute =
+                        brute.into_iter().flat_map(|c| (0..n).map(move |f| [c.clone(), vec![f]].concat())).collect();
+                }
+                brute.retain(|c| (0..c.len()).all(|i| !c[..i].contains(&c[i])));
+                assert_eq!(got, brute, "n = {n}, k = {k}");
+                assert_eq!(got.len(), (n - k + 1..=n).product::<usize>());
+            }
+        }
+    }
+
+    /// What every accepted configuration must satisfy, recomputed from the forward
+    /// kinematics and the sidecar's tips: joints within limits, distinct fingers, each tip
+    /// point within `reach` of its contact's target (the point `r` out along the normal for
+    /// a sphere or rounded tip), or with `plane` only off its tangent plane by that much,
+    /// and each tip's direction within its cone of the inward normal.
+    fn check_by_fk(hand: &Hand, contacts: &[Contact], c: &HandConfiguration, reach: f64, plane: bool, pad: f64) {
+        assert!(hand.model.within_limits(&c.joints, 1e-9).unwrap(), "{:?}", c.joints);
+        assert_eq!(c.assignment.len(), contacts.len());
+        assert!((0..c.assignment.len()).all(|i| !c.assignment[..i].contains(&c.assignment[i])), "{:?}", c.assignment);
+        let poses = hand.model.forward(&c.joints).unwrap();
+        for (contact, &f) in contacts.iter().zip(&c.assignment) {
+            let finger = &hand.fingers[f];
+            let tip = c.object_from_palm * (poses[finger.link] * Point3::from(finger.tip_point()));
+            let n = contact.normal().into_inner();
+            let off = tip - (contact.point() + n * finger.tip_offset());
+            let miss = if plane { n.dot(&off).abs() } else { off.norm() };
+            assert!(miss <= reach, "finger {f}: {miss} m off");
+            if let Some(d) = finger.direction() {
+                let facing = c.object_from_palm.rotation * (poses[finger.link].rotation * d);
+                let angle = facing.dot(&-n).clamp(-1.0, 1.0).acos();
+                assert!(angle <= finger.cone(pad) + 1e-12, "finger {f}: {angle} rad off the inward normal");
+            }
+        }
+    }
+
+    /// Every configuration the solver accepts meets its tolerances when checked from the
+    /// forward kinematics, on contacts the hands can make (so that most are accepted), by
+    /// `configure`, `configure_near`, `solve_assigned` and `slide`.
+    #[test]
+    fn every_accepted_configuration_meets_the_tolerances() {
+        use rand::RngExt;
+        for name in ["parallel_jaw", "barrett_bh8_like", "dlr_hand_ii"] {
+            let hand = hand(name);
+            let config = IkConfig::default();
+            let solver = IkSolver::new(hand.clone(), config);
+            let (reach, pad) = (config.position_tolerance, config.normal_tolerance);
+            let mut rng = ChaCha8Rng::seed_from_u64(13);
+            let mut accepted = 0;
+            for _ in 0..20 {
+                let q = hand.model.random_configuration(&mut rng);
+                let palm = Isometry3::new(
+                    Vector3::from_fn(|_, _| rng.random_range(-0.1..0.1)),
+                    Vector3::from_fn(|_, _| rng.random_range(-3.0..3.0)),
+                );
+                let contacts = hand.pad_contacts(&q, &palm).unwrap();
+                let grasp = Grasp::new(contacts.clone()).unwrap();
+                let all: Vec<usize> = (0..hand.fingers.len()).collect();
+                let found = [solver.configure(&grasp), solver.solve_assigned(&contacts, &all)];
+                for c in found.iter().flatten() {
+                    check_by_fk(&hand, &contacts, c, reach, false, pad);
+                    accepted += 1;
+                    let near = solver.configure_near(&grasp, c).unwrap();
+                    check_by_fk(&hand, &contacts, &near, reach, false, pad);
+                    // Turned contact normals: the slide may move the tips along the planes.
+                    let tilt = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.1, 0.0));
+                    let tilted: Vec<Contact> = contacts
+                        .iter()
+                        .map(|k| {
+                            Contact::new(k.point().coords.into(), (tilt * k.normal().into_inner()).into()).unwrap()
+                        })
+                        .collect();
+                    if let Some(s) = solver.slide(&tilted, c) {
+                        check_by_fk(&hand, &tilted, &s, reach, true, pad);
+                    }
+                }
+            }
+            assert!(accepted >= 30, "{name}: {accepted} of 40 accepted");
+        }
+    }
+
+    /// A hint that does not fit the hand or the grasp is refused by `slide` and ignored by
+    /// `configure_near`, never indexed; one contact, or more than the fingers, is a finger
+    /// count rejection.
+    #[test]
+    fn hints_that_do_not_fit_are_not_used() {
+        let hand = hand("dlr_hand_ii");
+        let solver = IkSolver::new(hand.clone(), IkConfig::default());
+        let q = vec![0.3; hand.model.n_dofs()];
+        let contacts = hand.pad_contacts(&q, &Isometry3::identity()).unwrap();
+        let grasp = Grasp::new(contacts.clone()).unwrap();
+        let good = solver.configure(&grasp).unwrap();
+        let bad_hints = [
+            HandConfiguration { assignment: vec![0, 1, 2, 4], ..good.clone() },
+            HandConfiguration { assignment: vec![0, 1, 2], ..good.clone() },
+            HandConfiguration { joints: vec![0.3; hand.model.n_dofs() + 1], ..good.clone() },
+        ];
+        for hint in &bad_hints {
+            assert!(solver.slide(&contacts, hint).is_none(), "{hint:?}");
+            assert_eq!(solver.configure_near(&grasp, hint), solver.configure(&grasp), "{hint:?}");
+        }
+        for n in [1, 5] {
+            let few = Grasp::new((0..n).map(|i| contacts[i % 4]).collect()).unwrap();
+            assert_eq!(solver.configure(&few), Err(Rejection::FingerCount { contacts: n, fingers: 4 }));
+        }
+    }
+
+    /// The gripper constraints bound the contacts' distances, their ends included: the
+    /// DLR Hand II's 15 mm and 200 mm are allowed, 10 mm is not, and the rejection says so.
+    #[test]
+    fn the_gripper_constraints_include_their_ends() {
+        let solver = IkSolver::new(hand("dlr_hand_ii"), IkConfig::default());
+        let two = |d: f64| {
+            Grasp::new(vec![
+                Contact::new([0.0, 0.0, 0.0], [-1.0, 0.0, 0.0]).unwrap(),
+                Contact::new([d, 0.0, 0.0], [1.0, 0.0, 0.0]).unwrap(),
+            ])
+            .unwrap()
+        };
+        let e = solver.configure(&two(0.01)).unwrap_err();
+        assert_eq!(e, Rejection::Constraint { detail: "contacts 10.0 mm apart, allowed 15.0–200.0 mm".into() });
+        for d in [0.015, 0.2, 0.25] {
+            let r = solver.configure(&two(d));
+            assert_eq!(matches!(r, Err(Rejection::Constraint { .. })), d > 0.2, "{d}: {r:?}");
+        }
+    }
+
+    /// An unreachable grasp's rejection reports the smallest residual of its restarts,
+    /// replayed here one by one.
+    #[test]
+    fn a_rejection_reports_the_best_restart() {
+        let hand = hand("dlr_hand_ii");
+        let config = IkConfig { restarts: 24, ..IkConfig::default() };
+        let solver = IkSolver::new(hand.clone(), config);
+        // Four contacts on a sphere of 17 cm diameter, pads facing in: beyond the hand.
+        let s = 0.085 / 3f64.sqrt();
+        let dirs = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]];
+        let contacts: Vec<Contact> = dirs.iter().map(|d| Contact::new(d.map(|x| x * s), *d).unwrap()).collect();
+        let assignment = [0, 1, 2, 3];
+        let Err(Rejection::Unreachable { position_residual, .. }) = solver.solve_assigned(&contacts, &assignment)
+        else {
+            panic!("reached")
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+        let (_, mut starts) = solver.library_starts(&contacts, &assignment);
+        starts.reverse();
+        let residuals: Vec<f64> = (0..config.restarts)
+            .filter_map(|restart| {
+                let q0 = starts.pop().unwrap_or_else(|| random_q(&hand, &mut rng));
+                solver
+                    .solve_from(&contacts, &assignment, q0, restart >= HASTY_RESTARTS)
+                    .map(|(c, _)| c.position_residual)
+            })
+            .collect();
+        let best = residuals.iter().copied().fold(f64::INFINITY, f64::min);
+        assert_eq!(position_residual, best, "{residuals:?}");
+        assert!(residuals.iter().any(|&r| r > best), "every restart alike: {residuals:?}");
+    }
+
+    /// An unreachable grasp's rejection gives the best restart's residual and says whether
+    /// the contacts are beyond the hand's span: for the jaw (80 mm at most), pads facing
+    /// each other 90 mm apart leave each 5 mm short at best; 40 mm apart but facing the
+    /// same way they are within the span, and still unreachable.
+    #[test]
+    fn an_unreachable_grasp_says_how_far_and_why() {
+        let hand = hand("parallel_jaw");
+        let solver = IkSolver::new(hand.clone(), IkConfig::default());
+        let span = hand.span(&mut ChaCha8Rng::seed_from_u64(IkConfig::default().seed), SPAN_SAMPLES);
+        assert_eq!(solver.span(), span);
+        assert!(span > 0.079 && span <= 0.08, "{span}");
+        let pair = |y: f64, n: [f64; 2]| {
+            vec![
+                Contact::new([0.0, y, 0.05], [0.0, n[0], 0.0]).unwrap(),
+                Contact::new([0.0, -y, 0.05], [0.0, n[1], 0.0]).unwrap(),
+            ]
+        };
+        match solver.solve_assigned(&pair(0.045, [1.0, -1.0]), &[0, 1]) {
+            Err(Rejection::Unreachable { position_residual, detail }) => {
+                assert!((position_residual - 0.005).abs() < 1e-4, "{position_residual}");
+                assert_eq!(detail, format!("contacts 9.0 cm apart, hand span {:.1} cm", span * 100.0));
+            }
+            other => panic!("{other:?}"),
+        }
+        match solver.solve_assigned(&pair(0.02, [1.0, 1.0]), &[0, 1]) {
+            Err(Rejection::Unreachable { detail, .. }) => {
+                assert_eq!(
+                    detail,
+                    format!("contacts 4.0 cm apart, within the hand span of {:.1} cm, but no pose found", span * 100.0)
+                );
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]
