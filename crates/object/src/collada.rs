@@ -2,8 +2,8 @@
 //! visual scene's node transforms and scaled by `<unit meter>`.
 //!
 //! It reads what URDF hand meshes use: `<float_array>` positions referenced through
-//! `<vertices>`, and `<triangles>`, `<polylist>` or `<polygons>` index lists with any
-//! number of interleaved inputs. Node `<matrix>`, `<translate>`, `<rotate>` and
+//! `<vertices>`, and `<triangles>`, `<polylist>` (sized by `<vcount>`) or `<polygons>`
+//! (one polygon per `<p>`) index lists with any number of interleaved inputs. Node `<matrix>`, `<translate>`, `<rotate>` and
 //! `<scale>` are applied. `<up_axis>` is not: URDF tools take COLLADA coordinates as
 //! written in the link frame (the hand meshes in `../shared/data` are `Y_UP`-tagged
 //! MeshLab exports whose coordinates are already in the link frame).
@@ -21,6 +21,9 @@ struct Primitive {
     vcount: Vec<usize>,
     p: Vec<usize>,
     is_triangles: bool,
+    /// `<polygons>`: one polygon per `<p>`, whose lengths (in numbers) are these.
+    is_polygons: bool,
+    p_lengths: Vec<usize>,
 }
 
 #[derive(Default)]
@@ -100,7 +103,11 @@ fn parse(text: &str) -> Result<Mesh, String> {
                         }
                     }
                     "triangles" | "polylist" | "polygons" => {
-                        primitive = Some(Primitive { is_triangles: name == "triangles", ..Default::default() });
+                        primitive = Some(Primitive {
+                            is_triangles: name == "triangles",
+                            is_polygons: name == "polygons",
+                            ..Default::default()
+                        });
                     }
                     "vcount" | "p" if primitive.is_some() => text_target = Some(name.clone()),
                     "node" if !empty => node_stack.push(node_stack.last().copied().unwrap_or_else(Matrix4::identity)),
@@ -146,7 +153,14 @@ fn parse(text: &str) -> Result<Mesh, String> {
             Event::End(e) => {
                 let name = String::from_utf8_lossy(e.local_name().as_ref()).into_owned();
                 match name.as_str() {
-                    "float_array" | "p" | "vcount" | "matrix" | "translate" | "rotate" | "scale" => text_target = None,
+                    "float_array" | "vcount" | "matrix" | "translate" | "rotate" | "scale" => text_target = None,
+                    "p" => {
+                        text_target = None;
+                        if let Some(p) = primitive.as_mut() {
+                            let before: usize = p.p_lengths.iter().sum();
+                            p.p_lengths.push(p.p.len() - before);
+                        }
+                    }
                     "vertices" => vertices_id = None,
                     "triangles" | "polylist" | "polygons" => {
                         if let (Some(p), Some(g)) = (primitive.take(), &geometry) {
@@ -188,8 +202,13 @@ fn parse(text: &str) -> Result<Mesh, String> {
             if let Some(&bad) = corners.iter().find(|&&i| i >= n_positions) {
                 return Err(format!("vertex index {bad} out of range for {n_positions} positions"));
             }
-            let counts: Vec<usize> =
-                if p.is_triangles || p.vcount.is_empty() { vec![3; corners.len() / 3] } else { p.vcount.clone() };
+            let counts: Vec<usize> = if p.is_polygons {
+                p.p_lengths.iter().map(|&l| l / stride).collect()
+            } else if p.is_triangles || p.vcount.is_empty() {
+                vec![3; corners.len() / 3]
+            } else {
+                p.vcount.clone()
+            };
             let mut at = 0;
             for n in counts {
                 if at + n > corners.len() {

@@ -274,6 +274,124 @@ proptest! {
     }
 }
 
+/// A tetrahedron in ASCII PLY with coordinates of type `coord` and an index list of
+/// type `list`: corners at the origin and 2 along each axis.
+fn ply_tetrahedron(coord: &str, list: &str) -> String {
+    let mut text = format!(
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty {coord} x\nproperty {coord} y\nproperty {coord} z\nelement face 4\nproperty list uchar {list} vertex_indices\nend_header\n"
+    );
+    text += "0 0 0\n2 0 0\n0 2 0\n0 0 2\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+    text
+}
+
+/// PLY vertex coordinates of every scalar type and index lists of every integer type
+/// read as the same tetrahedron (volume 8/6), from a reader and from a `.ply` file; a
+/// face of two vertices, or a negative index, is refused by number.
+#[test]
+fn ply_reads_every_scalar_and_list_type() {
+    for coord in ["char", "uchar", "short", "ushort", "int", "uint", "float", "double"] {
+        for list in ["char", "uchar", "short", "ushort", "int", "uint"] {
+            let text = ply_tetrahedron(coord, list);
+            let mut m = Mesh::from_ply_reader(&mut text.as_bytes()).unwrap_or_else(|e| panic!("{coord} {list}: {e}"));
+            assert_eq!((m.vertices().len(), m.triangles().len()), (4, 4), "{coord} {list}");
+            m.orient().unwrap();
+            assert!((m.mass_properties().volume.unwrap() - 8.0 / 6.0).abs() < 1e-12, "{coord} {list}");
+        }
+    }
+    let dir = std::env::temp_dir().join(format!("object-ply-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("tetra.PLY");
+    std::fs::write(&path, ply_tetrahedron("double", "int")).unwrap();
+    let m = Mesh::load(&path, LoadOptions { scale: 0.5 }).unwrap();
+    assert_eq!(m.bounding_box().1, Point3::new(1.0, 1.0, 1.0));
+    std::fs::remove_dir_all(&dir).ok();
+    let two = ply_tetrahedron("float", "int").replace("3 0 2 1\n", "2 0 2\n");
+    let e = Mesh::from_ply_reader(&mut two.as_bytes()).unwrap_err().to_string();
+    assert!(e.contains("face 0 has 2 vertices"), "{e}");
+    let negative = ply_tetrahedron("float", "int").replace("3 0 1 3\n", "3 0 -1 3\n");
+    let e = Mesh::from_ply_reader(&mut negative.as_bytes()).unwrap_err().to_string();
+    assert!(e.contains("face 1 has index -1"), "{e}");
+}
+
+/// The objects and groups of an OBJ file are one mesh, each object's faces on its own
+/// vertices.
+#[test]
+fn obj_objects_keep_their_own_vertices() {
+    let tetra = |x: f64| format!("v {x} 0 0\nv {} 0 0\nv {x} 1 0\nv {x} 0 1\n", x + 1.0);
+    let faces = "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+    let relative = "f -4 -2 -3\nf -4 -3 -1\nf -4 -1 -2\nf -3 -2 -1\n";
+    let text = format!("o a\n{}{faces}o b\n{}{relative}g c\n{}{relative}", tetra(0.0), tetra(5.0), tetra(10.0));
+    let mut m = Mesh::from_obj_str(&text).unwrap();
+    assert_eq!((m.vertices().len(), m.triangles().len()), (12, 12));
+    // Each triangle's corners lie in one tetrahedron.
+    for t in 0..12 {
+        let xs = m.corners(t).map(|p| (p.x / 5.0).floor());
+        assert!(xs[0] == xs[1] && xs[1] == xs[2], "{:?}", m.corners(t));
+    }
+    m.orient().unwrap();
+    assert!((m.mass_properties().volume.unwrap() - 3.0 / 6.0).abs() < 1e-12);
+}
+
+/// A vertex coordinate of exactly `MAX_COORDINATE` and an extent of exactly `MIN_EXTENT`
+/// are allowed, and the extent is the box's diagonal wherever the mesh lies: a triangle
+/// 10⁻¹⁰ m across 1 km out is refused.
+#[test]
+fn size_limits_include_their_ends() {
+    let triangle =
+        |a: [f64; 3], b: [f64; 3], c: [f64; 3]| Mesh::new(vec![a.into(), b.into(), c.into()], vec![[0, 1, 2]]);
+    assert!(triangle([MAX_COORDINATE, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]).is_ok());
+    let over = MAX_COORDINATE * (1.0 + f64::EPSILON);
+    assert!(matches!(
+        triangle([0.0, -over, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]),
+        Err(Error::Coordinate { index: 0, value }) if value == -over
+    ));
+    assert!(triangle([0.0; 3], [MIN_EXTENT, 0.0, 0.0], [0.0; 3]).is_ok());
+    let e = triangle([1e3, 0.0, 0.0], [1e3 + 1e-10, 0.0, 0.0], [1e3, 1e-10, 0.0]).unwrap_err();
+    assert!(matches!(e, Error::Extent { extent } if extent < 2e-10), "{e}");
+}
+
+/// Welding merges +0.0 and −0.0 in every coordinate.
+#[test]
+fn welding_merges_signed_zeros() {
+    for k in 0..3 {
+        let mut negative = [0.0; 3];
+        negative[k] = -0.0;
+        let m = Mesh::new(
+            vec![[0.0; 3].into(), negative.into(), [1.0, 0.0, 0.0].into(), [0.0, 1.0, 0.0].into()],
+            vec![[0, 2, 3], [1, 3, 2]],
+        )
+        .unwrap()
+        .welded();
+        assert_eq!(m.vertices().len(), 3, "axis {k}");
+        assert_eq!(m.triangles()[0][0], m.triangles()[1][0]);
+    }
+}
+
+/// Samples lie in their triangles, uniformly: on one triangle, every barycentric
+/// coordinate is in [0, 1], their mean is the centroid's, and the corner triangle of
+/// half the size (a quarter of the area) gets a quarter of the samples.
+#[test]
+fn samples_lie_in_their_triangle_uniformly() {
+    let m = Mesh::new(vec![[0.0, 0.0, 0.0].into(), [2.0, 0.0, 0.0].into(), [0.0, 1.0, 0.0].into()], vec![[0, 1, 2]])
+        .unwrap();
+    let sampler = SurfaceSampler::new(&m).unwrap();
+    let n = 40_000;
+    let samples = sampler.samples(&m, n, &mut ChaCha8Rng::seed_from_u64(8));
+    let (mut mean, mut corner) = (Vector3::zeros(), 0);
+    for s in &samples {
+        let (u, v) = (s.point.x / 2.0, s.point.y);
+        let w = 1.0 - u - v;
+        assert!(s.point.z == 0.0 && [u, v, w].iter().all(|&x| (-1e-12..=1.0 + 1e-12).contains(&x)), "{:?}", s.point);
+        mean += Vector3::new(u, v, w);
+        corner += (w >= 0.5) as usize;
+    }
+    mean /= n as f64;
+    // σ of a mean of 40,000 coordinates with variance 1/18: about 0.0012.
+    assert!((mean - Vector3::repeat(1.0 / 3.0)).norm() < 0.006, "{mean}");
+    // σ of the count: about 87.
+    assert!((corner as f64 - n as f64 / 4.0).abs() < 400.0, "{corner}");
+}
+
 mod collada {
     use crate::{LoadOptions, Mesh, from_dae_str};
 
@@ -289,6 +407,118 @@ mod collada {
   <library_visual_scenes><visual_scene id="s"><node id="n1"><translate>1000 0 0</translate>
     <instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
 </COLLADA>"##;
+
+    /// A COLLADA document: one triangle geometry `t` (corners (0,0,0), (1,0,0), (0,1,0),
+    /// its VERTEX input second of two) and the given visual scene.
+    fn scene(unit: &str, nodes: &str) -> String {
+        format!(
+            r##"<?xml version="1.0"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit meter="{unit}"/></asset>
+  <library_geometries><geometry id="t"><mesh>
+    <source id="pos"><float_array id="pos-array" count="9">0 0 0 1 0 0 0 1 0</float_array></source>
+    <vertices id="verts"><input semantic="POSITION" source="#pos"/></vertices>
+    <triangles count="1"><input semantic="NORMAL" source="#n" offset="0"/><input semantic="VERTEX" source="#verts" offset="1"/>
+      <p>7 0 7 1 7 2</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s">{nodes}</visual_scene></library_visual_scenes>
+</COLLADA>"##
+        )
+    }
+
+    /// Each triangle's corners, in order, rounded to 10⁻⁹.
+    fn corners(m: &Mesh) -> Vec<[[f64; 3]; 3]> {
+        let round = |x: f64| (x * 1e9).round() / 1e9 + 0.0;
+        (0..m.triangles().len()).map(|t| m.corners(t).map(|p| [p.x, p.y, p.z].map(round))).collect()
+    }
+
+    /// Node transforms compose in document order (`T · R · S · p`), `<matrix>` is row
+    /// major, sibling nodes do not inherit each other's transforms, and an empty node
+    /// pushes nothing.
+    #[test]
+    fn node_transforms_compose_and_end_with_their_node() {
+        let nodes = r##"
+          <node id="a"><translate>1 2 3</translate><rotate>0 0 1 90</rotate><scale>2 3 4</scale><instance_geometry url="#t"/></node>
+          <node id="b"><matrix>1 0 0 5 0 1 0 0 0 0 1 0 0 0 0 1</matrix><instance_geometry url="#t"/></node>
+          <node id="c"><translate>0 0 7</translate><node id="e"/><instance_geometry url="#t"/></node>
+          <node id="d"><instance_geometry url="#t"/></node>"##;
+        let m = from_dae_str(&scene("1", nodes)).unwrap();
+        assert_eq!(
+            corners(&m),
+            vec![
+                [[1.0, 2.0, 3.0], [1.0, 4.0, 3.0], [-2.0, 2.0, 3.0]],
+                [[5.0, 0.0, 0.0], [6.0, 0.0, 0.0], [5.0, 1.0, 0.0]],
+                [[0.0, 0.0, 7.0], [1.0, 0.0, 7.0], [0.0, 1.0, 7.0]],
+                [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            ]
+        );
+        // Units scale the placed points.
+        let m = from_dae_str(&scene(
+            "0.01",
+            r##"<node><translate>100 0 0</translate><instance_geometry url="#t"/></node>"##,
+        ))
+        .unwrap();
+        assert_eq!(corners(&m), vec![[[1.0, 0.0, 0.0], [1.01, 0.0, 0.0], [1.0, 0.01, 0.0]]]);
+    }
+
+    /// A bad unit, a transform with the wrong count of numbers or a zero rotation axis,
+    /// and a `<vcount>` asking for more corners than `<p>` has, are refused by name.
+    #[test]
+    fn bad_units_transforms_and_counts_are_refused() {
+        let placed = |transform: &str| format!(r##"<node>{transform}<instance_geometry url="#t"/></node>"##);
+        for (unit, what) in
+            [("0", "must be positive, got 0"), ("-1", "must be positive, got -1"), ("x", "bad <unit meter=\"x\">")]
+        {
+            let e = from_dae_str(&scene(unit, &placed(""))).unwrap_err().to_string();
+            assert!(e.contains(what), "{unit}: {e}");
+        }
+        for (transform, what) in [
+            ("<rotate>0 0 0 90</rotate>", "<rotate> has a zero axis"),
+            ("<rotate>0 0 1</rotate>", "<rotate> needs 4 numbers, got 3"),
+            ("<matrix>1 0 0 0</matrix>", "<matrix> needs 16 numbers, got 4"),
+            ("<scale>1 2</scale>", "<scale> needs 3 numbers, got 2"),
+            ("<translate>1 2 3 4</translate>", "<translate> needs 3 numbers, got 4"),
+        ] {
+            let e = from_dae_str(&scene("1", &placed(transform))).unwrap_err().to_string();
+            assert!(e.contains(what), "{transform}: {e}");
+        }
+        let e =
+            from_dae_str(&POLYGONS.replace("<vcount>4 3</vcount>", "<vcount>4 4</vcount>")).unwrap_err().to_string();
+        assert!(e.contains("<vcount> asks for 8 corners, <p> has 7"), "{e}");
+    }
+
+    /// A square and a triangle beside it (area 1.5), as a `<polylist>` sized by
+    /// `<vcount>` and as `<polygons>` with one `<p>` each.
+    const POLYGONS: &str = r##"<?xml version="1.0"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <library_geometries>
+  <geometry id="list"><mesh>
+    <source id="pos"><float_array id="pos-array" count="15">0 0 0 1 0 0 1 1 0 0 1 0 2 0 0</float_array></source>
+    <vertices id="verts"><input semantic="POSITION" source="#pos"/></vertices>
+    <polylist count="2"><input semantic="VERTEX" source="#verts" offset="0"/><vcount>4 3</vcount><p>0 1 2 3 1 4 2</p></polylist>
+  </mesh></geometry>
+  <geometry id="polygons"><mesh>
+    <source id="pos2"><float_array id="pos2-array" count="15">0 0 5 1 0 5 1 1 5 0 1 5 2 0 5</float_array></source>
+    <vertices id="verts2"><input semantic="POSITION" source="#pos2"/></vertices>
+    <polygons count="2"><input semantic="VERTEX" source="#verts2" offset="0"/><input semantic="NORMAL" source="#n" offset="1"/>
+      <p>0 9 1 9 2 9 3 9</p><p>1 9 4 9 2 9</p></polygons>
+  </mesh></geometry>
+  </library_geometries>
+</COLLADA>"##;
+
+    #[test]
+    fn polylists_and_polygons_are_fanned_polygon_by_polygon() {
+        let m = from_dae_str(POLYGONS).unwrap();
+        let square = |z: f64| {
+            vec![
+                [[0.0, 0.0, z], [1.0, 0.0, z], [1.0, 1.0, z]],
+                [[0.0, 0.0, z], [1.0, 1.0, z], [0.0, 1.0, z]],
+                [[1.0, 0.0, z], [2.0, 0.0, z], [1.0, 1.0, z]],
+            ]
+        };
+        assert_eq!(corners(&m), [square(0.0), square(5.0)].concat());
+        assert!((m.area() - 3.0).abs() < 1e-12);
+    }
 
     #[test]
     fn polylist_with_interleaved_inputs_units_and_node_transform() {
