@@ -190,15 +190,76 @@ fn winding_is_reported_and_fixed() {
     let r = cube.report();
     assert!(r.inconsistent_edges > 0 && r.is_watertight() && !r.is_closed_solid());
     assert_eq!(cube.mass_properties().method, MassMethod::SurfaceFallback);
-    assert!(cube.orient().is_some());
+    assert_eq!(cube.orient(), Some(2));
     assert!(cube.report().is_closed_solid());
     assert!((cube.mass_properties().volume.unwrap() - good).abs() < 1e-15);
     // Inside out as a whole.
     for t in 0..12 {
         cube.flip(t);
     }
-    assert!(cube.orient().is_some());
+    assert_eq!(cube.orient(), Some(12));
     assert!((cube.mass_properties().volume.unwrap() - good).abs() < 1e-15);
+    assert_eq!(cube.orient(), Some(0));
+}
+
+/// A Möbius strip has no consistent winding: `orient` says so and leaves the mesh as it
+/// was.
+#[test]
+fn a_moebius_strip_cannot_be_oriented() {
+    // A band of 12 quads whose ends join with a half twist.
+    let n = 12;
+    let mut vertices = Vec::new();
+    for i in 0..n {
+        let t = std::f64::consts::TAU * i as f64 / n as f64;
+        for s in [-0.2, 0.2] {
+            let (c, w) = ((t / 2.0).cos() * s, (t / 2.0).sin() * s);
+            vertices.push(Point3::new((1.0 + c) * t.cos(), (1.0 + c) * t.sin(), w));
+        }
+    }
+    let mut triangles = Vec::new();
+    for i in 0..n as u32 {
+        let (a, b) = (2 * i, 2 * i + 1);
+        // The last quad joins the first pair the other way round.
+        let (c, d) = if i + 1 == n as u32 { (1, 0) } else { (2 * i + 2, 2 * i + 3) };
+        triangles.extend([[a, c, b], [b, c, d]]);
+    }
+    let mut strip = Mesh::new(vertices, triangles).unwrap();
+    let before = strip.clone();
+    assert_eq!(strip.orient(), None);
+    assert_eq!(strip, before);
+    let r = strip.report();
+    assert_eq!((r.boundary_edges, r.non_manifold_edges, r.components), (2 * n, 0, 1), "{r:?}");
+}
+
+/// The report counts an edge of three triangles as non-manifold, and a sliver as
+/// degenerate when its area is at most `DEGENERATE_AREA` times the squared diagonal of
+/// the bounding box, whatever its indices: relative to the mesh's size, on a cube 100 m
+/// across.
+#[test]
+fn the_report_counts_fins_and_slivers() {
+    let big = primitives::cube().mesh.scaled(100.0 / 0.06);
+    let mut text = big.to_obj_string("");
+    // Three triangles on the segment from vertex 1 to vertex 2: a fin to the centre and
+    // two slivers.
+    let (a, b) = (big.vertices()[0], big.vertices()[1]);
+    let (lo, hi) = big.bounding_box();
+    let diag2 = (hi - lo).norm_squared();
+    let at = |p: Point3<f64>| format!("v {:.17e} {:.17e} {:.17e}\n", p.x, p.y, p.z);
+    let mid = a + (b - a) * 0.5;
+    let side = (b - a).cross(&Vector3::new(0.3, 0.5, 0.7)).normalize();
+    // Areas ½·|b − a|·h of 0.5 and 2 times the threshold.
+    let h = |k: f64| 2.0 * k * DEGENERATE_AREA * diag2 / (b - a).norm();
+    let n = big.vertices().len();
+    text += &at(lo + (hi - lo) * 0.5);
+    text += &at(mid + side * h(0.5));
+    text += &at(mid + side * h(2.0));
+    text += &format!("f 1 2 {}\nf 1 2 {}\nf 2 1 {}\n", n + 1, n + 2, n + 3);
+    let m = Mesh::from_obj_str(&text).unwrap();
+    let r = m.report();
+    assert_eq!(r.degenerate_triangles, 1, "{r:?}");
+    // Three triangles or more (five if it is one of the cube's edges) on the segment.
+    assert_eq!(r.non_manifold_edges, 1, "{r:?}");
+    assert!(!r.is_closed_solid());
 }
 
 #[test]
@@ -372,16 +433,22 @@ fn welding_merges_signed_zeros() {
 /// half the size (a quarter of the area) gets a quarter of the samples.
 #[test]
 fn samples_lie_in_their_triangle_uniformly() {
-    let m = Mesh::new(vec![[0.0, 0.0, 0.0].into(), [2.0, 0.0, 0.0].into(), [0.0, 1.0, 0.0].into()], vec![[0, 1, 2]])
-        .unwrap();
+    // Away from the origin, so that no corner's coordinates vanish.
+    let o = Vector3::new(1.0, 2.0, 3.0);
+    let m = Mesh::new(
+        vec![Point3::from(o), Point3::new(2.0, 0.0, 0.0) + o, Point3::new(0.0, 1.0, 0.0) + o],
+        vec![[0, 1, 2]],
+    )
+    .unwrap();
     let sampler = SurfaceSampler::new(&m).unwrap();
     let n = 40_000;
     let samples = sampler.samples(&m, n, &mut ChaCha8Rng::seed_from_u64(8));
     let (mut mean, mut corner) = (Vector3::zeros(), 0);
     for s in &samples {
-        let (u, v) = (s.point.x / 2.0, s.point.y);
+        let p = s.point - o;
+        let (u, v) = (p.x / 2.0, p.y);
         let w = 1.0 - u - v;
-        assert!(s.point.z == 0.0 && [u, v, w].iter().all(|&x| (-1e-12..=1.0 + 1e-12).contains(&x)), "{:?}", s.point);
+        assert!(p.z == 0.0 && [u, v, w].iter().all(|&x| (-1e-12..=1.0 + 1e-12).contains(&x)), "{:?}", s.point);
         mean += Vector3::new(u, v, w);
         corner += (w >= 0.5) as usize;
     }
