@@ -72,3 +72,21 @@ impl CollisionChecker for NoCollisionCheck {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Depths are written in mm, with each kind's wording.
+    #[test]
+    fn collisions_say_how_deep_in_mm() {
+        let c = |kind| Collision { link: "index_tip".into(), depth: 0.00125, kind };
+        assert_eq!(c(CollisionKind::Penetration).to_string(), "link index_tip penetrates the object by 1.25 mm");
+        assert_eq!(c(CollisionKind::Inside).to_string(), "link index_tip is inside the object (1.25 mm deep)");
+        let other = CollisionKind::SelfCollision { other: "thumb_tip".into() };
+        assert_eq!(c(other).to_string(), "link index_tip overlaps link thumb_tip by 1.25 mm");
+        assert_eq!(c(CollisionKind::BelowTable).to_string(), "link index_tip reaches 1.25 mm below the table");
+        let bad = CollisionKind::InvalidConfiguration { detail: "3 joints, expected 4".into() };
+        assert_eq!(c(bad).to_string(), "link index_tip: 3 joints, expected 4");
+    }
+}

@@ -300,6 +300,69 @@ mod tests {
     fn empty_grasp_is_an_error() {
         assert_eq!(Grasp::new(vec![]), Err(Error::EmptyGrasp));
     }
+
+    /// μ, γ and the cone's half angle read back; a soft finger's γ must be finite and at
+    /// least 0, and is checked after μ; the shortest normal accepted is `MIN_NORMAL_NORM`
+    /// itself; a reference point must be finite; the default reference is the origin
+    /// with λ = 1 m.
+    #[test]
+    fn values_read_back_and_their_limits_are_exact() {
+        let f = Friction::new(1.0).unwrap();
+        assert_eq!((f.mu(), f.torsion()), (1.0, 0.0));
+        assert!((f.half_angle() - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+        assert!((Friction::new(0.5).unwrap().half_angle() - 0.5f64.atan()).abs() < 1e-15);
+        let soft = Friction::soft(0.7, 0.004).unwrap();
+        assert_eq!((soft.mu(), soft.torsion()), (0.7, 0.004));
+        assert_eq!(Friction::soft(0.7, 0.0).unwrap(), Friction::new(0.7).unwrap());
+        for bad in [-1e-3, f64::NAN, f64::INFINITY] {
+            let e = Friction::soft(0.7, bad).unwrap_err();
+            assert!(matches!(e, Error::Torsion { torsion } if torsion.to_bits() == bad.to_bits()), "{e}");
+        }
+        assert_eq!(Friction::soft(-1.0, 0.004), Err(Error::Friction { mu: -1.0 }));
+        assert!(Contact::new([0.0; 3], [MIN_NORMAL_NORM, 0.0, 0.0]).is_ok());
+        let short = MIN_NORMAL_NORM * (1.0 - f64::EPSILON);
+        assert_eq!(
+            Contact::new([0.0; 3], [0.0, short, 0.0]),
+            Err(Error::ZeroNormal { normal: [0.0, short, 0.0], norm: short, min: MIN_NORMAL_NORM })
+        );
+        let e = TorqueReference::new([0.0, f64::NAN, 0.0], 1.0).unwrap_err();
+        assert!(matches!(e, Error::NonFinite { what: "reference point", value } if value.is_nan()), "{e}");
+        for bad in [-0.05, f64::NAN, f64::INFINITY] {
+            assert!(matches!(TorqueReference::new([0.0; 3], bad), Err(Error::TorqueLength { .. })), "{bad}");
+        }
+        let r = TorqueReference::default();
+        assert_eq!((r.origin(), r.length()), (Point3::origin(), 1.0));
+        let r = TorqueReference::new([0.01, 0.02, 0.03], 0.05).unwrap();
+        assert_eq!((r.origin(), r.length()), (Point3::new(0.01, 0.02, 0.03), 0.05));
+        // The lever (c − r)/λ.
+        let lever = r.lever(&Point3::new(0.11, 0.02, -0.02));
+        assert!((lever - Vector3::new(2.0, 0.0, -1.0)).norm() < 1e-14, "{lever}");
+    }
+
+    /// A grasp keeps its contacts in order and gains one with `with_contact`; a rigid
+    /// motion moves points and references by `R x + t`, turns normals by `R`, and keeps
+    /// every lever `(c − r)/λ` turned by `R`.
+    #[test]
+    fn grasps_grow_and_move_rigidly() {
+        let a = Contact::new([0.01, 0.02, 0.03], [0.0, 3.0, 4.0]).unwrap();
+        let b = Contact::new([-0.02, 0.0, 0.01], [1.0, 0.0, 0.0]).unwrap();
+        let g = Grasp::new(vec![a]).unwrap();
+        assert_eq!((g.len(), g.is_empty()), (1, false));
+        let g = g.with_contact(b);
+        assert_eq!((g.len(), g.is_empty()), (2, false));
+        assert_eq!(g.contacts(), &[a, b]);
+        let rot = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1);
+        let t = Vector3::new(0.1, -0.2, 0.3);
+        let r = TorqueReference::new([0.005, -0.01, 0.0], 0.05).unwrap();
+        let (moved, moved_r) = (g.transformed(&rot, &t), r.transformed(&rot, &t));
+        assert!((moved_r.origin() - (rot * r.origin() + t)).norm() < 1e-15);
+        assert_eq!(moved_r.length(), 0.05);
+        for (m, c) in moved.contacts().iter().zip(g.contacts()) {
+            assert!((m.point() - (rot * c.point() + t)).norm() < 1e-15);
+            assert!((m.normal().into_inner() - rot * c.normal().into_inner()).norm() < 1e-15);
+            assert!((moved_r.lever(&m.point()) - rot * r.lever(&c.point())).norm() < 1e-13);
+        }
+    }
 }
 
 mod configure;

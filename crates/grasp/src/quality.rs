@@ -103,3 +103,27 @@ impl<T: QualityEvaluator + ?Sized> QualityEvaluator for Box<T> {
         (**self).quality(grasp)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bounds' midpoint and width, and what each verdict gives: a witness is quality
+    /// 0 to within its support (never a negative upper bound); only a proof is force
+    /// closure.
+    #[test]
+    fn bounds_and_verdicts() {
+        let b = Bounds { lower: 0.25, upper: 0.75 };
+        assert_eq!((b.mid(), b.gap()), (0.5, 0.5));
+        let b = Bounds { lower: 1.0, upper: 4.0 };
+        assert_eq!((b.mid(), b.gap()), (2.5, 3.0));
+        assert!(Quality::ForceClosure(b).is_force_closure());
+        assert!(!Quality::Undecided(b).is_force_closure());
+        assert_eq!(Quality::Undecided(b).bounds(), b);
+        let w = Witness { direction: Wrench::x(), support: 1e-13 };
+        assert!(!Quality::NotForceClosure(w).is_force_closure());
+        assert_eq!(Quality::NotForceClosure(w).bounds(), Bounds { lower: 0.0, upper: 1e-13 });
+        let w = Witness { direction: Wrench::x(), support: -0.5 };
+        assert_eq!(Quality::NotForceClosure(w).bounds(), Bounds { lower: 0.0, upper: 0.0 });
+    }
+}
