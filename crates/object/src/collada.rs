@@ -3,8 +3,8 @@
 //!
 //! It reads what URDF hand meshes use: `<float_array>` positions referenced through
 //! `<vertices>`, and `<triangles>`, `<polylist>` (sized by `<vcount>`) or `<polygons>`
-//! (one polygon per `<p>`) index lists with any number of interleaved inputs. Node `<matrix>`, `<translate>`, `<rotate>` and
-//! `<scale>` are applied. `<up_axis>` is not: URDF tools take COLLADA coordinates as
+//! (one polygon per `<p>`) index lists with any number of interleaved inputs. Node
+//! `<matrix>`, `<translate>`, `<rotate>` and `<scale>` are applied. `<up_axis>` is not: URDF tools take COLLADA coordinates as
 //! written in the link frame (the hand meshes in `../shared/data` are `Y_UP`-tagged
 //! MeshLab exports whose coordinates are already in the link frame).
 
@@ -13,17 +13,28 @@ use nalgebra::{Matrix4, Point3, Vector3};
 use quick_xml::events::Event;
 use std::collections::HashMap;
 
+/// How a primitive's `<p>` splits into polygons.
+#[derive(Default, Clone, Copy, PartialEq)]
+enum Kind {
+    /// Three corners each.
+    #[default]
+    Triangles,
+    /// As many corners as `<vcount>` says, polygon by polygon.
+    Polylist,
+    /// One polygon per `<p>`.
+    Polygons,
+}
+
 #[derive(Default)]
 struct Primitive {
+    kind: Kind,
     stride: usize,
     vertex_offset: usize,
     vertices_ref: String,
     vcount: Vec<usize>,
     p: Vec<usize>,
-    is_triangles: bool,
-    /// `<polygons>`: one polygon per `<p>`, whose lengths (in numbers) are these.
-    is_polygons: bool,
-    p_lengths: Vec<usize>,
+    /// The length of `p` at the end of each `<p>` element.
+    p_ends: Vec<usize>,
 }
 
 #[derive(Default)]
@@ -103,11 +114,12 @@ fn parse(text: &str) -> Result<Mesh, String> {
                         }
                     }
                     "triangles" | "polylist" | "polygons" => {
-                        primitive = Some(Primitive {
-                            is_triangles: name == "triangles",
-                            is_polygons: name == "polygons",
-                            ..Default::default()
-                        });
+                        let kind = match name.as_str() {
+                            "triangles" => Kind::Triangles,
+                            "polylist" => Kind::Polylist,
+                            _ => Kind::Polygons,
+                        };
+                        primitive = Some(Primitive { kind, ..Default::default() });
                     }
                     "vcount" | "p" if primitive.is_some() => text_target = Some(name.clone()),
                     "node" if !empty => node_stack.push(node_stack.last().copied().unwrap_or_else(Matrix4::identity)),
@@ -157,8 +169,7 @@ fn parse(text: &str) -> Result<Mesh, String> {
                     "p" => {
                         text_target = None;
                         if let Some(p) = primitive.as_mut() {
-                            let before: usize = p.p_lengths.iter().sum();
-                            p.p_lengths.push(p.p.len() - before);
+                            p.p_ends.push(p.p.len());
                         }
                     }
                     "vertices" => vertices_id = None,
@@ -202,12 +213,14 @@ fn parse(text: &str) -> Result<Mesh, String> {
             if let Some(&bad) = corners.iter().find(|&&i| i >= n_positions) {
                 return Err(format!("vertex index {bad} out of range for {n_positions} positions"));
             }
-            let counts: Vec<usize> = if p.is_polygons {
-                p.p_lengths.iter().map(|&l| l / stride).collect()
-            } else if p.is_triangles || p.vcount.is_empty() {
-                vec![3; corners.len() / 3]
-            } else {
-                p.vcount.clone()
+            let counts: Vec<usize> = match p.kind {
+                Kind::Polygons => std::iter::once(0)
+                    .chain(p.p_ends.iter().copied())
+                    .zip(&p.p_ends)
+                    .map(|(a, &b)| (b - a) / stride)
+                    .collect(),
+                Kind::Polylist if !p.vcount.is_empty() => p.vcount.clone(),
+                _ => vec![3; corners.len() / 3],
             };
             let mut at = 0;
             for n in counts {
