@@ -555,7 +555,8 @@ mod collada {
     }
 
     /// A square and a triangle beside it (area 1.5), as a `<polylist>` sized by
-    /// `<vcount>` and as `<polygons>` with one `<p>` each.
+    /// `<vcount>`, as `<polygons>` with one `<p>` each, and as three `<triangles>` in one
+    /// `<p>`.
     const POLYGONS: &str = r##"<?xml version="1.0"?>
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
   <library_geometries>
@@ -570,6 +571,11 @@ mod collada {
     <polygons count="2"><input semantic="VERTEX" source="#verts2" offset="0"/><input semantic="NORMAL" source="#n" offset="1"/>
       <p>0 9 1 9 2 9 3 9</p><p>1 9 4 9 2 9</p></polygons>
   </mesh></geometry>
+  <geometry id="triangles"><mesh>
+    <source id="pos3"><float_array id="pos3-array" count="15">0 0 9 1 0 9 1 1 9 0 1 9 2 0 9</float_array></source>
+    <vertices id="verts3"><input semantic="POSITION" source="#pos3"/></vertices>
+    <triangles count="3"><input semantic="VERTEX" source="#verts3" offset="0"/><p>0 1 2 0 2 3 1 4 2</p></triangles>
+  </mesh></geometry>
   </library_geometries>
 </COLLADA>"##;
 
@@ -583,8 +589,8 @@ mod collada {
                 [[1.0, 0.0, z], [2.0, 0.0, z], [1.0, 1.0, z]],
             ]
         };
-        assert_eq!(corners(&m), [square(0.0), square(5.0)].concat());
-        assert!((m.area() - 3.0).abs() < 1e-12);
+        assert_eq!(corners(&m), [square(0.0), square(5.0), square(9.0)].concat());
+        assert!((m.area() - 4.5).abs() < 1e-12);
     }
 
     #[test]
