@@ -251,6 +251,31 @@ mod tests {
             .collect()
     }
 
+    /// The climbs start from the cube's 6 face, 12 edge and 8 corner directions, every
+    /// nonzero vector of {−1, 0, 1}³ once, and a climb along one of them ends at the
+    /// vertex found for it by a scan.
+    #[test]
+    fn the_starts_are_the_cubes_26_directions() {
+        let mut want = Vec::new();
+        for x in [-1.0, 0.0, 1.0] {
+            for y in [-1.0, 0.0, 1.0] {
+                for z in [-1.0, 0.0, 1.0] {
+                    if [x, y, z] != [0.0; 3] {
+                        want.push([z, y, x]);
+                    }
+                }
+            }
+        }
+        let mut got = STARTS.to_vec();
+        got.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        want.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        assert_eq!(got, want);
+        let hull = ClimbingHull::new(ConvexPolyhedron::from_convex_hull(&cloud(3, 400)).unwrap());
+        for (d, &v) in hull.directions.iter().zip(&hull.starts) {
+            assert_eq!(hull.climb(*d), v as usize, "{d:?}");
+        }
+    }
+
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
 
