@@ -1136,8 +1136,7 @@ mod library_tests {
 
     #[test]
     fn the_library_finds_the_entry_whose_fingertips_made_the_contacts() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../hands/dlr_hand_ii");
-        let hand = Hand::load(root).unwrap();
+        let hand = hand("dlr_hand_ii");
         let solver = IkSolver::new(hand.clone(), IkConfig::default());
         let assignment: Vec<usize> = (0..hand.fingers.len()).collect();
         for entry in [0, 17, 1000] {
