@@ -3,7 +3,8 @@
 //!
 //! It reads what URDF hand meshes use: `<float_array>` positions referenced through
 //! `<vertices>`, and `<triangles>`, `<polylist>` (sized by `<vcount>`) or `<polygons>`
-//! (one polygon per `<p>`) index lists with any number of interleaved inputs. Node
+//! (one polygon per `<p>`) index lists with any number of interleaved inputs; polygons
+//! with holes (`<h>`) are refused. Node
 //! `<matrix>`, `<translate>`, `<rotate>` and `<scale>` are applied. `<up_axis>` is not: URDF tools take COLLADA coordinates as
 //! written in the link frame (the hand meshes in `../shared/data` are `Y_UP`-tagged
 //! MeshLab exports whose coordinates are already in the link frame).
@@ -23,6 +24,16 @@ enum Kind {
     Polylist,
     /// One polygon per `<p>`.
     Polygons,
+}
+
+impl Kind {
+    fn element(self) -> &'static str {
+        match self {
+            Kind::Triangles => "triangles",
+            Kind::Polylist => "polylist",
+            Kind::Polygons => "polygons",
+        }
+    }
 }
 
 #[derive(Default)]
@@ -122,6 +133,10 @@ fn parse(text: &str) -> Result<Mesh, String> {
                         primitive = Some(Primitive { kind, ..Default::default() });
                     }
                     "vcount" | "p" if primitive.is_some() => text_target = Some(name.clone()),
+                    // Read as its outline alone, a polygon with holes would cover them.
+                    "h" if primitive.is_some() => {
+                        return Err("a polygon with holes (<ph> with <h>) is not supported".into());
+                    }
                     "node" if !empty => node_stack.push(node_stack.last().copied().unwrap_or_else(Matrix4::identity)),
                     "matrix" | "translate" | "rotate" | "scale" if !node_stack.is_empty() => {
                         text_target = Some(name.clone());
@@ -223,13 +238,13 @@ fn parse(text: &str) -> Result<Mesh, String> {
                 _ => vec![3; corners.len() / 3],
             };
             let mut at = 0;
-            for n in counts {
+            for (face, n) in counts.into_iter().enumerate() {
                 if at + n > corners.len() {
                     return Err(format!("<vcount> asks for {} corners, <p> has {}", at + n, corners.len()));
                 }
-                for k in 1..n.saturating_sub(1) {
-                    triangles.push([corners[at], corners[at + k], corners[at + k + 1]].map(|i| (base + i) as u32));
-                }
+                let polygon: Vec<u32> = corners[at..at + n].iter().map(|&i| (base + i) as u32).collect();
+                crate::polygon::triangulate(&points, &polygon, &mut triangles)
+                    .map_err(|_| format!("polygon {face} of a <{}> ({n} corners) crosses itself", p.kind.element()))?;
                 at += n;
             }
         }

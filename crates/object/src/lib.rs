@@ -24,6 +24,7 @@ mod collada;
 mod edges;
 mod mass;
 mod mesh;
+mod polygon;
 pub mod primitives;
 mod sample;
 mod topology;
@@ -32,6 +33,7 @@ pub use collada::from_dae_str;
 pub use edges::{DEFAULT_SHARP_ANGLE, SharpEdges};
 pub use mass::{MassMethod, MassProperties};
 pub use mesh::{LoadOptions, MAX_COORDINATE, MIN_EXTENT, Mesh};
+pub use polygon::STRAIGHT_TURN;
 pub use sample::{SurfaceSample, SurfaceSampler};
 pub use topology::{DEGENERATE_AREA, MeshReport};
 
@@ -55,7 +57,7 @@ pub enum Error {
     #[error("cannot parse {path}: {message}")]
     Parse { path: String, message: String },
     /// The file's extension is not a supported format.
-    #[error("{path}: unsupported mesh format (use .obj, .stl or .ply)")]
+    #[error("{path}: unsupported mesh format (use .obj, .stl, .ply or .dae)")]
     Format { path: String },
     /// The scale factor must be positive and finite.
     #[error("scale must be positive and finite, got {scale}")]
@@ -75,6 +77,9 @@ pub enum Error {
         min = mesh::MIN_EXTENT
     )]
     Extent { extent: f64 },
+    /// A polygon of the file crosses itself, so no set of triangles keeps to its outline.
+    #[error("face {face} (a polygon of {corners} corners) crosses itself")]
+    SelfCrossingFace { face: usize, corners: usize },
     /// An error in a named file.
     #[error("{path}: {source}")]
     InFile { path: String, source: Box<Error> },

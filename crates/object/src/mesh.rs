@@ -33,6 +33,17 @@ pub const MAX_COORDINATE: f64 = 1e6;
 /// inertia stay far from underflow.
 pub const MIN_EXTENT: f64 = 1e-9;
 
+/// Appends the triangles of polygon `face`, whose corners index `vertices`.
+fn triangulate_face(
+    vertices: &[Point3<f64>],
+    corners: &[u32],
+    face: usize,
+    out: &mut Vec<[u32; 3]>,
+) -> Result<(), Error> {
+    crate::polygon::triangulate(vertices, corners, out)
+        .map_err(|crate::polygon::SelfCrossing| Error::SelfCrossingFace { face, corners: corners.len() })
+}
+
 impl Mesh {
     /// A mesh from vertices and triangles; checks that coordinates are finite and within
     /// [`MAX_COORDINATE`], the mesh at least [`MIN_EXTENT`] across, indices in range and
@@ -93,8 +104,10 @@ impl Mesh {
         (b - a).cross(&(c - a))
     }
 
-    /// Reads an OBJ, STL, PLY or COLLADA (`.dae`) file (by extension, case-insensitive); n-gons are
-    /// fan-triangulated and identical vertices merged.
+    /// Reads an OBJ, STL, PLY or COLLADA (`.dae`) file (by extension, case-insensitive);
+    /// polygons are triangulated by ear clipping (a convex one as the fan from its first
+    /// corner), a polygon that crosses itself is an error, and identical vertices are
+    /// merged.
     pub fn load(path: impl AsRef<Path>, options: LoadOptions) -> Result<Self, Error> {
         let path = path.as_ref();
         let name = path.display().to_string();
@@ -133,23 +146,42 @@ impl Mesh {
 
     /// Parses OBJ text: every object and group becomes part of one mesh.
     pub fn from_obj_str(text: &str) -> Result<Self, Error> {
+        // `tobj`'s own triangulation is a fan, wrong for non-convex faces.
         let options =
-            tobj::LoadOptions { triangulate: true, single_index: false, ignore_points: true, ignore_lines: true };
+            tobj::LoadOptions { triangulate: false, single_index: false, ignore_points: true, ignore_lines: true };
         let mut reader = std::io::BufReader::new(text.as_bytes());
         let (models, _) = tobj::load_obj_buf(&mut reader, &options, |_| Ok((Vec::new(), Default::default())))
             .map_err(|e| Error::Parse { path: String::new(), message: e.to_string() })?;
         let mut vertices = Vec::new();
         let mut triangles = Vec::new();
+        let mut face = 0;
         for m in &models {
             let base = vertices.len() as u32;
             vertices.extend(m.mesh.positions.chunks_exact(3).map(|p| Point3::new(p[0], p[1], p[2])));
-            triangles.extend(m.mesh.indices.chunks_exact(3).map(|t| [t[0] + base, t[1] + base, t[2] + base]));
+            let indices: Vec<u32> = m.mesh.indices.iter().map(|&i| i + base).collect();
+            // No arities: every face is a triangle.
+            let arities = if m.mesh.face_arities.is_empty() {
+                vec![3; indices.len() / 3]
+            } else {
+                m.mesh.face_arities.iter().map(|&a| a as usize).collect()
+            };
+            let mut at = 0;
+            for n in arities {
+                let corners = indices.get(at..at + n).ok_or_else(|| Error::Parse {
+                    path: String::new(),
+                    message: format!("face {face} asks for corners {at}..{} of {}", at + n, indices.len()),
+                })?;
+                triangulate_face(&vertices, corners, face, &mut triangles)?;
+                at += n;
+                face += 1;
+            }
         }
         Self::new(vertices, triangles).map(Self::welded)
     }
 
     /// Parses a PLY file (ASCII or binary): `vertex` elements with `x`, `y`, `z` and `face`
-    /// elements with `vertex_indices` (or `vertex_index`); n-gons are fan-triangulated.
+    /// elements with `vertex_indices` (or `vertex_index`); polygons are triangulated as
+    /// [`Mesh::load`] says.
     pub fn from_ply_reader(reader: &mut impl std::io::Read) -> Result<Self, Error> {
         use ply_rs_bw::ply::Property as P;
         let parse = |message: String| Error::Parse { path: String::new(), message };
@@ -192,9 +224,7 @@ impl Mesh {
                 .iter()
                 .map(|&x| u32::try_from(x).map_err(|_| parse(format!("face {i} has index {x}"))))
                 .collect::<Result<_, _>>()?;
-            for k in 1..idx.len() - 1 {
-                triangles.push([idx[0], idx[k], idx[k + 1]]);
-            }
+            triangulate_face(&vertices, &idx, i, &mut triangles)?;
         }
         Self::new(vertices, triangles).map(Self::welded)
     }

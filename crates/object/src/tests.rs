@@ -51,9 +51,8 @@ fn obj_round_trip_and_ngons() {
     let back = Mesh::from_obj_str(&text).unwrap();
     assert_eq!(back.triangles().len(), 12);
     assert!(back.report().is_closed_solid());
-    // The same cube as quads (and one pentagon with a collinear extra vertex), with every
-    // face using its own copy of the vertices: fan triangulation and welding must give a
-    // closed solid.
+    // The same cube as quads, with every face using its own copy of the vertices:
+    // triangulation and welding must give a closed solid.
     let mut s = String::new();
     let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
     let corner = |i: usize| {
@@ -625,4 +624,106 @@ mod collada {
         assert!((hi.x - 2.02).abs() < 1e-12);
         std::fs::remove_dir_all(&dir).ok();
     }
+}
+
+/// An L-shaped prism, 1 high over the L of corners (0,0), (2,0), (2,1), (1,1), (1,2),
+/// (0,2), each cap one hexagon listed from the corner (2,1) next to the notch, and each
+/// side a quad; every face wound outward. Vertices 0–5 are the bottom, 6–11 the top.
+fn l_prism() -> (Vec<[f64; 3]>, Vec<Vec<usize>>) {
+    let outline = [[2.0, 1.0], [1.0, 1.0], [1.0, 2.0], [0.0, 2.0], [0.0, 0.0], [2.0, 0.0]];
+    let vertices = [0.0, 1.0].iter().flat_map(|&z| outline.iter().map(move |&[x, y]| [x, y, z])).collect();
+    let mut faces = vec![(6..12).collect(), vec![0, 5, 4, 3, 2, 1]];
+    faces.extend((0..6).map(|i| vec![i, (i + 1) % 6, 6 + (i + 1) % 6, 6 + i]));
+    (vertices, faces)
+}
+
+/// Checks the L-shaped prism as read: nothing to flip, closed, volume 3 and area 14 (a
+/// fan from the first corner of each cap put a triangle over the notch, wound the other
+/// way, and the area came to 16), every cap triangle facing out.
+fn check_l_prism(mut m: Mesh, what: &str) {
+    assert_eq!(m.triangles().len(), 2 * 4 + 6 * 2, "{what}");
+    assert!((m.area() - 14.0).abs() < 1e-12, "{what}: area {}", m.area());
+    for t in 0..m.triangles().len() {
+        let [a, b, c] = m.corners(t);
+        let n = m.area_normal(t);
+        if a.z == b.z && b.z == c.z {
+            let outward = if a.z == 0.0 { -1.0 } else { 1.0 };
+            assert!(n.z * outward > 0.0, "{what}: cap triangle {:?} faces in", m.corners(t));
+        }
+    }
+    assert_eq!(m.orient(), Some(0), "{what}");
+    assert!(m.report().is_closed_solid(), "{what}: {:?}", m.report());
+    assert!((m.mass_properties().volume.unwrap() - 3.0).abs() < 1e-12, "{what}");
+}
+
+/// Non-convex polygons are ear-clipped in every format that has polygons; a polygon that
+/// crosses itself is refused by number.
+#[test]
+fn non_convex_faces_keep_to_their_outline() {
+    let (vertices, faces) = l_prism();
+    let mut obj = String::new();
+    for v in &vertices {
+        obj += &format!("v {} {} {}\n", v[0], v[1], v[2]);
+    }
+    let obj_faces: String = faces
+        .iter()
+        .map(|f| format!("f {}\n", f.iter().map(|i| (i + 1).to_string()).collect::<Vec<_>>().join(" ")))
+        .collect();
+    check_l_prism(Mesh::from_obj_str(&(obj.clone() + &obj_faces)).unwrap(), "OBJ");
+
+    let mut ply = format!(
+        "ply\nformat ascii 1.0\nelement vertex 12\nproperty double x\nproperty double y\nproperty double z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+        faces.len()
+    );
+    for v in &vertices {
+        ply += &format!("{} {} {}\n", v[0], v[1], v[2]);
+    }
+    for f in &faces {
+        ply += &format!("{} {}\n", f.len(), f.iter().map(usize::to_string).collect::<Vec<_>>().join(" "));
+    }
+    check_l_prism(Mesh::from_ply_reader(&mut ply.as_bytes()).unwrap(), "PLY");
+
+    let positions: String = vertices.iter().map(|v| format!("{} {} {} ", v[0], v[1], v[2])).collect();
+    let list = |f: &[usize]| f.iter().map(usize::to_string).collect::<Vec<_>>().join(" ");
+    let vcount: String = faces.iter().map(|f| format!("{} ", f.len())).collect();
+    let p: String = faces.iter().map(|f| list(f) + " ").collect();
+    let ps: String = faces.iter().map(|f| format!("<p>{}</p>", list(f))).collect();
+    let dae = |primitive: &str| {
+        format!(
+            r##"<?xml version="1.0"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <library_geometries><geometry id="l"><mesh>
+    <source id="pos"><float_array id="pos-array" count="36">{positions}</float_array></source>
+    <vertices id="verts"><input semantic="POSITION" source="#pos"/></vertices>
+    {primitive}
+  </mesh></geometry></library_geometries>
+</COLLADA>"##
+        )
+    };
+    let polylist = format!(
+        r##"<polylist count="8"><input semantic="VERTEX" source="#verts" offset="0"/><vcount>{vcount}</vcount><p>{p}</p></polylist>"##
+    );
+    check_l_prism(from_dae_str(&dae(&polylist)).unwrap(), "COLLADA polylist");
+    let polygons =
+        format!(r##"<polygons count="8"><input semantic="VERTEX" source="#verts" offset="0"/>{ps}</polygons>"##);
+    check_l_prism(from_dae_str(&dae(&polygons)).unwrap(), "COLLADA polygons");
+
+    // The top cap's corners as a pentagram, 0 2 4 1 3 of the first five: it crosses itself.
+    let crossed = obj_faces.replacen("f 7 8 9 10 11 12", "f 7 9 11 8 10", 1);
+    let e = Mesh::from_obj_str(&(obj + &crossed)).unwrap_err();
+    assert!(matches!(e, Error::SelfCrossingFace { face: 0, corners: 5 }), "{e}");
+    assert_eq!(e.to_string(), "face 0 (a polygon of 5 corners) crosses itself");
+    let crossed = ply.replacen("4 1 2 8 7\n", "4 1 8 2 7\n", 1);
+    assert_ne!(crossed, ply);
+    let e = Mesh::from_ply_reader(&mut crossed.as_bytes()).unwrap_err();
+    assert!(matches!(e, Error::SelfCrossingFace { face: 3, corners: 4 }), "{e}");
+    let crossed = polylist.replacen("1 2 8 7", "1 8 2 7", 1);
+    assert_ne!(crossed, polylist);
+    let e = from_dae_str(&dae(&crossed)).unwrap_err().to_string();
+    assert!(e.contains("polygon 3 of a <polylist> (4 corners) crosses itself"), "{e}");
+    // A polygon with holes would be read as its outline, covering them.
+    let holed = polygons.replacen("<p>6 7 8 9 10 11</p>", "<ph><p>6 7 8 9 10 11</p><h>0 1 2</h></ph>", 1);
+    assert_ne!(holed, polygons);
+    let e = from_dae_str(&dae(&holed)).unwrap_err().to_string();
+    assert!(e.contains("holes"), "{e}");
 }

@@ -1,0 +1,342 @@
+//! Triangulating the polygons (n-gons) of mesh files by ear clipping.
+//!
+//! A fan from the first corner, which is what most readers do (`tobj` among them),
+//! covers a non-convex polygon wrongly: some of its triangles lie outside the outline
+//! and overlap others. Ear clipping in the polygon's own plane keeps to the outline.
+//! On a convex polygon it gives the fan from the first corner, so convex faces come
+//! out as they always did.
+
+use nalgebra::{Point3, Vector2, Vector3};
+
+/// A corner whose turn, the 2-D cross product of its two edges in the polygon's plane,
+/// is at most this times the square of the polygon's size (its largest distance from
+/// the first corner) counts as straight, not convex: it is never cut off as an ear, so
+/// no triangle of zero area comes from three corners on a line. Dimensionless.
+pub const STRAIGHT_TURN: f64 = 1e-12;
+
+/// The polygon `corners` (indices into `points`, in order round the outline) crosses
+/// itself: two of its edges cross, or it has no area in any plane but is not flat on a
+/// line (a bow tie), or no corner is left that can be cut off as an ear.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct SelfCrossing;
+
+/// Appends the triangles of the polygon `corners` (indices into `points`) to `out`,
+/// wound as the polygon is.
+///
+/// Triangles, polygons with an index out of range or a non-finite corner, polygons so
+/// large that their areas overflow, and polygons whose corners all lie on a line (every cross product below [`STRAIGHT_TURN`] times
+/// the size squared) are fanned from the first corner, so that the mesh's own checks
+/// report them as before. Every other polygon is projected onto the plane normal to its
+/// Newell normal, checked for crossing edges and ear-clipped there.
+pub(crate) fn triangulate(
+    points: &[Point3<f64>],
+    corners: &[u32],
+    out: &mut Vec<[u32; 3]>,
+) -> Result<(), SelfCrossing> {
+    let n = corners.len();
+    let fan = |out: &mut Vec<[u32; 3]>| {
+        for k in 1..n.saturating_sub(1) {
+            out.push([corners[0], corners[k], corners[k + 1]]);
+        }
+    };
+    if n <= 3 {
+        fan(out);
+        return Ok(());
+    }
+    let p: Option<Vec<Point3<f64>>> = corners.iter().map(|&i| points.get(i as usize).copied()).collect();
+    let Some(p) = p.filter(|p| p.iter().all(|v| v.iter().all(|x| x.is_finite()))) else {
+        fan(out);
+        return Ok(());
+    };
+    let mut normal = Vector3::zeros();
+    let mut largest: f64 = 0.0;
+    let mut size2: f64 = 0.0;
+    for i in 1..n {
+        let (a, b) = (p[i] - p[0], p[(i + 1) % n] - p[0]);
+        let twice_area = a.cross(&b);
+        normal += twice_area;
+        largest = largest.max(twice_area.norm());
+        size2 = size2.max(a.norm_squared());
+    }
+    let tolerance = STRAIGHT_TURN * size2;
+    // Overflow (corners far beyond `MAX_COORDINATE`), or all corners on a line.
+    if !(largest.is_finite() && normal.norm().is_finite()) || largest <= tolerance {
+        fan(out);
+        return Ok(());
+    }
+    if normal.norm() <= tolerance {
+        return Err(SelfCrossing);
+    }
+    let w = normal.normalize();
+    let axis = if w.x.abs() < 0.5 { Vector3::x() } else { Vector3::y() };
+    let u = w.cross(&axis).normalize();
+    let v = w.cross(&u);
+    let q: Vec<Vector2<f64>> = p.iter().map(|x| Vector2::new((x - p[0]).dot(&u), (x - p[0]).dot(&v))).collect();
+    if crosses(&q, tolerance) {
+        return Err(SelfCrossing);
+    }
+    ear_clip(&q, tolerance, &mut |[a, b, c]| out.push([corners[a], corners[b], corners[c]]))
+}
+
+/// The 2-D cross product of `b − a` and `c − b`: positive for a left turn at `b`.
+fn turn(a: Vector2<f64>, b: Vector2<f64>, c: Vector2<f64>) -> f64 {
+    let (e, f) = (b - a, c - b);
+    e.x * f.y - e.y * f.x
+}
+
+/// Whether two edges of the closed polygon `q` that share no corner cross properly,
+/// each one's ends more than `tolerance` (a turn) on either side of the other. Edges
+/// that only touch or overlap on a line do not count.
+fn crosses(q: &[Vector2<f64>], tolerance: f64) -> bool {
+    let n = q.len();
+    let side = |a: Vector2<f64>, b: Vector2<f64>, c: Vector2<f64>| {
+        let t = turn(a, b, c);
+        if t > tolerance {
+            1
+        } else if t < -tolerance {
+            -1
+        } else {
+            0
+        }
+    };
+    (0..n).any(|i| {
+        let (a, b) = (q[i], q[(i + 1) % n]);
+        (i + 2..n).filter(|&j| (j + 1) % n != i).any(|j| {
+            let (c, d) = (q[j], q[(j + 1) % n]);
+            side(a, b, c) * side(a, b, d) < 0 && side(c, d, a) * side(c, d, b) < 0
+        })
+    })
+}
+
+/// Whether `x` lies in the counter-clockwise triangle `a b c` or on its boundary.
+fn in_triangle(x: Vector2<f64>, a: Vector2<f64>, b: Vector2<f64>, c: Vector2<f64>) -> bool {
+    turn(a, b, x) >= 0.0 && turn(b, c, x) >= 0.0 && turn(c, a, x) >= 0.0
+}
+
+/// Ear clipping of the counter-clockwise polygon `q`, handing each triangle (positions
+/// in `q`) to `emit`. The search for an ear starts at the second corner and, after each
+/// cut, goes on at the corner after the ear's tip, so a convex polygon gives the fan
+/// from its first corner.
+fn ear_clip(q: &[Vector2<f64>], tolerance: f64, emit: &mut impl FnMut([usize; 3])) -> Result<(), SelfCrossing> {
+    let n = q.len();
+    let mut prev: Vec<usize> = (0..n).map(|i| (i + n - 1) % n).collect();
+    let mut next: Vec<usize> = (0..n).map(|i| (i + 1) % n).collect();
+    let convex = |prev: &[usize], next: &[usize], i: usize| turn(q[prev[i]], q[i], q[next[i]]) > tolerance;
+    let (mut left, mut i, mut tried) = (n, 1 % n, 0);
+    while left > 3 {
+        let (a, c) = (prev[i], next[i]);
+        let ear = convex(&prev, &next, i) && {
+            // Only a corner that is not convex can lie in an ear of a simple polygon;
+            // a corner at the same place as one of the ear's is not in its way.
+            let mut j = next[c];
+            let mut clear = true;
+            while j != a {
+                let at_corner = q[j] == q[a] || q[j] == q[i] || q[j] == q[c];
+                if !at_corner && !convex(&prev, &next, j) && in_triangle(q[j], q[a], q[i], q[c]) {
+                    clear = false;
+                    break;
+                }
+                j = next[j];
+            }
+            clear
+        };
+        if ear {
+            emit([a, i, c]);
+            next[a] = c;
+            prev[c] = a;
+            left -= 1;
+            i = c;
+            tried = 0;
+        } else {
+            tried += 1;
+            if tried > left {
+                return Err(SelfCrossing);
+            }
+            i = next[i];
+        }
+    }
+    emit([prev[i], i, next[i]]);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn area(points: &[Point3<f64>], t: &[[u32; 3]]) -> Vector3<f64> {
+        t.iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| points[i as usize]);
+                (b - a).cross(&(c - a)) / 2.0
+            })
+            .sum()
+    }
+
+    fn planar(xy: &[[f64; 2]]) -> Vec<Point3<f64>> {
+        xy.iter().map(|&[x, y]| Point3::new(x, y, 0.0)).collect()
+    }
+
+    fn run(points: &[Point3<f64>]) -> Result<Vec<[u32; 3]>, SelfCrossing> {
+        let corners: Vec<u32> = (0..points.len() as u32).collect();
+        let mut out = Vec::new();
+        triangulate(points, &corners, &mut out).map(|()| out)
+    }
+
+    /// How many of the triangles (in the xy-plane, either winding) hold the point, by
+    /// barycentric coordinates.
+    fn covered(points: &[Point3<f64>], t: &[[u32; 3]], x: Vector2<f64>) -> usize {
+        t.iter()
+            .filter(|t| {
+                let [a, b, c] = t.map(|i| points[i as usize].xy().coords);
+                let m = nalgebra::Matrix2::from_columns(&[b - a, c - a]);
+                m.try_inverse().is_some_and(|inv| {
+                    let l = inv * (x - a);
+                    l.x >= 0.0 && l.y >= 0.0 && l.x + l.y <= 1.0
+                })
+            })
+            .count()
+    }
+
+    /// Even–odd point-in-polygon test, the reference.
+    fn inside(points: &[Point3<f64>], x: Vector2<f64>) -> bool {
+        let n = points.len();
+        let mut odd = false;
+        for i in 0..n {
+            let (a, b) = (points[i].xy().coords, points[(i + 1) % n].xy().coords);
+            if (a.y > x.y) != (b.y > x.y) && x.x < a.x + (x.y - a.y) * (b.x - a.x) / (b.y - a.y) {
+                odd = !odd;
+            }
+        }
+        odd
+    }
+
+    #[test]
+    fn a_convex_polygon_is_the_fan_from_its_first_corner() {
+        let hexagon: Vec<[f64; 2]> =
+            (0..6).map(|k| f64::from(k) * std::f64::consts::FRAC_PI_3).map(|t| [t.cos(), t.sin()]).collect();
+        let t = run(&planar(&hexagon)).unwrap();
+        assert_eq!(t, vec![[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 5]]);
+        let t = run(&planar(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])).unwrap();
+        assert_eq!(t, vec![[0, 1, 2], [0, 2, 3]]);
+    }
+
+    #[test]
+    fn a_non_convex_polygon_keeps_to_its_outline() {
+        // An arrow head starting at a barb: the fan from corner 0 covers the notch.
+        let arrow = planar(&[[2.0, 1.0], [1.0, 0.0], [2.0, -1.0], [0.0, 0.0]]);
+        let fan_covers = covered(&arrow, &[[0, 1, 2], [0, 2, 3]], Vector2::new(1.5, 0.0));
+        assert_eq!(fan_covers, 2, "the reference: the fan covers a point outside, twice");
+        let t = run(&arrow).unwrap();
+        assert_eq!(t, vec![[1, 2, 3], [1, 3, 0]]);
+        assert_eq!(covered(&arrow, &t, Vector2::new(1.5, 0.0)), 0);
+        assert!((area(&arrow, &t) - Vector3::new(0.0, 0.0, -1.0)).norm() < 1e-12, "{:?}", area(&arrow, &t));
+    }
+
+    #[test]
+    fn straight_corners_give_no_flat_triangles() {
+        // A square with a corner halfway along each side.
+        let square =
+            planar(&[[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [1.0, 0.5], [1.0, 1.0], [0.5, 1.0], [0.0, 1.0], [0.0, 0.5]]);
+        let t = run(&square).unwrap();
+        assert_eq!(t.len(), 6);
+        for tri in &t {
+            let a = area(&square, &[*tri]).z;
+            assert!(a > 1e-3, "flat or flipped triangle {tri:?}: area {a}");
+        }
+        assert!((area(&square, &t).z - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_clockwise_polygon_stays_clockwise() {
+        let notch = planar(&[[0.0, 0.0], [0.0, 2.0], [1.0, 1.0], [2.0, 2.0], [2.0, 0.0]]);
+        let t = run(&notch).unwrap();
+        for tri in &t {
+            assert!(area(&notch, &[*tri]).z < 0.0, "{tri:?}");
+        }
+        assert!((area(&notch, &t).z + 3.0).abs() < 1e-12);
+        assert_eq!(covered(&notch, &t, Vector2::new(1.0, 1.5)), 0);
+    }
+
+    #[test]
+    fn a_tilted_polygon_is_clipped_in_its_own_plane() {
+        let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -1.1, 2.0);
+        let arrow: Vec<Point3<f64>> = planar(&[[2.0, 1.0], [1.0, 0.0], [2.0, -1.0], [0.0, 0.0]])
+            .iter()
+            .map(|x| rotation * x + Vector3::new(5.0, -3.0, 1.0))
+            .collect();
+        let t = run(&arrow).unwrap();
+        assert_eq!(t, vec![[1, 2, 3], [1, 3, 0]]);
+        let normal = area(&arrow, &t);
+        assert!((normal - rotation * Vector3::new(0.0, 0.0, -1.0)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn a_crossing_polygon_is_refused() {
+        // A bow tie: no area, but not on a line either.
+        let bow_tie = planar(&[[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]);
+        assert_eq!(run(&bow_tie), Err(SelfCrossing));
+        // A lopsided bow tie has area.
+        let lopsided = planar(&[[0.0, 0.0], [2.0, 1.0], [2.0, 0.0], [0.0, 2.0]]);
+        assert_eq!(run(&lopsided), Err(SelfCrossing));
+        // A pentagram: every corner is convex and every corner's triangle is empty.
+        let star: Vec<[f64; 2]> =
+            (0..5).map(|k| f64::from(2 * k) * std::f64::consts::TAU / 5.0).map(|t| [t.cos(), t.sin()]).collect();
+        assert_eq!(run(&planar(&star)), Err(SelfCrossing));
+    }
+
+    #[test]
+    fn bad_corners_fall_back_to_the_fan() {
+        let mut square = planar(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]);
+        let mut out = Vec::new();
+        triangulate(&square, &[0, 1, 2, 7], &mut out).unwrap();
+        assert_eq!(out, vec![[0, 1, 2], [0, 2, 7]]);
+        square[1].x = f64::NAN;
+        assert_eq!(run(&square).unwrap(), vec![[0, 1, 2], [0, 2, 3]]);
+        let line = planar(&[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]]);
+        assert_eq!(run(&line).unwrap(), vec![[0, 1, 2], [0, 2, 3]]);
+        let huge = planar(&[[0.0, 0.0], [1e200, 0.0], [0.5e200, 0.1e200], [0.0, 1e200]]);
+        assert_eq!(run(&huge).unwrap(), vec![[0, 1, 2], [0, 2, 3]]);
+    }
+
+    #[test]
+    fn random_star_shaped_polygons_are_covered_exactly() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut polygons = 0;
+        for _ in 0..200 {
+            let n = rng.random_range(4..40);
+            let mut angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..std::f64::consts::TAU)).collect();
+            angles.sort_by(f64::total_cmp);
+            let widest = (1..n)
+                .map(|i| angles[i] - angles[i - 1])
+                .fold(angles[0] + std::f64::consts::TAU - angles[n - 1], f64::max);
+            if widest > 3.0 {
+                continue;
+            }
+            let xy: Vec<[f64; 2]> = angles
+                .iter()
+                .map(|&t| {
+                    let r = rng.random_range(0.2..1.0);
+                    [r * t.cos(), r * t.sin()]
+                })
+                .collect();
+            let polygon = planar(&xy);
+            polygons += 1;
+            let t = run(&polygon).unwrap();
+            assert_eq!(t.len(), n - 2);
+            let shoelace: f64 =
+                (0..n).map(|i| xy[i][0] * xy[(i + 1) % n][1] - xy[(i + 1) % n][0] * xy[i][1]).sum::<f64>() / 2.0;
+            assert!((area(&polygon, &t).z - shoelace).abs() < 1e-12 * n as f64);
+            for tri in &t {
+                assert!(area(&polygon, &[*tri]).z > 0.0);
+            }
+            for _ in 0..50 {
+                let x = Vector2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+                let expected = usize::from(inside(&polygon, x));
+                let got = covered(&polygon, &t, x);
+                assert_eq!(got, expected, "{x:?} in {xy:?}");
+            }
+        }
+        assert!(polygons > 150, "only {polygons} polygons tested");
+    }
+}
