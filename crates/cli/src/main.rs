@@ -67,7 +67,7 @@ enum Command {
         /// Relative tolerance of the exact algorithm's bounds.
         #[arg(long, default_value_t = wrench::quality::DEFAULT_REL_TOL)]
         rel_tol: f64,
-        /// The object mesh (OBJ or STL) the contacts lie on, for the OWS task spaces.
+        /// The object mesh (OBJ, STL, PLY or COLLADA) the contacts lie on, for the OWS task spaces.
         #[arg(long)]
         object: Option<String>,
         #[command(flatten)]
@@ -249,7 +249,7 @@ enum HandCommand {
 enum ObjectCommand {
     /// Prints a mesh's facts: size, validity, mass properties, OWS torque ellipsoid, sharp edges.
     Info {
-        /// The mesh file (OBJ or STL).
+        /// The mesh file (OBJ, STL, PLY or COLLADA `.dae`).
         file: String,
         #[command(flatten)]
         object_options: ObjectArgs,

@@ -63,14 +63,25 @@ fn strip_hash(s: &str) -> String {
 
 /// Parses COLLADA text into one mesh (in the file's units times `<unit meter>`).
 pub fn from_dae_str(text: &str) -> Result<Mesh, Error> {
-    parse(text).map_err(|message| Error::Parse { path: String::new(), message })
+    let mesh = read_dae(text)?;
+    mesh.check_size()?;
+    Ok(mesh)
+}
+
+/// [`from_dae_str`] before the scale of [`crate::LoadOptions`], its size not checked.
+pub(crate) fn read_dae(text: &str) -> Result<Mesh, Error> {
+    let (points, triangles) = parse(text).map_err(|message| Error::Parse { path: String::new(), message })?;
+    Mesh::read(points, triangles)
 }
 
 fn attribute(e: &quick_xml::events::BytesStart<'_>, name: &str) -> Option<String> {
     e.try_get_attribute(name).ok().flatten().and_then(|a| a.unescape_value().ok()).map(|v| v.into_owned())
 }
 
-fn parse(text: &str) -> Result<Mesh, String> {
+/// A mesh's vertices (in m) and triangles, not yet checked.
+type Soup = (Vec<Point3<f64>>, Vec<[u32; 3]>);
+
+fn parse(text: &str) -> Result<Soup, String> {
     let mut reader = quick_xml::Reader::from_str(text);
     let mut arrays: HashMap<String, Vec<f64>> = HashMap::new();
     let mut vertices_source: HashMap<String, String> = HashMap::new();
@@ -249,7 +260,7 @@ fn parse(text: &str) -> Result<Mesh, String> {
             }
         }
     }
-    Mesh::new(points, triangles).map_err(|e| e.to_string())
+    Ok((points, triangles))
 }
 
 fn transform(kind: &str, v: &[f64]) -> Result<Matrix4<f64>, String> {

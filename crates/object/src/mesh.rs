@@ -49,6 +49,14 @@ impl Mesh {
     /// [`MAX_COORDINATE`], the mesh at least [`MIN_EXTENT`] across, indices in range and
     /// that there is at least one triangle.
     pub fn new(vertices: Vec<Point3<f64>>, triangles: Vec<[u32; 3]>) -> Result<Self, Error> {
+        let mesh = Self::read(vertices, triangles)?;
+        mesh.check_size()?;
+        Ok(mesh)
+    }
+
+    /// The checks of [`Mesh::new`] but the size's, for a file's mesh in the file's units:
+    /// [`Mesh::load`] checks the size once it has applied the scale.
+    pub(crate) fn read(vertices: Vec<Point3<f64>>, triangles: Vec<[u32; 3]>) -> Result<Self, Error> {
         if triangles.is_empty() {
             return Err(Error::Empty);
         }
@@ -59,13 +67,11 @@ impl Mesh {
         if let Some((triangle, t)) = triangles.iter().enumerate().find(|(_, t)| t.iter().any(|&i| i as usize >= n)) {
             return Err(Error::IndexOutOfRange { triangle, indices: *t, n_vertices: n });
         }
-        let mesh = Self { vertices, triangles };
-        mesh.check_size()?;
-        Ok(mesh)
+        Ok(Self { vertices, triangles })
     }
 
     /// The size checks of [`Mesh::new`], over the vertices the triangles use.
-    fn check_size(&self) -> Result<(), Error> {
+    pub(crate) fn check_size(&self) -> Result<(), Error> {
         let (mut lo, mut hi) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
         for &index in self.triangles.iter().flatten() {
             let v = self.vertices[index as usize].coords;
@@ -118,7 +124,7 @@ impl Mesh {
         let mesh = match ext.as_deref() {
             Some("obj") => {
                 let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: name.clone(), source })?;
-                Self::from_obj_str(&text).map_err(|e| e.in_file(&name))?
+                Self::read_obj(&text).map_err(|e| e.in_file(&name))?
             }
             Some("stl") => {
                 let mut file = std::fs::File::open(path).map_err(|source| Error::Io { path: name.clone(), source })?;
@@ -127,15 +133,15 @@ impl Mesh {
                 let vertices =
                     stl.vertices.iter().map(|v| Point3::new(v[0] as f64, v[1] as f64, v[2] as f64)).collect();
                 let triangles = stl.faces.iter().map(|f| f.vertices.map(|i| i as u32)).collect();
-                Self::new(vertices, triangles).map_err(|e| e.in_file(&name))?
+                Self::read(vertices, triangles).map_err(|e| e.in_file(&name))?
             }
             Some("dae") => {
                 let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: name.clone(), source })?;
-                crate::from_dae_str(&text).map_err(|e| e.in_file(&name))?
+                crate::collada::read_dae(&text).map_err(|e| e.in_file(&name))?
             }
             Some("ply") => {
                 let file = std::fs::File::open(path).map_err(|source| Error::Io { path: name.clone(), source })?;
-                Self::from_ply_reader(&mut std::io::BufReader::new(file)).map_err(|e| e.in_file(&name))?
+                Self::read_ply(&mut std::io::BufReader::new(file)).map_err(|e| e.in_file(&name))?
             }
             _ => return Err(Error::Format { path: name }),
         };
@@ -146,6 +152,13 @@ impl Mesh {
 
     /// Parses OBJ text: every object and group becomes part of one mesh.
     pub fn from_obj_str(text: &str) -> Result<Self, Error> {
+        let mesh = Self::read_obj(text)?;
+        mesh.check_size()?;
+        Ok(mesh)
+    }
+
+    /// [`Mesh::from_obj_str`] in the file's units, its size not checked.
+    fn read_obj(text: &str) -> Result<Self, Error> {
         // `tobj`'s own triangulation is a fan, wrong for non-convex faces.
         let options =
             tobj::LoadOptions { triangulate: false, single_index: false, ignore_points: true, ignore_lines: true };
@@ -176,13 +189,20 @@ impl Mesh {
                 face += 1;
             }
         }
-        Self::new(vertices, triangles).map(Self::welded)
+        Self::read(vertices, triangles).map(Self::welded)
     }
 
     /// Parses a PLY file (ASCII or binary): `vertex` elements with `x`, `y`, `z` and `face`
     /// elements with `vertex_indices` (or `vertex_index`); polygons are triangulated as
     /// [`Mesh::load`] says.
     pub fn from_ply_reader(reader: &mut impl std::io::Read) -> Result<Self, Error> {
+        let mesh = Self::read_ply(reader)?;
+        mesh.check_size()?;
+        Ok(mesh)
+    }
+
+    /// [`Mesh::from_ply_reader`] in the file's units, its size not checked.
+    fn read_ply(reader: &mut impl std::io::Read) -> Result<Self, Error> {
         use ply_rs_bw::ply::Property as P;
         let parse = |message: String| Error::Parse { path: String::new(), message };
         let ply = ply_rs_bw::parser::Parser::<ply_rs_bw::ply::DefaultElement>::new()
@@ -226,7 +246,7 @@ impl Mesh {
                 .collect::<Result<_, _>>()?;
             triangulate_face(&vertices, &idx, i, &mut triangles)?;
         }
-        Self::new(vertices, triangles).map(Self::welded)
+        Self::read(vertices, triangles).map(Self::welded)
     }
 
     /// The mesh with every coordinate multiplied by `scale`.

@@ -727,3 +727,59 @@ fn non_convex_faces_keep_to_their_outline() {
     let e = from_dae_str(&dae(&holed)).unwrap_err().to_string();
     assert!(e.contains("holes"), "{e}");
 }
+
+/// The size limits apply to the mesh in m, after the file's scale: a file in nm with
+/// coordinates beyond 10⁶, or one in km less than 10⁻⁹ across, loads at its scale in
+/// every format, and is refused without it. (They were refused in file units, with
+/// the advice to set the scale that had been set.)
+#[test]
+fn size_limits_apply_after_the_scale() {
+    let dir = std::env::temp_dir().join(format!("object-scale-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (vertices, faces) = l_prism();
+    for (size, scale) in [(2e7, 1e-9), (1e-10, 1e3)] {
+        let obj: String =
+            vertices.iter().map(|v| format!("v {} {} {}\n", v[0] * size, v[1] * size, v[2] * size)).collect::<String>()
+                + &faces
+                    .iter()
+                    .map(|f| format!("f {}\n", f.iter().map(|i| (i + 1).to_string()).collect::<Vec<_>>().join(" ")))
+                    .collect::<String>();
+        let mut ply = format!(
+            "ply\nformat ascii 1.0\nelement vertex 12\nproperty double x\nproperty double y\nproperty double z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+            faces.len()
+        );
+        ply +=
+            &vertices.iter().map(|v| format!("{} {} {}\n", v[0] * size, v[1] * size, v[2] * size)).collect::<String>();
+        ply += &faces
+            .iter()
+            .map(|f| format!("{} {}\n", f.len(), f.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")))
+            .collect::<String>();
+        let positions: String =
+            vertices.iter().map(|v| format!("{} {} {} ", v[0] * size, v[1] * size, v[2] * size)).collect();
+        let vcount: String = faces.iter().map(|f| format!("{} ", f.len())).collect();
+        let p: String = faces.iter().flatten().map(|i| format!("{i} ")).collect();
+        let dae = format!(
+            r##"<?xml version="1.0"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <library_geometries><geometry id="l"><mesh>
+    <source id="pos"><float_array id="pos-array" count="36">{positions}</float_array></source>
+    <vertices id="verts"><input semantic="POSITION" source="#pos"/></vertices>
+    <polylist count="8"><input semantic="VERTEX" source="#verts" offset="0"/><vcount>{vcount}</vcount><p>{p}</p></polylist>
+  </mesh></geometry></library_geometries>
+</COLLADA>"##
+        );
+        for (name, text) in [("l.obj", &obj), ("l.ply", &ply), ("l.dae", &dae)] {
+            let path = dir.join(name);
+            std::fs::write(&path, text).unwrap();
+            let m = Mesh::load(&path, LoadOptions { scale }).unwrap_or_else(|e| panic!("{name} at {size}: {e}"));
+            let volume = m.mass_properties().volume.unwrap();
+            assert!((volume / (3.0 * (size * scale).powi(3)) - 1.0).abs() < 1e-9, "{name} at {size}: {volume}");
+            let e = Mesh::load(&path, LoadOptions::default()).unwrap_err();
+            let expected = if size > 1.0 { "beyond" } else { "across" };
+            assert!(e.to_string().contains(expected), "{name} at {size}: {e}");
+        }
+        let e = Mesh::from_obj_str(&obj).unwrap_err();
+        assert!(matches!(e, Error::Coordinate { .. } | Error::Extent { .. }), "{e}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
