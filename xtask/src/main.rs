@@ -1,5 +1,34 @@
 //! Project tasks: `cargo xtask` lists them.
 
+// `print!` and `println!` panic when standard output is closed (`cargo xtask … | head`);
+// these write the same text and end the process quietly there instead.
+macro_rules! print {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = write!(std::io::stdout(), $($arg)*) {
+            $crate::stdout_failed(e);
+        }
+    }};
+}
+macro_rules! println {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout(), $($arg)*) {
+            $crate::stdout_failed(e);
+        }
+    }};
+}
+
+/// Ends the process after a failed write to standard output: quietly (status 0) when the
+/// reader has gone, with the error (status 1) otherwise, e.g. a full disk.
+fn stdout_failed(e: std::io::Error) -> ! {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    let _ = std::io::Write::write_fmt(&mut std::io::stderr(), format_args!("error: cannot write to standard output: {e}\n"));
+    std::process::exit(1);
+}
+
 use grasp::{Contact, Friction, Grasp, Quality, QualityEvaluator, TorqueReference};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
