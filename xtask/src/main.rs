@@ -25,7 +25,10 @@ fn stdout_failed(e: std::io::Error) -> ! {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
         std::process::exit(0);
     }
-    let _ = std::io::Write::write_fmt(&mut std::io::stderr(), format_args!("error: cannot write to standard output: {e}\n"));
+    let _ = std::io::Write::write_fmt(
+        &mut std::io::stderr(),
+        format_args!("error: cannot write to standard output: {e}\n"),
+    );
     std::process::exit(1);
 }
 

@@ -27,7 +27,8 @@ pub(crate) struct SelfCrossing;
 /// large that their areas overflow, and polygons whose corners all lie on a line (every cross product below [`STRAIGHT_TURN`] times
 /// the size squared) are fanned from the first corner, so that the mesh's own checks
 /// report them as before. Every other polygon is projected onto the plane normal to its
-/// Newell normal, checked for crossing edges and ear-clipped there.
+/// Newell normal and fanned there if it is strictly convex, or else checked for crossing
+/// edges and ear-clipped.
 pub(crate) fn triangulate(
     points: &[Point3<f64>],
     corners: &[u32],
@@ -72,6 +73,10 @@ pub(crate) fn triangulate(
     let u = w.cross(&axis).normalize();
     let v = w.cross(&u);
     let q: Vec<Vector2<f64>> = p.iter().map(|x| Vector2::new((x - p[0]).dot(&u), (x - p[0]).dot(&v))).collect();
+    if strictly_convex(&q, tolerance) {
+        fan(out);
+        return Ok(());
+    }
     if crosses(&q, tolerance) {
         return Err(SelfCrossing);
     }
@@ -82,6 +87,24 @@ pub(crate) fn triangulate(
 fn turn(a: Vector2<f64>, b: Vector2<f64>, c: Vector2<f64>) -> f64 {
     let (e, f) = (b - a, c - b);
     e.x * f.y - e.y * f.x
+}
+
+/// Whether the counter-clockwise polygon `q` turns left by more than `tolerance` at
+/// every corner and once round in all, so that it is convex and simple and the fan from
+/// its first corner is what ear clipping would give, found in linear time.
+fn strictly_convex(q: &[Vector2<f64>], tolerance: f64) -> bool {
+    let n = q.len();
+    let mut turning = 0.0;
+    for i in 0..n {
+        let (a, b, c) = (q[(i + n - 1) % n], q[i], q[(i + 1) % n]);
+        let cross = turn(a, b, c);
+        if cross <= tolerance {
+            return false;
+        }
+        turning += cross.atan2((b - a).dot(&(c - b)));
+    }
+    // Once round is 2π, twice (a pentagram) 4π.
+    (turning - std::f64::consts::TAU).abs() < 1.0
 }
 
 /// Whether two edges of the closed polygon `q` that share no corner cross properly,
@@ -296,6 +319,30 @@ mod tests {
         assert_eq!(run(&line).unwrap(), vec![[0, 1, 2], [0, 2, 3]]);
         let huge = planar(&[[0.0, 0.0], [1e200, 0.0], [0.5e200, 0.1e200], [0.0, 1e200]]);
         assert_eq!(run(&huge).unwrap(), vec![[0, 1, 2], [0, 2, 3]]);
+    }
+
+    /// The linear-time fan of a strictly convex polygon is what ear clipping gives it;
+    /// a polygon with one straight corner, or winding twice, is not taken for one.
+    #[test]
+    fn the_convex_shortcut_is_the_ear_clipping() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+        for _ in 0..100 {
+            let n = rng.random_range(4..60);
+            let mut angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..std::f64::consts::TAU)).collect();
+            angles.sort_by(f64::total_cmp);
+            let q: Vec<Vector2<f64>> = angles.iter().map(|&t| Vector2::new(t.cos(), t.sin())).collect();
+            assert!(strictly_convex(&q, 1e-12));
+            let mut clipped = Vec::new();
+            ear_clip(&q, 1e-12, &mut |t| clipped.push(t.map(|i| i as u32))).unwrap();
+            let polygon: Vec<Point3<f64>> = q.iter().map(|v| Point3::new(v.x, v.y, 0.0)).collect();
+            assert_eq!(run(&polygon).unwrap(), clipped);
+            let mut straight = q.clone();
+            straight.insert(1, (q[0] + q[1]) / 2.0);
+            assert!(!strictly_convex(&straight, 1e-12));
+            let twice: Vec<Vector2<f64>> = q.iter().chain(&q).copied().collect();
+            assert!(!strictly_convex(&twice, 1e-12));
+        }
     }
 
     #[test]
