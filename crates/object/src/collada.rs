@@ -3,12 +3,13 @@
 //!
 //! It reads what URDF hand meshes use: `<float_array>` positions referenced through
 //! `<vertices>`, and `<triangles>`, `<polylist>` (sized by `<vcount>`) or `<polygons>`
-//! (one polygon per `<p>`) index lists with any number of interleaved inputs; polygons
-//! with holes (`<h>`) are refused. Node
+//! (one polygon per `<p>`, or per `<ph>` with its holes in `<h>`) index lists with any
+//! number of interleaved inputs. Node
 //! `<matrix>`, `<translate>`, `<rotate>` and `<scale>` are applied. `<up_axis>` is not: URDF tools take COLLADA coordinates as
 //! written in the link frame (the hand meshes in `../shared/data` are `Y_UP`-tagged
 //! MeshLab exports whose coordinates are already in the link frame).
 
+use crate::polygon::HoleRefusal;
 use crate::{Error, Mesh};
 use nalgebra::{Matrix4, Point3, Vector3};
 use quick_xml::events::Event;
@@ -46,6 +47,11 @@ struct Primitive {
     p: Vec<usize>,
     /// The length of `p` at the end of each `<p>` element.
     p_ends: Vec<usize>,
+    /// The holes (`<h>` in a `<ph>`) of `<polygons>`: the polygon's number and the
+    /// hole's index list, interleaved as `p` is.
+    holes: Vec<(usize, Vec<usize>)>,
+    /// Within a `<ph>`: the number its polygon gets.
+    ph_polygon: Option<usize>,
 }
 
 #[derive(Default)]
@@ -144,9 +150,19 @@ fn parse(text: &str) -> Result<Soup, String> {
                         primitive = Some(Primitive { kind, ..Default::default() });
                     }
                     "vcount" | "p" if primitive.is_some() => text_target = Some(name.clone()),
-                    // Read as its outline alone, a polygon with holes would cover them.
+                    "ph" => {
+                        if let Some(p) = primitive.as_mut() {
+                            p.ph_polygon = Some(p.p_ends.len());
+                        }
+                    }
                     "h" if primitive.is_some() => {
-                        return Err("a polygon with holes (<ph> with <h>) is not supported".into());
+                        let Some(p) = primitive.as_mut() else { continue };
+                        let Some(polygon) = p.ph_polygon else { return Err("an <h> outside a <ph>".into()) };
+                        if p.p_ends.len() != polygon + 1 {
+                            return Err(format!("an <h> before the <p> of its <ph> (polygon {polygon})"));
+                        }
+                        p.holes.push((polygon, Vec::new()));
+                        text_target = Some(name.clone());
                     }
                     "node" if !empty => node_stack.push(node_stack.last().copied().unwrap_or_else(Matrix4::identity)),
                     "matrix" | "translate" | "rotate" | "scale" if !node_stack.is_empty() => {
@@ -178,6 +194,11 @@ fn parse(text: &str) -> Result<Soup, String> {
                             p.vcount.extend(parse_numbers::<usize>(&s, "vcount")?);
                         }
                     }
+                    "h" => {
+                        if let Some((_, hole)) = primitive.as_mut().and_then(|p| p.holes.last_mut()) {
+                            hole.extend(parse_numbers::<usize>(&s, "h")?);
+                        }
+                    }
                     kind @ ("matrix" | "translate" | "rotate" | "scale") => {
                         let v = parse_numbers::<f64>(&s, kind)?;
                         let m = transform(kind, &v)?;
@@ -191,7 +212,7 @@ fn parse(text: &str) -> Result<Soup, String> {
             Event::End(e) => {
                 let name = String::from_utf8_lossy(e.local_name().as_ref()).into_owned();
                 match name.as_str() {
-                    "float_array" | "vcount" | "matrix" | "translate" | "rotate" | "scale" => text_target = None,
+                    "float_array" | "vcount" | "h" | "matrix" | "translate" | "rotate" | "scale" => text_target = None,
                     "p" => {
                         text_target = None;
                         if let Some(p) = primitive.as_mut() {
@@ -199,6 +220,11 @@ fn parse(text: &str) -> Result<Soup, String> {
                         }
                     }
                     "vertices" => vertices_id = None,
+                    "ph" => {
+                        if let Some(p) = primitive.as_mut() {
+                            p.ph_polygon = None;
+                        }
+                    }
                     "triangles" | "polylist" | "polygons" => {
                         if let (Some(p), Some(g)) = (primitive.take(), &geometry) {
                             geometries.entry(g.clone()).or_default().primitives.push(p);
@@ -254,8 +280,29 @@ fn parse(text: &str) -> Result<Soup, String> {
                     return Err(format!("<vcount> asks for {} corners, <p> has {}", at + n, corners.len()));
                 }
                 let polygon: Vec<u32> = corners[at..at + n].iter().map(|&i| (base + i) as u32).collect();
-                crate::polygon::triangulate(&points, &polygon, &mut triangles)
-                    .map_err(|_| format!("polygon {face} of a <{}> ({n} corners) crosses itself", p.kind.element()))?;
+                let mut holes = Vec::new();
+                for (_, h) in p.holes.iter().filter(|(f, _)| *f == face) {
+                    let hole: Vec<usize> = h.chunks_exact(stride).map(|c| c[p.vertex_offset]).collect();
+                    if let Some(&bad) = hole.iter().find(|&&i| i >= n_positions) {
+                        return Err(format!("vertex index {bad} in a hole out of range for {n_positions} positions"));
+                    }
+                    holes.push(hole.iter().map(|&i| (base + i) as u32).collect::<Vec<u32>>());
+                }
+                let element = p.kind.element();
+                crate::polygon::triangulate_with_holes(&points, &polygon, &holes, &mut triangles).map_err(
+                    |e| match e {
+                        HoleRefusal::Crossing if holes.is_empty() => {
+                            format!("polygon {face} of a <{element}> ({n} corners) crosses itself")
+                        }
+                        HoleRefusal::Crossing => format!(
+                            "polygon {face} of a <{element}> ({n} corners, {} holes) crosses itself or its holes",
+                            holes.len()
+                        ),
+                        HoleRefusal::Outside(h) => {
+                            format!("hole {h} of polygon {face} of a <{element}> is not inside its outline")
+                        }
+                    },
+                )?;
                 at += n;
             }
         }

@@ -68,10 +68,7 @@ pub(crate) fn triangulate(
     if normal.norm() <= tolerance {
         return Err(SelfCrossing);
     }
-    let w = normal.normalize();
-    let axis = if w.x.abs() < 0.5 { Vector3::x() } else { Vector3::y() };
-    let u = w.cross(&axis).normalize();
-    let v = w.cross(&u);
+    let (u, v) = frame(&normal.normalize());
     let q: Vec<Vector2<f64>> = p.iter().map(|x| Vector2::new((x - p[0]).dot(&u), (x - p[0]).dot(&v))).collect();
     if strictly_convex(&q, tolerance) {
         fan(out);
@@ -81,6 +78,179 @@ pub(crate) fn triangulate(
         return Err(SelfCrossing);
     }
     ear_clip(&q, tolerance, &mut |[a, b, c]| out.push([corners[a], corners[b], corners[c]]))
+}
+
+/// Axes `u`, `v` of the plane normal to the unit vector `w`, with `u × v = w`, so that a
+/// polygon wound counter-clockwise about `w` is counter-clockwise in them: `u` is the
+/// world axis most nearly in the plane, projected onto it. A polygon in the xy-plane
+/// facing +z is thus seen in its own x and y.
+fn frame(w: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let k = w.iamin();
+    let e = Vector3::ith(k, 1.0);
+    let u = (e - w * w[k]).normalize();
+    (u, w.cross(&u))
+}
+
+/// Why a polygon with holes cannot be triangulated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum HoleRefusal {
+    /// The outline, a hole, or the two together cross themselves, or the outline has no
+    /// area.
+    Crossing,
+    /// Hole `0` (numbered as given) does not lie inside the outline, or lies in an
+    /// earlier hole.
+    Outside(usize),
+}
+
+/// Appends the triangles of the polygon `outline` with the given `holes` (each a ring of
+/// indices into `points`, in either winding) to `out`, wound as the outline is.
+///
+/// Each hole is joined to the outline by a bridge, two coincident edges from its
+/// rightmost corner to a corner of the outline it sees (in the plane of the outline's
+/// Newell normal; holes in order of their rightmost corners, from the right), and the one
+/// ring that results is ear-clipped as [`triangulate`] does. Without holes this is
+/// [`triangulate`]. A corner that is not finite or out of range fans the outline alone,
+/// so that the mesh's own checks report it.
+pub(crate) fn triangulate_with_holes(
+    points: &[Point3<f64>],
+    outline: &[u32],
+    holes: &[Vec<u32>],
+    out: &mut Vec<[u32; 3]>,
+) -> Result<(), HoleRefusal> {
+    if holes.is_empty() {
+        return triangulate(points, outline, out).map_err(|SelfCrossing| HoleRefusal::Crossing);
+    }
+    let all: Vec<u32> = outline.iter().chain(holes.iter().flatten()).copied().collect();
+    let p: Option<Vec<Point3<f64>>> = all.iter().map(|&i| points.get(i as usize).copied()).collect();
+    let Some(p) = p.filter(|p| outline.len() >= 3 && p.iter().all(|v| v.iter().all(|x| x.is_finite()))) else {
+        return triangulate(points, outline, out).map_err(|SelfCrossing| HoleRefusal::Crossing);
+    };
+    let n = outline.len();
+    let mut normal = Vector3::zeros();
+    let size2 = p.iter().map(|x| (x - p[0]).norm_squared()).fold(0.0, f64::max);
+    for i in 1..n {
+        normal += (p[i] - p[0]).cross(&(p[(i + 1) % n] - p[0]));
+    }
+    let tolerance = STRAIGHT_TURN * size2;
+    if !(normal.norm().is_finite() && normal.norm() > tolerance) {
+        return Err(HoleRefusal::Crossing);
+    }
+    let (u, v) = frame(&normal.normalize());
+    let q: Vec<Vector2<f64>> = p.iter().map(|x| Vector2::new((x - p[0]).dot(&u), (x - p[0]).dot(&v))).collect();
+    let at = |ring: &[usize]| ring.iter().map(|&i| q[i]).collect::<Vec<_>>();
+    let mut ring: Vec<usize> = (0..n).collect();
+    if crosses(&at(&ring), tolerance) {
+        return Err(HoleRefusal::Crossing);
+    }
+    // Each hole as positions in `all`, clockwise, and its rightmost corner.
+    let mut start = n;
+    let mut rings: Vec<(usize, Vec<usize>, usize)> = Vec::new();
+    for (h, hole) in holes.iter().enumerate() {
+        let mut r: Vec<usize> = (start..start + hole.len()).collect();
+        start += hole.len();
+        if r.len() < 3 {
+            return Err(HoleRefusal::Crossing);
+        }
+        if signed_area(&at(&r)) > 0.0 {
+            r.reverse();
+        }
+        let right = (0..r.len()).max_by(|&a, &b| q[r[a]].x.total_cmp(&q[r[b]].x)).unwrap_or(0);
+        rings.push((h, r, right));
+    }
+    rings.sort_by(|a, b| q[b.1[b.2]].x.total_cmp(&q[a.1[a.2]].x));
+    for (h, r, right) in rings {
+        let m = q[r[right]];
+        let current = at(&ring);
+        if !inside(&current, m) {
+            return Err(HoleRefusal::Outside(h));
+        }
+        let k = bridge(&current, m, tolerance).ok_or(HoleRefusal::Outside(h))?;
+        let mut joined = Vec::with_capacity(ring.len() + r.len() + 2);
+        joined.extend_from_slice(&ring[..=k]);
+        joined.extend(r[right..].iter().chain(&r[..=right]));
+        joined.extend_from_slice(&ring[k..]);
+        ring = joined;
+    }
+    let joined = at(&ring);
+    if crosses(&joined, tolerance) {
+        return Err(HoleRefusal::Crossing);
+    }
+    ear_clip(&joined, tolerance, &mut |t| out.push(t.map(|i| all[ring[i]])))
+        .map_err(|SelfCrossing| HoleRefusal::Crossing)
+}
+
+/// Twice the signed area of the ring `q` (positive counter-clockwise).
+fn signed_area(q: &[Vector2<f64>]) -> f64 {
+    (0..q.len()).map(|i| q[i].perp(&q[(i + 1) % q.len()])).sum()
+}
+
+/// Even–odd test of `x` against the ring `q` (a bridge's two edges cancel).
+fn inside(q: &[Vector2<f64>], x: Vector2<f64>) -> bool {
+    let n = q.len();
+    let mut odd = false;
+    for i in 0..n {
+        let (a, b) = (q[i], q[(i + 1) % n]);
+        if (a.y > x.y) != (b.y > x.y) && x.x < a.x + (x.y - a.y) * (b.x - a.x) / (b.y - a.y) {
+            odd = !odd;
+        }
+    }
+    odd
+}
+
+/// The corner of the counter-clockwise ring `q` that the point `m` inside it sees
+/// first to its right (Eberly's construction): the nearer end of the first edge the ray
+/// `m + t·x̂` meets, or the corner not convex within the triangle of `m`, that meeting
+/// point and that end which lies nearest the ray in angle. Of corners at one place (an
+/// earlier bridge's), the one whose interior angle holds the direction to `m`.
+fn bridge(q: &[Vector2<f64>], m: Vector2<f64>, tolerance: f64) -> Option<usize> {
+    let n = q.len();
+    let mut hit: Option<(f64, usize)> = None;
+    for i in 0..n {
+        let (a, b) = (q[i], q[(i + 1) % n]);
+        if (a.y > m.y) != (b.y > m.y) {
+            let x = a.x + (m.y - a.y) * (b.x - a.x) / (b.y - a.y);
+            if x >= m.x && hit.is_none_or(|(best, _)| x < best) {
+                hit = Some((x, i));
+            }
+        }
+    }
+    let (x, i) = hit?;
+    let meet = Vector2::new(x, m.y);
+    let (a, b) = (i, (i + 1) % n);
+    let mut pick = if q[a].x > q[b].x { a } else { b };
+    if q[pick] != meet {
+        // A corner in the triangle m, meet, pick would block the view of `pick`.
+        let (t0, t1, t2) = if turn(m, meet, q[pick]) >= 0.0 { (m, meet, q[pick]) } else { (m, q[pick], meet) };
+        let mut best = (q[pick] - m).normalize().x;
+        let mut best_distance = (q[pick] - m).norm();
+        for j in 0..n {
+            let convex = turn(q[(j + n - 1) % n], q[j], q[(j + 1) % n]) > tolerance;
+            if j == pick || convex || q[j] == m || !in_triangle(q[j], t0, t1, t2) {
+                continue;
+            }
+            let d = q[j] - m;
+            let cos = d.normalize().x;
+            if cos > best || (cos == best && d.norm() < best_distance) {
+                (pick, best, best_distance) = (j, cos, d.norm());
+            }
+        }
+    }
+    // Of the corners at `pick`'s place, the one whose angle holds the direction to `m`.
+    let at_pick: Vec<usize> = (0..n).filter(|&j| q[j] == q[pick]).collect();
+    if at_pick.len() > 1 {
+        let d = m - q[pick];
+        if let Some(&j) = at_pick.iter().find(|&&j| in_wedge(q[(j + n - 1) % n], q[j], q[(j + 1) % n], d)) {
+            pick = j;
+        }
+    }
+    Some(pick)
+}
+
+/// Whether direction `d` from corner `p` of a counter-clockwise ring, between edges from
+/// `a` and to `b`, points into the ring's interior.
+fn in_wedge(a: Vector2<f64>, p: Vector2<f64>, b: Vector2<f64>, d: Vector2<f64>) -> bool {
+    let (left_of_in, left_of_out) = ((p - a).perp(&d) > 0.0, (b - p).perp(&d) > 0.0);
+    if turn(a, p, b) >= 0.0 { left_of_in && left_of_out } else { left_of_in || left_of_out }
 }
 
 /// The 2-D cross product of `b − a` and `c − b`: positive for a left turn at `b`.
@@ -319,6 +489,134 @@ mod tests {
         assert_eq!(run(&line).unwrap(), vec![[0, 1, 2], [0, 2, 3]]);
         let huge = planar(&[[0.0, 0.0], [1e200, 0.0], [0.5e200, 0.1e200], [0.0, 1e200]]);
         assert_eq!(run(&huge).unwrap(), vec![[0, 1, 2], [0, 2, 3]]);
+    }
+
+    type Triangulated = Result<Vec<[u32; 3]>, HoleRefusal>;
+
+    fn run_holes(outline: &[[f64; 2]], holes: &[Vec<[f64; 2]>]) -> (Vec<Point3<f64>>, Triangulated) {
+        let mut points = planar(outline);
+        let corners: Vec<u32> = (0..outline.len() as u32).collect();
+        let mut rings = Vec::new();
+        for h in holes {
+            let first = points.len() as u32;
+            points.extend(planar(h));
+            rings.push((first..points.len() as u32).collect::<Vec<u32>>());
+        }
+        let mut out = Vec::new();
+        let result = triangulate_with_holes(&points, &corners, &rings, &mut out).map(|()| out);
+        (points, result)
+    }
+
+    fn square(x: f64, y: f64, side: f64) -> Vec<[f64; 2]> {
+        vec![[x, y], [x + side, y], [x + side, y + side], [x, y + side]]
+    }
+
+    /// Checks a triangulation of an outline with holes against the even–odd reference:
+    /// the right number of triangles, all wound as the outline, the area of the outline
+    /// less the holes', and random points covered once inside and never in a hole.
+    fn check_holes(outline: &[[f64; 2]], holes: &[Vec<[f64; 2]>], rng: &mut impl rand::Rng) {
+        use rand::RngExt;
+        let (points, t) = run_holes(outline, holes);
+        let t = t.unwrap_or_else(|e| panic!("{e:?} for {outline:?} with {holes:?}"));
+        let corners = outline.len() + holes.iter().map(Vec::len).sum::<usize>();
+        assert_eq!(t.len(), corners + 2 * holes.len() - 2);
+        let shoelace = |r: &[[f64; 2]]| {
+            (0..r.len()).map(|i| r[i][0] * r[(i + 1) % r.len()][1] - r[(i + 1) % r.len()][0] * r[i][1]).sum::<f64>()
+                / 2.0
+        };
+        let expected = shoelace(outline).abs() - holes.iter().map(|h| shoelace(h).abs()).sum::<f64>();
+        assert!((area(&points, &t).z - expected).abs() < 1e-9, "{} against {expected}", area(&points, &t).z);
+        for tri in &t {
+            assert!(area(&points, &[*tri]).z > 0.0, "{tri:?}");
+        }
+        let (lo, hi) = outline.iter().fold(([f64::MAX; 2], [f64::MIN; 2]), |(lo, hi), p| {
+            ([lo[0].min(p[0]), lo[1].min(p[1])], [hi[0].max(p[0]), hi[1].max(p[1])])
+        });
+        for _ in 0..400 {
+            let x = Vector2::new(rng.random_range(lo[0]..hi[0]), rng.random_range(lo[1]..hi[1]));
+            let within = inside(&planar(outline), x) && !holes.iter().any(|h| inside(&planar(h), x));
+            assert_eq!(covered(&points, &t, x), usize::from(within), "{x:?}");
+        }
+    }
+
+    #[test]
+    fn holes_are_bridged_and_left_uncovered() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        // A square hole in a square, given counter-clockwise like the outline.
+        check_holes(&square(0.0, 0.0, 4.0), &[square(1.0, 1.0, 2.0)], &mut rng);
+        // Two holes side by side, one clockwise, and three in a row at one height (the
+        // outline's plane is seen in its own x and y), whose bridges meet an earlier
+        // hole's corners.
+        let mut cw = square(5.0, 1.0, 2.0);
+        cw.reverse();
+        check_holes(&square(0.0, 0.0, 8.0), &[square(1.0, 1.0, 2.0), cw], &mut rng);
+        check_holes(
+            &square(0.0, 0.0, 10.0),
+            &[square(1.0, 4.0, 2.0), square(4.0, 4.0, 2.0), square(7.0, 4.0, 2.0)],
+            &mut rng,
+        );
+        // A notched outline whose reflex corner hides the end of the edge the ray meets.
+        let notched = [[0.0, 0.0], [6.0, 0.0], [6.0, 6.0], [3.0, 6.0], [2.5, 2.8], [2.0, 6.0], [0.0, 6.0]];
+        check_holes(&notched, &[vec![[0.5, 2.0], [1.5, 2.5], [0.5, 3.0]]], &mut rng);
+        // Two holes bridged to one corner of the outline: the second bridge must leave
+        // from the copy of that corner on its own side of the first.
+        let arrows = [vec![[6.0, 4.0], [8.0, 5.0], [6.0, 6.0]], vec![[6.0, 7.5], [8.0, 8.0], [6.0, 8.5]]];
+        check_holes(&square(0.0, 0.0, 10.0), &arrows, &mut rng);
+        let arrows = [arrows[1].clone(), arrows[0].clone()];
+        check_holes(&square(0.0, 0.0, 10.0), &arrows, &mut rng);
+        // Random star-shaped holes in a star-shaped outline, on a grid so that they keep apart.
+        for _ in 0..40 {
+            let star = |rng: &mut rand_chacha::ChaCha8Rng, c: [f64; 2], r: f64, n: std::ops::Range<u32>| {
+                let n = rng.random_range(n);
+                (0..n)
+                    .map(|k| {
+                        let t = (f64::from(k) + rng.random_range(0.0..0.8)) * std::f64::consts::TAU / f64::from(n);
+                        let r = r * rng.random_range(0.5..1.0);
+                        [c[0] + r * t.cos(), c[1] + r * t.sin()]
+                    })
+                    .collect::<Vec<_>>()
+            };
+            // At least 8 corners at 5 to 10 from the centre: the holes, within 1.75 of it,
+            // lie inside.
+            let outline = star(&mut rng, [0.0, 0.0], 10.0, 8..16);
+            let cells: Vec<[f64; 2]> = [[-1.0, -1.0], [1.0, -1.0], [-1.0, 1.0], [1.0, 1.0], [0.0, 0.0]]
+                .iter()
+                .map(|&[x, y]| [1.2 * x, 1.2 * y])
+                .filter(|_| rng.random_range(0.0..1.0) < 0.7)
+                .collect();
+            let holes: Vec<Vec<[f64; 2]>> = cells.iter().map(|&c| star(&mut rng, c, 0.55, 3..12)).collect();
+            check_holes(&outline, &holes, &mut rng);
+        }
+    }
+
+    #[test]
+    fn holes_outside_or_crossing_are_refused() {
+        let outline = square(0.0, 0.0, 4.0);
+        assert_eq!(run_holes(&outline, &[square(5.0, 1.0, 1.0)]).1, Err(HoleRefusal::Outside(0)));
+        assert_eq!(run_holes(&outline, &[square(-2.0, 1.0, 1.0)]).1, Err(HoleRefusal::Outside(0)));
+        // Holes poking out, and holes that overlap. Which of the two refusals comes first
+        // depends on the corner that is rightmost in the plane's own frame.
+        let refused = |holes: &[Vec<[f64; 2]>]| {
+            let r = run_holes(&outline, holes).1;
+            let named = matches!(r, Err(HoleRefusal::Outside(h)) if h < holes.len());
+            assert!(named || r == Err(HoleRefusal::Crossing), "{holes:?}: {r:?}");
+        };
+        refused(&[square(3.0, 1.0, 2.0)]);
+        refused(&[square(-1.0, 1.0, 2.0)]);
+        refused(&[square(1.0, -1.0, 2.0)]);
+        refused(&[square(1.0, 3.0, 2.0)]);
+        refused(&[square(0.5, 0.5, 2.0), square(1.5, 1.5, 2.0)]);
+        refused(&[square(0.5, 0.5, 2.0), vec![[1.5, 1.0], [3.0, 1.5], [1.5, 2.0]]]);
+        // A hole in a hole: the outer one is taken first, whichever way is right.
+        let nested = [square(0.5, 0.5, 3.0), square(1.0, 1.0, 1.0)];
+        assert_eq!(run_holes(&outline, &nested).1, Err(HoleRefusal::Outside(1)));
+        let flat = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]];
+        assert_eq!(run_holes(&flat, &[square(0.5, 0.0, 0.1)]).1, Err(HoleRefusal::Crossing));
+        assert_eq!(run_holes(&outline, &[vec![[1.0, 1.0], [2.0, 2.0]]]).1, Err(HoleRefusal::Crossing));
+        // No holes is the plain triangulation.
+        let (_, t) = run_holes(&outline, &[]);
+        assert_eq!(t.unwrap(), vec![[0, 1, 2], [0, 2, 3]]);
     }
 
     /// The linear-time fan of a strictly convex polygon is what ear clipping gives it;

@@ -721,11 +721,63 @@ fn non_convex_faces_keep_to_their_outline() {
     assert_ne!(crossed, polylist);
     let e = from_dae_str(&dae(&crossed)).unwrap_err().to_string();
     assert!(e.contains("polygon 3 of a <polylist> (4 corners) crosses itself"), "{e}");
-    // A polygon with holes would be read as its outline, covering them.
-    let holed = polygons.replacen("<p>6 7 8 9 10 11</p>", "<ph><p>6 7 8 9 10 11</p><h>0 1 2</h></ph>", 1);
-    assert_ne!(holed, polygons);
-    let e = from_dae_str(&dae(&holed)).unwrap_err().to_string();
-    assert!(e.contains("holes"), "{e}");
+}
+
+/// A square plate, 4 wide and 1 thick, with a square hole 2 wide through it, as COLLADA
+/// `<polygons>` whose caps are `<ph>` outlines with an `<h>` hole: a closed solid of
+/// volume 12 and area 48. Read as their outlines, the caps covered the hole (volume 16,
+/// and not closed). A hole not inside its outline, or crossing it, is refused by number.
+#[test]
+fn collada_polygons_with_holes_leave_them_open() {
+    let square = |s: f64, o: f64, z: f64| [[o, o, z], [o + s, o, z], [o + s, o + s, z], [o, o + s, z]];
+    let vertices: Vec<[f64; 3]> =
+        [square(4.0, 0.0, 0.0), square(4.0, 0.0, 1.0), square(2.0, 1.0, 0.0), square(2.0, 1.0, 1.0)].concat();
+    let positions: String = vertices.iter().map(|v| format!("{} {} {} ", v[0], v[1], v[2])).collect();
+    let mut ps = String::from("<ph><p>4 5 6 7</p><h>12 13 14 15</h></ph><ph><p>3 2 1 0</p><h>8 9 10 11</h></ph>");
+    for i in 0..4 {
+        let j = (i + 1) % 4;
+        ps += &format!("<p>{i} {j} {} {}</p>", 4 + j, 4 + i);
+        ps += &format!("<p>{} {} {} {}</p>", 8 + i, 12 + i, 12 + j, 8 + j);
+    }
+    let dae = |ps: &str| {
+        format!(
+            r##"<?xml version="1.0"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <library_geometries><geometry id="plate"><mesh>
+    <source id="pos"><float_array id="pos-array" count="48">{positions}</float_array></source>
+    <vertices id="verts"><input semantic="POSITION" source="#pos"/></vertices>
+    <polygons count="10"><input semantic="VERTEX" source="#verts" offset="0"/>{ps}</polygons>
+  </mesh></geometry></library_geometries>
+</COLLADA>"##
+        )
+    };
+    let mut m = from_dae_str(&dae(&ps)).unwrap();
+    assert_eq!(m.triangles().len(), 2 * 8 + 8 * 2);
+    assert!((m.area() - 48.0).abs() < 1e-12, "{}", m.area());
+    assert_eq!(m.orient(), Some(0));
+    assert!(m.report().is_closed_solid(), "{:?}", m.report());
+    assert!((m.mass_properties().volume.unwrap() - 12.0).abs() < 1e-12);
+    // The hole moved off the plate (indices of the outer square's top, shifted out).
+    let outside = ps.replacen("<h>12 13 14 15</h>", "<h>16 17 18 19</h>", 1);
+    let shifted = dae(&outside)
+        .replace(&format!("count=\"48\">{positions}"), &format!("count=\"60\">{positions}5 1 1 7 1 1 7 3 1 5 3 1 "));
+    let e = from_dae_str(&shifted).unwrap_err().to_string();
+    assert!(e.contains("hole 0 of polygon 0 of a <polygons> is not inside its outline"), "{e}");
+    // A hole across the outline's edge.
+    let across = shifted.replace("5 1 1 7 1 1 7 3 1 5 3 1 ", "-1 1 1 1 1 1 1 3 1 -1 3 1 ");
+    let e = from_dae_str(&across).unwrap_err().to_string();
+    assert!(e.contains("polygon 0 of a <polygons> (4 corners, 1 holes) crosses itself or its holes"), "{e}");
+    let before = ps.replacen("<ph><p>3 2 1 0</p><h>8 9 10 11</h></ph>", "<ph><h>8 9 10 11</h><p>3 2 1 0</p></ph>", 1);
+    assert_ne!(before, ps);
+    let e = from_dae_str(&dae(&before)).unwrap_err().to_string();
+    assert!(e.contains("<h> before the <p> of its <ph> (polygon 1)"), "{e}");
+    let loose = ps.replacen("<p>0 1 5 4</p>", "<p>0 1 5 4</p><h>8 9 10</h>", 1);
+    assert_ne!(loose, ps);
+    let e = from_dae_str(&dae(&loose)).unwrap_err().to_string();
+    assert!(e.contains("<h> outside a <ph>"), "{e}");
+    let out_of_range = ps.replacen("<h>12 13 14 15</h>", "<h>12 13 14 99</h>", 1);
+    let e = from_dae_str(&dae(&out_of_range)).unwrap_err().to_string();
+    assert!(e.contains("vertex index 99 in a hole"), "{e}");
 }
 
 /// The size limits apply to the mesh in m, after the file's scale: a file in nm with
