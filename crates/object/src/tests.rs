@@ -835,3 +835,93 @@ fn size_limits_apply_after_the_scale() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The thin-shell fallback's area, centre of mass and inertia against a brute-force
+/// quadrature: each triangle cut into 60² similar pieces, each a point mass of its area
+/// at its centroid (exact for the area and the first moment, within about 10⁻⁴ for the
+/// second), on random open meshes placed away from the origin.
+#[test]
+fn the_shell_fallback_matches_quadrature() {
+    use rand::RngExt;
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for _ in 0..10 {
+        let offset =
+            Vector3::new(rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0));
+        let mut vertices = Vec::new();
+        let mut triangles = Vec::new();
+        for t in 0..rng.random_range(1..6u32) {
+            for _ in 0..3 {
+                let v = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                vertices.push(Point3::from(v + offset));
+            }
+            triangles.push([3 * t, 3 * t + 1, 3 * t + 2]);
+        }
+        let mesh = Mesh::new(vertices, triangles).unwrap();
+        let m = mesh.mass_properties();
+        assert_eq!(m.method, MassMethod::SurfaceFallback);
+        let n = 60;
+        let (mut area, mut first, mut second) = (0.0, Vector3::zeros(), nalgebra::Matrix3::zeros());
+        for t in 0..mesh.triangles().len() {
+            let [a, b, c] = mesh.corners(t).map(|p| p.coords);
+            let (e, f) = ((b - a) / n as f64, (c - a) / n as f64);
+            let piece = 0.5 * e.cross(&f).norm();
+            for i in 0..n {
+                for j in 0..n - i {
+                    // The upright piece at (i, j), and the inverted one beside it.
+                    let mut centroids = vec![a + e * (i as f64 + 1.0 / 3.0) + f * (j as f64 + 1.0 / 3.0)];
+                    if i + j + 1 < n {
+                        centroids.push(a + e * (i as f64 + 2.0 / 3.0) + f * (j as f64 + 2.0 / 3.0));
+                    }
+                    for x in centroids {
+                        area += piece;
+                        first += piece * x;
+                        second += piece * x * x.transpose();
+                    }
+                }
+            }
+        }
+        let com = first / area;
+        let central = second - area * com * com.transpose();
+        let inertia = nalgebra::Matrix3::identity() * central.trace() - central;
+        assert!((m.area - area).abs() < 1e-12 * area, "{} against {area}", m.area);
+        assert!(
+            (m.center_of_mass.coords - com).norm() < 1e-12 * (1.0 + com.norm()),
+            "{} against {com}",
+            m.center_of_mass
+        );
+        let scale = inertia.norm();
+        assert!((m.inertia - inertia).norm() < 1e-3 * scale, "{} against {inertia}", m.inertia);
+    }
+}
+
+/// A closed mesh with no volume (a triangle and its back face) or with a negative one
+/// (a cube inside out, consistently) is not a solid: the shell fallback, with the
+/// triangle's own centroid, not a division by zero or a negative volume.
+#[test]
+fn zero_and_negative_volumes_fall_back_to_the_shell() {
+    let v = [[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [0.0, 1.0, 1.0]].map(Point3::from);
+    let flat = Mesh::new(v.to_vec(), vec![[0, 1, 2], [0, 2, 1]]).unwrap();
+    assert!(flat.report().is_watertight());
+    let m = flat.mass_properties();
+    assert_eq!(m.method, MassMethod::SurfaceFallback);
+    assert!((m.center_of_mass - Point3::new(1.0 / 3.0, 1.0 / 3.0, 1.0)).norm() < 1e-15, "{}", m.center_of_mass);
+    let mut cube = primitives::cube().mesh;
+    for t in 0..cube.triangles().len() {
+        cube.flip(t);
+    }
+    assert!(cube.report().is_closed_solid());
+    let m = cube.mass_properties();
+    assert_eq!(m.method, MassMethod::SurfaceFallback);
+    assert!(m.volume.is_none());
+}
+
+/// A profile point on the axis after another adds no surface: the revolved mesh is
+/// the one without it.
+#[test]
+fn a_profile_along_the_axis_adds_nothing() {
+    let profile = [(0.0, 0.0), (1.0, 0.5), (0.0, 1.0)];
+    let plain = primitives::revolve(&profile, 12);
+    let along = primitives::revolve(&[profile.as_slice(), &[(0.0, 1.5)]].concat(), 12);
+    assert_eq!(along.triangles(), plain.triangles());
+    assert!((along.mass_properties().volume.unwrap() - plain.mass_properties().volume.unwrap()).abs() < 1e-15);
+}
