@@ -348,6 +348,11 @@ fn ear_clip(q: &[Vector2<f64>], tolerance: f64, emit: &mut impl FnMut([usize; 3]
             i = next[i];
         }
     }
+    // The last triangle is no ear: where earlier ears were cut across a fin, or a
+    // bridge, it is wound the other way.
+    if turn(q[prev[i]], q[i], q[next[i]]) < -tolerance {
+        return Err(SelfCrossing);
+    }
     emit([prev[i], i, next[i]]);
     Ok(())
 }
@@ -423,6 +428,73 @@ mod tests {
         assert_eq!(t, vec![[1, 2, 3], [1, 3, 0]]);
         assert_eq!(covered(&arrow, &t, Vector2::new(1.5, 0.0)), 0);
         assert!((area(&arrow, &t) - Vector3::new(0.0, 0.0, -1.0)).norm() < 1e-12, "{:?}", area(&arrow, &t));
+    }
+
+    /// Straight is relative to the polygon's size: the square with a corner halfway along
+    /// each side, each nudged out or in by 10⁻¹⁴ of the side, gives no flat triangle and
+    /// no refusal at 10⁻⁴, 1 and 10⁴ m.
+    #[test]
+    fn straightness_is_relative_to_the_size() {
+        for scale in [1e-4, 1.0, 1e4] {
+            for nudge in [1e-14, -1e-14] {
+                let mut xy = vec![[0.0, 0.0], [0.5, -nudge], [1.0, 0.0], [1.0 + nudge, 0.5]];
+                xy.extend([[1.0, 1.0], [0.5, 1.0 + nudge], [0.0, 1.0], [-nudge, 0.5]]);
+                let square = planar(&xy.iter().map(|&[x, y]| [x * scale, y * scale]).collect::<Vec<_>>());
+                let t = run(&square).unwrap_or_else(|e| panic!("{e:?} at {scale}, {nudge}"));
+                for tri in &t {
+                    let a = area(&square, &[*tri]).z;
+                    assert!(a > 1e-3 * scale * scale, "at {scale}, {nudge}: flat triangle {tri:?} of area {a}");
+                }
+            }
+        }
+    }
+
+    /// A polygon touching itself at a corner, two triangles meeting at a point, is not
+    /// taken for one that crosses itself, whichever of the two edges comes first.
+    #[test]
+    fn a_polygon_touching_itself_is_triangulated() {
+        let touching = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [2.0, 0.0], [0.0, 4.0]];
+        for start in 0..5 {
+            let xy: Vec<[f64; 2]> = (0..5).map(|k| touching[(start + k) % 5]).collect();
+            let polygon = planar(&xy);
+            let t = run(&polygon).unwrap_or_else(|e| panic!("{e:?} from corner {start}"));
+            assert!((area(&polygon, &t).z - 8.0).abs() < 1e-12, "from corner {start}");
+            for x in [Vector2::new(3.5, 1.0), Vector2::new(0.5, 1.0), Vector2::new(2.0, 3.0)] {
+                assert_eq!(covered(&polygon, &t, x), usize::from(x.y < 2.0), "{x:?} from corner {start}");
+            }
+        }
+    }
+
+    /// Edges that cross are found wherever they lie in the ring, here between edges 2
+    /// and 4 of a hexagon (and at every rotation of its corners).
+    #[test]
+    fn every_pair_of_edges_is_checked() {
+        let hexagon = [[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [1.0, 3.0], [3.0, 3.0], [0.0, 2.0]];
+        for start in 0..6 {
+            let xy: Vec<[f64; 2]> = (0..6).map(|k| hexagon[(start + k) % 6]).collect();
+            assert_eq!(run(&planar(&xy)), Err(SelfCrossing), "from corner {start}");
+        }
+    }
+
+    /// A square with a fin (a spike out and back along one line) is refused: its ears
+    /// are cut across the fin, and the last triangle left is wound the other way.
+    #[test]
+    fn a_fin_is_refused() {
+        let fin = planar(&[[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0], [0.0, 2.0], [-2.0, 2.0], [0.0, 2.0]]);
+        assert_eq!(run(&fin), Err(SelfCrossing));
+        let fin = planar(&[[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [6.0, 2.0], [4.0, 2.0], [4.0, 4.0], [0.0, 4.0]]);
+        assert_eq!(run(&fin), Err(SelfCrossing));
+        // A slit (a fin into the square) is a square, covered by triangles all wound as it.
+        for slit in [
+            [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0], [0.0, 2.0], [2.0, 2.0], [0.0, 2.0]],
+            [[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [2.0, 2.0], [4.0, 2.0], [4.0, 4.0], [0.0, 4.0]],
+            [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [2.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]],
+        ] {
+            let slit = planar(&slit);
+            let t = run(&slit).unwrap();
+            assert!((area(&slit, &t).z - 16.0).abs() < 1e-12);
+            assert!(t.iter().all(|tri| area(&slit, &[*tri]).z > 0.0), "{t:?}");
+        }
     }
 
     #[test]
