@@ -222,8 +222,10 @@ pub fn torus() -> Primitive {
 }
 
 /// A mug: a cup of outer radius 4 cm, 9.5 cm high, 4 mm wall and 6 mm bottom, with a
-/// half-ring handle in the xz plane whose capped ends stop 0.5 mm short of the wall (a
-/// separate closed component, so that volumes add exactly).
+/// half-ring handle in the xz plane whose capped ends stop short of the wall (a separate
+/// closed component, so that volumes add exactly): the ends are cut square to the ring
+/// where its centre line is 5.5 mm out from the wall, so their inner rims come nearest
+/// it, sin(start)·(30 − 5) mm = 4.6 mm out.
 pub fn mug() -> Primitive {
     let (ro, h, wall, bottom) = (0.04, 0.095, 0.004, 0.006);
     let cup_profile = [(0.0, 0.0), (ro, 0.0), (ro, h), (ro - wall, h), (ro - wall, bottom), (0.0, bottom)];
@@ -231,7 +233,8 @@ pub fn mug() -> Primitive {
     let cup = revolved_analytic(&cup_profile);
     // Handle: a tube of radius 5 mm along a half circle of radius 30 mm centred on the
     // wall at mid height, bulging out along +x. The tube centre line meets the wall where
-    // x = ro at angles ±asin(...); the tube is cut 0.5 mm outside the wall.
+    // x = ro at angles ±90°; the tube is cut where the centre line is 5.5 mm outside the
+    // wall (its tube radius and 0.5 mm more), square to the ring.
     let (ring, tube_r, gap): (f64, f64, f64) = (0.030, 0.005, 0.0005);
     let centre = Vector3::new(ro, 0.0, 0.5 * h);
     let start = ((gap + tube_r) / ring).asin();
@@ -249,7 +252,7 @@ pub fn mug() -> Primitive {
     );
     Primitive {
         name: "mug",
-        description: "mug: cup radius 40 mm, 95 mm high, 4 mm wall, 6 mm bottom; half-ring handle (ring radius 30 mm, tube radius 5 mm) along +x, 0.5 mm off the wall",
+        description: "mug: cup radius 40 mm, 95 mm high, 4 mm wall, 6 mm bottom; half-ring handle (ring radius 30 mm, tube radius 5 mm) along +x, its ends 4.6 mm off the wall",
         mesh,
         analytic: Some(Analytic { volume, center_of_mass: com }),
     }

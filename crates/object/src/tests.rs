@@ -925,3 +925,54 @@ fn a_profile_along_the_axis_adds_nothing() {
     assert_eq!(along.triangles(), plain.triangles());
     assert!((along.mass_properties().volume.unwrap() - plain.mass_properties().volume.unwrap()).abs() < 1e-15);
 }
+
+/// Each primitive has the dimensions its description gives: its bounding box, the
+/// mug's volume from its own numbers (the cup by difference of cylinders, the handle by
+/// Pappus) and the gap between handle and wall, and the torus's closed surface of genus
+/// one (V − E + F = 0, with no caps at the seam).
+#[test]
+fn primitives_have_their_stated_dimensions() {
+    let boxes = [
+        ("sphere", [0.04, 0.04], [0.0, 0.08]),
+        ("cube", [0.03, 0.03], [0.0, 0.06]),
+        ("cylinder", [0.03, 0.03], [0.0, 0.10]),
+        ("cone", [0.04, 0.04], [0.0, 0.08]),
+        ("cone2", [0.05, 0.05], [0.0, 0.025]),
+        ("glass", [0.035, 0.035], [0.0, 0.21]),
+        ("torus", [0.065, 0.065], [0.0, 0.03]),
+        ("bottle", [0.035, 0.035], [0.0, 0.25]),
+    ];
+    for p in primitives::all() {
+        let (lo, hi) = p.mesh.bounding_box();
+        let (expected_lo, expected_hi) = match boxes.iter().find(|b| b.0 == p.name) {
+            Some(&(_, [x, y], [z0, z1])) => (Point3::new(-x, -y, z0), Point3::new(x, y, z1)),
+            // The mug's handle reaches out along +x: wall, ring and tube.
+            None => (Point3::new(-0.04, -0.04, 0.0), Point3::new(0.04 + 0.03 + 0.005, 0.04, 0.095)),
+        };
+        assert!((lo - expected_lo).norm() < 1e-9 && (hi - expected_hi).norm() < 1e-9, "{}: {lo} .. {hi}", p.name);
+    }
+    use std::f64::consts::PI;
+    let mug = primitives::mug();
+    let (ro, h, wall, bottom, ring, tube): (f64, f64, f64, f64, f64, f64) = (0.04, 0.095, 0.004, 0.006, 0.03, 0.005);
+    let start = (0.0055 / ring).asin();
+    let handle = PI * tube * tube * ring * (PI - 2.0 * start);
+    let cup = PI * ro * ro * h - PI * (ro - wall) * (ro - wall) * (h - bottom);
+    let a = mug.analytic.unwrap();
+    assert!((a.volume - (cup + handle)).abs() < 1e-12 * a.volume, "{} against {}", a.volume, cup + handle);
+    let mass = mug.mesh.mass_properties();
+    assert!(
+        (mass.center_of_mass - a.center_of_mass).norm() < 2e-5,
+        "{} against {}",
+        mass.center_of_mass,
+        a.center_of_mass
+    );
+    // The capped ends, cut square to the ring, come nearest the wall at their inner
+    // rims: sin(start)·(ring − tube) = 4.58 mm off it.
+    let gap = mug.mesh.vertices().iter().map(|v| v.x - ro).filter(|&d| d > 1e-9).fold(f64::INFINITY, f64::min);
+    assert!((gap - start.sin() * (ring - tube)).abs() < 1e-12, "{gap}");
+    assert!((gap - 0.0045833).abs() < 1e-7);
+    let torus = primitives::torus();
+    let (v, f) = (torus.mesh.vertices().len(), torus.mesh.triangles().len());
+    assert_eq!((v, f), (128 * 128, 2 * 128 * 128));
+    assert_eq!(torus.mesh.report().components, 1);
+}
