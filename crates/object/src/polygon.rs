@@ -476,6 +476,27 @@ mod tests {
         }
     }
 
+    /// A curl, whose edges cross once where it loops over itself, ear-clips into
+    /// triangles all wound as the outline, covering the loop twice; only the check of its
+    /// edges finds it. Refused at every rotation of its corners, and mirrored.
+    #[test]
+    fn a_curl_is_refused() {
+        let curl = [[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [1.0, 3.0], [1.0, 1.0], [3.0, 1.0], [3.0, 4.0], [0.0, 4.0]];
+        let q: Vec<Vector2<f64>> = curl.iter().map(|&[x, y]| Vector2::new(x, y)).collect();
+        let mut clipped = Vec::new();
+        ear_clip(&q, 1e-12, &mut |t| clipped.push(t)).unwrap();
+        assert!(
+            clipped.iter().all(|t| turn(q[t[0]], q[t[1]], q[t[2]]) > 0.0),
+            "the reference: clipping alone accepts it"
+        );
+        for mirror in [1.0, -1.0] {
+            for start in 0..8 {
+                let xy: Vec<[f64; 2]> = (0..8).map(|k| curl[(start + k) % 8]).map(|[x, y]| [mirror * x, y]).collect();
+                assert_eq!(run(&planar(&xy)), Err(SelfCrossing), "from corner {start}, mirror {mirror}");
+            }
+        }
+    }
+
     /// A square with a fin (a spike out and back along one line) is refused: its ears
     /// are cut across the fin, and the last triangle left is wound the other way.
     #[test]
@@ -660,6 +681,85 @@ mod tests {
             let holes: Vec<Vec<[f64; 2]>> = cells.iter().map(|&c| star(&mut rng, c, 0.55, 3..12)).collect();
             check_holes(&outline, &holes, &mut rng);
         }
+    }
+
+    /// Random holes in random spiky outlines (star-shaped, radii 3 to 10 round the
+    /// centre), each hole kept off the outline and the other holes by a margin: every
+    /// bridge must find a corner it sees, which spikes hide from most.
+    #[test]
+    fn holes_in_spiky_outlines() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let mut holes_tested = 0;
+        for _ in 0..150 {
+            let n = rng.random_range(8..40);
+            let mut angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..std::f64::consts::TAU)).collect();
+            angles.sort_by(f64::total_cmp);
+            let outline: Vec<[f64; 2]> = angles
+                .iter()
+                .map(|&t| {
+                    let r = rng.random_range(3.0..10.0);
+                    [r * t.cos(), r * t.sin()]
+                })
+                .collect();
+            let ring = planar(&outline);
+            // A disk of radius 0.8 about c lies inside when its rim and centre do and no
+            // corner of the outline is within it.
+            let clear = |c: Vector2<f64>| {
+                (0..32).all(|k| {
+                    let t = f64::from(k) * std::f64::consts::TAU / 32.0;
+                    inside(&ring, c + 0.8 * Vector2::new(t.cos(), t.sin()))
+                }) && inside(&ring, c)
+                    && outline.iter().all(|p| (Vector2::new(p[0], p[1]) - c).norm() > 0.9)
+            };
+            let mut centres: Vec<Vector2<f64>> = Vec::new();
+            for _ in 0..40 {
+                let c = Vector2::new(rng.random_range(-9.0..9.0), rng.random_range(-9.0..9.0));
+                if centres.len() < 4 && clear(c) && centres.iter().all(|d| (c - d).norm() > 1.7) {
+                    centres.push(c);
+                }
+            }
+            let holes: Vec<Vec<[f64; 2]>> = centres
+                .iter()
+                .map(|c| {
+                    let k = rng.random_range(3..9);
+                    (0..k)
+                        .map(|i| {
+                            let t = (f64::from(i) + rng.random_range(0.0..0.7)) * std::f64::consts::TAU / f64::from(k);
+                            let r = rng.random_range(0.3..0.75);
+                            [c.x + r * t.cos(), c.y + r * t.sin()]
+                        })
+                        .collect()
+                })
+                .collect();
+            holes_tested += holes.len();
+            if !holes.is_empty() {
+                check_holes(&outline, &holes, &mut rng);
+            }
+        }
+        assert!(holes_tested > 150, "only {holes_tested} holes");
+    }
+
+    /// Holes at any size: the square plate with a square hole, at 10⁻⁴ and 10⁴ m; and a
+    /// corner that is not finite leaves the outline's fan for the mesh's own check to
+    /// report, as without holes.
+    #[test]
+    fn holes_at_any_size_and_bad_corners() {
+        use rand::SeedableRng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        for scale in [1e-4, 1e4] {
+            let at = |r: Vec<[f64; 2]>| r.iter().map(|&[x, y]| [x * scale, y * scale]).collect::<Vec<_>>();
+            check_holes(&at(square(0.0, 0.0, 4.0)), &[at(square(1.0, 1.0, 2.0))], &mut rng);
+        }
+        let mut points = planar(&square(0.0, 0.0, 4.0));
+        points.extend(planar(&square(1.0, 1.0, 2.0)));
+        points[5].y = f64::NAN;
+        let mut out = Vec::new();
+        triangulate_with_holes(&points, &[0, 1, 2, 3], &[vec![4, 5, 6, 7]], &mut out).unwrap();
+        assert_eq!(out, vec![[0, 1, 2], [0, 2, 3]]);
+        out.clear();
+        triangulate_with_holes(&points, &[0, 1], &[vec![4, 6, 7]], &mut out).unwrap();
+        assert!(out.is_empty());
     }
 
     #[test]
