@@ -9,8 +9,9 @@ pub enum MassMethod {
     /// A closed, consistently wound mesh: volume integrals by the divergence theorem.
     Solid,
     /// The mesh is open or inconsistently wound: no volume exists. The centre of mass
-    /// is the area-weighted surface centroid and the inertia that of a thin shell of
-    /// unit area density; `volume` is `None`.
+    /// is the area-weighted surface centroid (the mean of the triangles' corners for a
+    /// mesh of no area) and the inertia that of a thin shell of unit area density;
+    /// `volume` is `None`.
     SurfaceFallback,
 }
 
@@ -91,7 +92,14 @@ impl Mesh {
                     + c.coords * c.coords.transpose()
                     + s * s.transpose());
         }
-        let com = if area > 0.0 { first / area } else { nalgebra::Vector3::zeros() };
+        // A mesh of no area at all (every triangle on a line) has no surface centroid;
+        // its corners' mean stands in for it.
+        let com = if area > 0.0 {
+            first / area
+        } else {
+            let corners = self.triangles().iter().flatten().map(|&i| self.vertices()[i as usize].coords);
+            corners.sum::<nalgebra::Vector3<f64>>() / (3 * self.triangles().len()) as f64
+        };
         let central = second - area * com * com.transpose();
         let inertia = Matrix3::identity() * central.trace() - central;
         MassProperties {

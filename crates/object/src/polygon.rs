@@ -493,6 +493,8 @@ mod tests {
             for start in 0..8 {
                 let xy: Vec<[f64; 2]> = (0..8).map(|k| curl[(start + k) % 8]).map(|[x, y]| [mirror * x, y]).collect();
                 assert_eq!(run(&planar(&xy)), Err(SelfCrossing), "from corner {start}, mirror {mirror}");
+                let q: Vec<Vector2<f64>> = xy.iter().map(|&[x, y]| Vector2::new(x, y)).collect();
+                assert!(crosses(&q, 1e-12), "from corner {start}, mirror {mirror}");
             }
         }
     }
@@ -652,6 +654,18 @@ mod tests {
         // A notched outline whose reflex corner hides the end of the edge the ray meets.
         let notched = [[0.0, 0.0], [6.0, 0.0], [6.0, 6.0], [3.0, 6.0], [2.5, 2.8], [2.0, 6.0], [0.0, 6.0]];
         check_holes(&notched, &[vec![[0.5, 2.0], [1.5, 2.5], [0.5, 3.0]]], &mut rng);
+        // The same at the end of a long bar (positions are taken from the first corner),
+        // far from the origin, and turned.
+        let bar = [[-100.0, 0.0], [6.0, 0.0], [6.0, 6.0], [3.0, 6.0], [2.5, 2.8], [2.0, 6.0], [-100.0, 6.0]];
+        check_holes(&bar, &[vec![[0.5, 2.0], [1.5, 2.5], [0.5, 3.0]]], &mut rng);
+        for (shift, turned) in [([100.0, -40.0], false), ([0.0, 0.0], true), ([-30.0, 70.0], true)] {
+            let place = |r: &[[f64; 2]]| -> Vec<[f64; 2]> {
+                r.iter()
+                    .map(|&[x, y]| if turned { [-y + shift[0], x + shift[1]] } else { [x + shift[0], y + shift[1]] })
+                    .collect()
+            };
+            check_holes(&place(&notched), &[place(&[[0.5, 2.0], [1.5, 2.5], [0.5, 3.0]])], &mut rng);
+        }
         // Two holes bridged to one corner of the outline: the second bridge must leave
         // from the copy of that corner on its own side of the first.
         let arrows = [vec![[6.0, 4.0], [8.0, 5.0], [6.0, 6.0]], vec![[6.0, 7.5], [8.0, 8.0], [6.0, 8.5]]];

@@ -913,6 +913,11 @@ fn zero_and_negative_volumes_fall_back_to_the_shell() {
     let m = cube.mass_properties();
     assert_eq!(m.method, MassMethod::SurfaceFallback);
     assert!(m.volume.is_none());
+    // No area at all: the corners' mean, not the origin.
+    let line = [[1.0, 2.0, 3.0], [2.0, 2.0, 3.0], [3.0, 2.0, 3.0]].map(Point3::from);
+    let m = Mesh::new(line.to_vec(), vec![[0, 1, 2]]).unwrap().mass_properties();
+    assert_eq!((m.method, m.area), (MassMethod::SurfaceFallback, 0.0));
+    assert!((m.center_of_mass - Point3::new(2.0, 2.0, 3.0)).norm() < 1e-15, "{}", m.center_of_mass);
 }
 
 /// A profile point on the axis after another adds no surface: the revolved mesh is
@@ -971,6 +976,14 @@ fn primitives_have_their_stated_dimensions() {
     let gap = mug.mesh.vertices().iter().map(|v| v.x - ro).filter(|&d| d > 1e-9).fold(f64::INFINITY, f64::min);
     assert!((gap - start.sin() * (ring - tube)).abs() < 1e-12, "{gap}");
     assert!((gap - 0.0045833).abs() < 1e-7);
+    // The mug's area: the cup's faces (outer bottom and side, rim, inner side and bottom)
+    // and the handle's (Pappus, and two end disks), within the 128- and 32-gons' 10⁻³.
+    let ri = ro - wall;
+    let cup_area =
+        PI * ro * ro + 2.0 * PI * ro * h + PI * (ro * ro - ri * ri) + 2.0 * PI * ri * (h - bottom) + PI * ri * ri;
+    let handle_area = 2.0 * PI * tube * ring * (PI - 2.0 * start) + 2.0 * PI * tube * tube;
+    let area = mug.mesh.area();
+    assert!((area / (cup_area + handle_area) - 1.0).abs() < 1e-3, "{area} against {}", cup_area + handle_area);
     let torus = primitives::torus();
     let (v, f) = (torus.mesh.vertices().len(), torus.mesh.triangles().len());
     assert_eq!((v, f), (128 * 128, 2 * 128 * 128));
