@@ -153,6 +153,20 @@ fn bad_input_is_a_typed_error() {
     let bad = CollisionConfig { pad_allowance: f64::NAN, ..Default::default() };
     let e = Checker::new(hand.clone(), ObjectCollider::new(&mesh).unwrap(), bad).unwrap_err();
     assert!(e.to_string().contains("pad_allowance"), "{e}");
+    // Negative and infinite tolerances too, each by name; zero is allowed.
+    for value in [-1e-3, f64::INFINITY, f64::NEG_INFINITY] {
+        let configs = [
+            ("penetration_tolerance", CollisionConfig { penetration_tolerance: value, ..Default::default() }),
+            ("pad_allowance", CollisionConfig { pad_allowance: value, ..Default::default() }),
+            ("pad_reach", CollisionConfig { pad_reach: value, ..Default::default() }),
+        ];
+        for (what, config) in configs {
+            let e = Checker::new(hand.clone(), ObjectCollider::new(&mesh).unwrap(), config).unwrap_err();
+            assert!(matches!(e, Error::Tolerance { what: w, value: v } if w == what && v == value), "{e}");
+        }
+    }
+    let zero = CollisionConfig { penetration_tolerance: 0.0, pad_allowance: 0.0, pad_reach: 0.0, ..Default::default() };
+    assert!(Checker::new(hand.clone(), ObjectCollider::new(&mesh).unwrap(), zero).is_ok());
     let checker = Checker::from_mesh(hand, &mesh).unwrap();
     let wrong = HandConfiguration { joints: vec![0.1, 0.2], ..at([0.0; 3], UnitQuaternion::identity()) };
     assert!(checker.report(&far_grasp(), &wrong).is_err());
@@ -176,6 +190,7 @@ fn a_missing_link_mesh_names_the_file() {
 fn signed_distance_of_the_sphere_is_radial() {
     let collider = ObjectCollider::new(&object::primitives::sphere().mesh).unwrap();
     assert!(collider.is_closed());
+    assert!(!ObjectCollider::new(&open_sphere()).unwrap().is_closed());
     // Radius 4 cm, centre at z = 4 cm.
     for r in [0.0, 0.02, 0.039, 0.041, 0.08] {
         for dir in [Vector3::x(), Vector3::new(1.0, -2.0, 0.5).normalize()] {
