@@ -16,7 +16,8 @@ pub const STRAIGHT_TURN: f64 = 1e-12;
 
 /// The polygon `corners` (indices into `points`, in order round the outline) crosses
 /// itself: two of its edges cross, or it has no area in any plane but is not flat on a
-/// line (a bow tie), or no corner is left that can be cut off as an ear.
+/// line (a bow tie), or no corner is left that can be cut off as an ear, or the last
+/// triangle left is wound against the outline (a fin).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct SelfCrossing;
 
@@ -24,11 +25,13 @@ pub(crate) struct SelfCrossing;
 /// wound as the polygon is.
 ///
 /// Triangles, polygons with an index out of range or a non-finite corner, polygons so
-/// large that their areas overflow, and polygons whose corners all lie on a line (every cross product below [`STRAIGHT_TURN`] times
-/// the size squared) are fanned from the first corner, so that the mesh's own checks
-/// report them as before. Every other polygon is projected onto the plane normal to its
-/// Newell normal and fanned there if it is strictly convex, or else checked for crossing
-/// edges and ear-clipped.
+/// large that their areas overflow, and polygons whose corners all lie on a line (every
+/// cross product below [`STRAIGHT_TURN`] times the size squared) are fanned from the
+/// first corner, so that the mesh's own checks report them as before. Every other
+/// polygon is projected onto the plane normal to its Newell normal and fanned there if it
+/// is strictly convex, or else checked for crossing edges and ear-clipped. A fin (a spike
+/// out and back along one line) is refused too: ears cut across it leave a last triangle
+/// wound the other way.
 pub(crate) fn triangulate(
     points: &[Point3<f64>],
     corners: &[u32],
@@ -97,8 +100,8 @@ pub(crate) enum HoleRefusal {
     /// The outline, a hole, or the two together cross themselves, or the outline has no
     /// area.
     Crossing,
-    /// Hole `0` (numbered as given) does not lie inside the outline, or lies in an
-    /// earlier hole.
+    /// The hole of this number (from 0, as given) does not lie inside the outline, or
+    /// lies in a hole taken before it.
     Outside(usize),
 }
 
