@@ -191,6 +191,18 @@ fn signed_distance_of_the_sphere_is_radial() {
     let collider = ObjectCollider::new(&object::primitives::sphere().mesh).unwrap();
     assert!(collider.is_closed());
     assert!(!ObjectCollider::new(&open_sphere()).unwrap().is_closed());
+    // `closest` and `closest_within` agree with it in sign and size, with the nearest
+    // point on the sphere and its outward normal.
+    let centre = Point3::new(0.0, 0.0, 0.04);
+    for r in [0.02, 0.039, 0.041, 0.06] {
+        let p = centre + Vector3::new(1.0, 2.0, -0.5).normalize() * r;
+        let (q, n, d) = collider.closest(&p);
+        assert!((d - collider.signed_distance(&p)).abs() < 1e-15 && (d - (r - 0.04)).abs() < 2e-4, "r {r}: {d}");
+        assert!(((q - centre).norm() - 0.04).abs() < 2e-4 && n.dot(&(q - centre).normalize()) > 0.99, "r {r}: {q} {n}");
+        let (q2, n2, d2) = collider.closest_within(&p, 0.03).unwrap();
+        assert_eq!((q2, n2, d2), (q, n, d), "r {r}");
+    }
+    assert!(collider.closest_within(&Point3::new(0.0, 0.0, 0.2), 0.03).is_none());
     // Radius 4 cm, centre at z = 4 cm.
     for r in [0.0, 0.02, 0.039, 0.041, 0.08] {
         for dir in [Vector3::x(), Vector3::new(1.0, -2.0, 0.5).normalize()] {
