@@ -552,3 +552,42 @@ fn a_link_below_the_table_collides() {
         assert!(matches!(on_table(bad), Err(Error::Table { .. })), "{bad}");
     }
 }
+
+/// A capsule's probes along its axis: both ends, at most half the radius apart, and no
+/// more of them than that needs.
+#[test]
+fn axis_probes_are_half_a_radius_apart_from_end_to_end() {
+    for (length, radius) in [(0.0, 0.01), (0.003, 0.01), (0.1, 0.01), (0.1, 0.003), (0.0125, 0.005)] {
+        let (a, b) = (Point3::new(0.01, 0.0, -0.5 * length), Point3::new(0.01, 0.0, 0.5 * length));
+        let probes = axis_probes(a, b, radius);
+        assert_eq!(probes[0].local, a);
+        assert!((probes[probes.len() - 1].local - b).norm() < 1e-15);
+        for w in probes.windows(2) {
+            assert!((w[1].local - w[0].local).norm() <= 0.5 * radius * (1.0 + 1e-12), "{length} {radius}");
+        }
+        assert!(probes.iter().all(|p| p.radius == radius));
+        let gaps = probes.len() - 1;
+        assert!(gaps == 1 || (gaps - 1) as f64 * 0.5 * radius < length, "{length} {radius}: {gaps} gaps");
+    }
+}
+
+/// The probes' chain is the Z-order (Morton) curve: on the 2 × 2 × 2 grid, x varies
+/// fastest, then y, then z, and the order does not depend on the input's.
+#[test]
+fn the_probe_chain_is_the_z_order() {
+    let grid: Vec<Point3<f64>> =
+        (0..8).map(|i| Point3::new(f64::from(i & 1), f64::from((i >> 1) & 1), f64::from(i >> 2))).collect();
+    let mut shuffled = grid.clone();
+    shuffled.reverse();
+    shuffled.swap(1, 5);
+    assert_eq!(chain(&shuffled), grid);
+    // Finer: a 4 × 4 × 4 grid, each point's code the interleaving of its cell's bits.
+    let fine: Vec<Point3<f64>> =
+        (0..64).map(|i| Point3::new(f64::from(i % 4), f64::from(i / 4 % 4), f64::from(i / 16))).collect();
+    let morton = |p: &Point3<f64>| {
+        let (x, y, z) = (p.x as u32, p.y as u32, p.z as u32);
+        (0..2).map(|b| ((x >> b & 1) | (y >> b & 1) << 1 | (z >> b & 1) << 2) << (3 * b)).sum::<u32>()
+    };
+    let chained = chain(&fine);
+    assert!(chained.windows(2).all(|w| morton(&w[0]) < morton(&w[1])), "{chained:?}");
+}
