@@ -589,6 +589,14 @@ mod tests {
         assert_eq!(run(&huge).unwrap(), vec![[0, 1, 2], [0, 2, 3]]);
     }
 
+    /// `n` random angles in [0, 2π), in increasing order.
+    fn sorted_angles(rng: &mut impl rand::Rng, n: usize) -> Vec<f64> {
+        use rand::RngExt;
+        let mut angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..std::f64::consts::TAU)).collect();
+        angles.sort_by(f64::total_cmp);
+        angles
+    }
+
     type Triangulated = Result<Vec<[u32; 3]>, HoleRefusal>;
 
     fn run_holes(outline: &[[f64; 2]], holes: &[Vec<[f64; 2]>]) -> (Vec<Point3<f64>>, Triangulated) {
@@ -710,8 +718,7 @@ mod tests {
         let mut holes_tested = 0;
         for _ in 0..150 {
             let n = rng.random_range(8..40);
-            let mut angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..std::f64::consts::TAU)).collect();
-            angles.sort_by(f64::total_cmp);
+            let angles = sorted_angles(&mut rng, n);
             let outline: Vec<[f64; 2]> = angles
                 .iter()
                 .map(|&t| {
@@ -816,8 +823,7 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
         for _ in 0..100 {
             let n = rng.random_range(4..60);
-            let mut angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..std::f64::consts::TAU)).collect();
-            angles.sort_by(f64::total_cmp);
+            let angles = sorted_angles(&mut rng, n);
             let q: Vec<Vector2<f64>> = angles.iter().map(|&t| Vector2::new(t.cos(), t.sin())).collect();
             assert!(strictly_convex(&q, 1e-12));
             let mut clipped = Vec::new();
@@ -839,8 +845,7 @@ mod tests {
         let mut polygons = 0;
         for _ in 0..200 {
             let n = rng.random_range(4..40);
-            let mut angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..std::f64::consts::TAU)).collect();
-            angles.sort_by(f64::total_cmp);
+            let angles = sorted_angles(&mut rng, n);
             let widest = (1..n)
                 .map(|i| angles[i] - angles[i - 1])
                 .fold(angles[0] + std::f64::consts::TAU - angles[n - 1], f64::max);

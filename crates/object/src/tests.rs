@@ -626,6 +626,21 @@ mod collada {
     }
 }
 
+/// A COLLADA document with one geometry `id` of the given positions (`count` numbers)
+/// and primitive element.
+fn dae_document(id: &str, count: usize, positions: &str, primitive: &str) -> String {
+    format!(
+        r##"<?xml version="1.0"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <library_geometries><geometry id="{id}"><mesh>
+    <source id="pos"><float_array id="pos-array" count="{count}">{positions}</float_array></source>
+    <vertices id="verts"><input semantic="POSITION" source="#pos"/></vertices>
+    {primitive}
+  </mesh></geometry></library_geometries>
+</COLLADA>"##
+    )
+}
+
 /// An L-shaped prism, 1 high over the L of corners (0,0), (2,0), (2,1), (1,1), (1,2),
 /// (0,2), each cap one hexagon listed from the corner (2,1) next to the notch, and each
 /// side a quad; every face wound outward. Vertices 0–5 are the bottom, 6–11 the top.
@@ -688,18 +703,7 @@ fn non_convex_faces_keep_to_their_outline() {
     let vcount: String = faces.iter().map(|f| format!("{} ", f.len())).collect();
     let p: String = faces.iter().map(|f| list(f) + " ").collect();
     let ps: String = faces.iter().map(|f| format!("<p>{}</p>", list(f))).collect();
-    let dae = |primitive: &str| {
-        format!(
-            r##"<?xml version="1.0"?>
-<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
-  <library_geometries><geometry id="l"><mesh>
-    <source id="pos"><float_array id="pos-array" count="36">{positions}</float_array></source>
-    <vertices id="verts"><input semantic="POSITION" source="#pos"/></vertices>
-    {primitive}
-  </mesh></geometry></library_geometries>
-</COLLADA>"##
-        )
-    };
+    let dae = |primitive: &str| dae_document("l", 36, &positions, primitive);
     let polylist = format!(
         r##"<polylist count="8"><input semantic="VERTEX" source="#verts" offset="0"/><vcount>{vcount}</vcount><p>{p}</p></polylist>"##
     );
@@ -740,16 +744,9 @@ fn collada_polygons_with_holes_leave_them_open() {
         ps += &format!("<p>{} {} {} {}</p>", 8 + i, 12 + i, 12 + j, 8 + j);
     }
     let dae = |ps: &str| {
-        format!(
-            r##"<?xml version="1.0"?>
-<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
-  <library_geometries><geometry id="plate"><mesh>
-    <source id="pos"><float_array id="pos-array" count="48">{positions}</float_array></source>
-    <vertices id="verts"><input semantic="POSITION" source="#pos"/></vertices>
-    <polygons count="10"><input semantic="VERTEX" source="#verts" offset="0"/>{ps}</polygons>
-  </mesh></geometry></library_geometries>
-</COLLADA>"##
-        )
+        let polygons =
+            format!(r##"<polygons count="10"><input semantic="VERTEX" source="#verts" offset="0"/>{ps}</polygons>"##);
+        dae_document("plate", 48, &positions, &polygons)
     };
     let mut m = from_dae_str(&dae(&ps)).unwrap();
     assert_eq!(m.triangles().len(), 2 * 8 + 8 * 2);
@@ -810,16 +807,10 @@ fn size_limits_apply_after_the_scale() {
             vertices.iter().map(|v| format!("{} {} {} ", v[0] * size, v[1] * size, v[2] * size)).collect();
         let vcount: String = faces.iter().map(|f| format!("{} ", f.len())).collect();
         let p: String = faces.iter().flatten().map(|i| format!("{i} ")).collect();
-        let dae = format!(
-            r##"<?xml version="1.0"?>
-<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
-  <library_geometries><geometry id="l"><mesh>
-    <source id="pos"><float_array id="pos-array" count="36">{positions}</float_array></source>
-    <vertices id="verts"><input semantic="POSITION" source="#pos"/></vertices>
-    <polylist count="8"><input semantic="VERTEX" source="#verts" offset="0"/><vcount>{vcount}</vcount><p>{p}</p></polylist>
-  </mesh></geometry></library_geometries>
-</COLLADA>"##
+        let polylist = format!(
+            r##"<polylist count="8"><input semantic="VERTEX" source="#verts" offset="0"/><vcount>{vcount}</vcount><p>{p}</p></polylist>"##
         );
+        let dae = dae_document("l", 36, &positions, &polylist);
         for (name, text) in [("l.obj", &obj), ("l.ply", &ply), ("l.dae", &dae)] {
             let path = dir.join(name);
             std::fs::write(&path, text).unwrap();
