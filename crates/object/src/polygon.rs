@@ -52,27 +52,14 @@ pub(crate) fn triangulate(
         fan(out);
         return Ok(());
     };
-    let mut normal = Vector3::zeros();
-    let mut largest: f64 = 0.0;
-    let mut size2: f64 = 0.0;
-    for i in 1..n {
-        let (a, b) = (p[i] - p[0], p[(i + 1) % n] - p[0]);
-        let twice_area = a.cross(&b);
-        normal += twice_area;
-        largest = largest.max(twice_area.norm());
-        size2 = size2.max(a.norm_squared());
-    }
-    let tolerance = STRAIGHT_TURN * size2;
-    // Overflow (corners far beyond `MAX_COORDINATE`), or all corners on a line.
-    if !(largest.is_finite() && normal.norm().is_finite()) || largest <= tolerance {
-        fan(out);
-        return Ok(());
-    }
-    if normal.norm() <= tolerance {
-        return Err(SelfCrossing);
-    }
-    let (u, v) = frame(&normal.normalize());
-    let q: Vec<Vector2<f64>> = p.iter().map(|x| Vector2::new((x - p[0]).dot(&u), (x - p[0]).dot(&v))).collect();
+    let (q, tolerance) = match plane(&p, n) {
+        Plane::Line => {
+            fan(out);
+            return Ok(());
+        }
+        Plane::NoArea => return Err(SelfCrossing),
+        Plane::Projected { q, tolerance } => (q, tolerance),
+    };
     if strictly_convex(&q, tolerance) {
         fan(out);
         return Ok(());
@@ -81,6 +68,40 @@ pub(crate) fn triangulate(
         return Err(SelfCrossing);
     }
     ear_clip(&q, tolerance, &mut |[a, b, c]| out.push([corners[a], corners[b], corners[c]]))
+}
+
+/// Points seen in the plane of a polygon.
+enum Plane {
+    /// The outline's corners all lie on a line (every cross product within the
+    /// tolerance), or its areas overflow (corners far beyond `MAX_COORDINATE`).
+    Line,
+    /// The outline has no area in any plane, but does not lie on a line: a bow tie.
+    NoArea,
+    /// The points in 2-D, from the first, in axes about the outline's Newell normal (it
+    /// winds counter-clockwise in them), and the tolerance of a turn: [`STRAIGHT_TURN`]
+    /// times the largest squared distance of a point from the first.
+    Projected { q: Vec<Vector2<f64>>, tolerance: f64 },
+}
+
+/// The points `p`, whose first `n` are a polygon's outline (the rest, its holes'
+/// corners), seen in the outline's plane.
+fn plane(p: &[Point3<f64>], n: usize) -> Plane {
+    let mut normal = Vector3::zeros();
+    let mut largest: f64 = 0.0;
+    for i in 1..n {
+        let twice_area = (p[i] - p[0]).cross(&(p[(i + 1) % n] - p[0]));
+        normal += twice_area;
+        largest = largest.max(twice_area.norm());
+    }
+    let tolerance = STRAIGHT_TURN * p.iter().map(|x| (x - p[0]).norm_squared()).fold(0.0, f64::max);
+    if !(largest.is_finite() && normal.norm().is_finite()) || largest <= tolerance {
+        return Plane::Line;
+    }
+    if normal.norm() <= tolerance {
+        return Plane::NoArea;
+    }
+    let (u, v) = frame(&normal.normalize());
+    Plane::Projected { q: p.iter().map(|x| Vector2::new((x - p[0]).dot(&u), (x - p[0]).dot(&v))).collect(), tolerance }
 }
 
 /// Axes `u`, `v` of the plane normal to the unit vector `w`, with `u × v = w`, so that a
@@ -129,17 +150,7 @@ pub(crate) fn triangulate_with_holes(
         return triangulate(points, outline, out).map_err(|SelfCrossing| HoleRefusal::Crossing);
     };
     let n = outline.len();
-    let mut normal = Vector3::zeros();
-    let size2 = p.iter().map(|x| (x - p[0]).norm_squared()).fold(0.0, f64::max);
-    for i in 1..n {
-        normal += (p[i] - p[0]).cross(&(p[(i + 1) % n] - p[0]));
-    }
-    let tolerance = STRAIGHT_TURN * size2;
-    if !(normal.norm().is_finite() && normal.norm() > tolerance) {
-        return Err(HoleRefusal::Crossing);
-    }
-    let (u, v) = frame(&normal.normalize());
-    let q: Vec<Vector2<f64>> = p.iter().map(|x| Vector2::new((x - p[0]).dot(&u), (x - p[0]).dot(&v))).collect();
+    let Plane::Projected { q, tolerance } = plane(&p, n) else { return Err(HoleRefusal::Crossing) };
     let at = |ring: &[usize]| ring.iter().map(|&i| q[i]).collect::<Vec<_>>();
     let mut ring: Vec<usize> = (0..n).collect();
     if crosses(&at(&ring), tolerance) {
