@@ -591,3 +591,140 @@ fn the_probe_chain_is_the_z_order() {
     let chained = chain(&fine);
     assert!(chained.windows(2).all(|w| morton(&w[0]) < morton(&w[1])), "{chained:?}");
 }
+
+/// Which shape pairs the self-collision check tests, by link name: a tree of boxes where
+/// the palm carries a link `a` across a gap, `a` carries `c` (two shapes) through the
+/// shapeless link `b`, and the palm also carries the slider `d` (x from 0.1 to 0.3 m) and
+/// the fixed `e`, which `d` overlaps at the middle of its range, x = 0.2 m, and nowhere
+/// near either end. Left out: the pairs within a link (c–c), between a link and its
+/// nearest ancestor with shapes, even across a gap or a shapeless link (palm–a, palm–d,
+/// palm–e, a–c), and the pair that overlaps at mid-range (d–e).
+#[test]
+fn self_collision_leaves_out_neighbours_and_overlaps_at_mid_range() {
+    let cube = |xyz: &str, size: f64| {
+        format!(
+            r#"<collision><origin xyz="{xyz}"/><geometry><box size="{size} {size} {size}"/></geometry></collision>"#
+        )
+    };
+    let urdf = format!(
+        r#"<robot name="tree">
+  <link name="palm">{}</link>
+  <link name="a">{}</link>
+  <link name="b"/>
+  <link name="c">{}{}</link>
+  <link name="d">{}</link>
+  <link name="e">{}</link>
+  <joint name="j_a" type="fixed"><parent link="palm"/><child link="a"/><origin xyz="0 0 0.05"/></joint>
+  <joint name="j_b" type="fixed"><parent link="a"/><child link="b"/><origin xyz="0 0 0.02"/></joint>
+  <joint name="j_c" type="fixed"><parent link="b"/><child link="c"/><origin xyz="0 0 0.02"/></joint>
+  <joint name="j_d" type="prismatic"><parent link="palm"/><child link="d"/><axis xyz="1 0 0"/>
+    <limit lower="0.1" upper="0.3" effort="1" velocity="1"/></joint>
+  <joint name="j_e" type="fixed"><parent link="palm"/><child link="e"/></joint>
+</robot>"#,
+        cube("0 0 0", 0.04),
+        cube("0 0 0.03", 0.02),
+        cube("0 0 0.02", 0.01),
+        cube("0 0 0.04", 0.01),
+        cube("0 0 0.08", 0.02),
+        cube("0.2 0 0.08", 0.02),
+    );
+    let model = HandModel::from_urdf_str(&urdf, Path::new(".")).unwrap();
+    let sidecar = Sidecar {
+        name: "tree".into(),
+        urdf: "tree.urdf".into(),
+        fingers: vec![FingerSpec {
+            name: "c".into(),
+            tip_link: "c".into(),
+            tip: Tip::Pad { point: [0.0; 3], normal: [0.0, 0.0, 1.0], radius: 0.005 },
+            thumb: false,
+            max_force: 1.0,
+        }],
+        constraints: Constraints { min_contact_distance: 0.0, max_contact_distance: 1.0 },
+        torsion: 0.0,
+    };
+    let hand = Hand::new(model, sidecar, ".".into()).unwrap();
+    let mesh = object::primitives::cube().mesh;
+    let config = CollisionConfig { self_collision: true, ..Default::default() };
+    let checker = Checker::new(hand, ObjectCollider::new(&mesh).unwrap(), config).unwrap();
+    let links = checker.hand().model.links();
+    let name = |s: usize| links[checker.shapes[s].link].name.as_str();
+    let mut pairs: Vec<(&str, &str)> = checker
+        .self_pairs
+        .iter()
+        .map(|&(i, j)| if name(i) < name(j) { (name(i), name(j)) } else { (name(j), name(i)) })
+        .collect();
+    pairs.sort_unstable();
+    let expected =
+        [("a", "d"), ("a", "e"), ("c", "d"), ("c", "d"), ("c", "e"), ("c", "e"), ("c", "palm"), ("c", "palm")];
+    assert_eq!(pairs, expected);
+    // So `d` over `e` is no self-collision, though the two overlap there.
+    let mut pose = at([1.0, 1.0, 1.0], UnitQuaternion::identity());
+    pose.joints = vec![0.2];
+    assert!(checker.check(&far_grasp(), &pose).is_ok());
+}
+
+/// A closed cube of side `side` (m) centred on the origin, each face an `n` × `n` grid of
+/// squares cut in two.
+fn fine_cube(side: f64, n: u32) -> object::Mesh {
+    let mut index = std::collections::HashMap::new();
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    let mut vertex = |key: [u32; 3]| {
+        *index.entry(key).or_insert_with(|| {
+            vertices.push(Point3::from(key.map(|k| side * (f64::from(k) / f64::from(n) - 0.5))));
+            vertices.len() as u32 - 1
+        })
+    };
+    for axis in 0..3 {
+        let (b, c) = ((axis + 1) % 3, (axis + 2) % 3);
+        for high in [false, true] {
+            for u in 0..n {
+                for v in 0..n {
+                    let corner = |du: u32, dv: u32| {
+                        let mut key = [0; 3];
+                        key[axis] = if high { n } else { 0 };
+                        (key[b], key[c]) = (u + du, v + dv);
+                        key
+                    };
+                    let [p, q, r, s] = [corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1)].map(&mut vertex);
+                    // b × c is the axis, so (b, c) order faces out on the high side.
+                    if high {
+                        triangles.extend([[p, q, r], [p, r, s]]);
+                    } else {
+                        triangles.extend([[p, r, q], [p, s, r]]);
+                    }
+                }
+            }
+        }
+    }
+    object::Mesh::new(vertices, triangles).unwrap()
+}
+
+/// A needle, a 0.3 mm square box 30 mm long, stuck 2.5 mm deep into a 6 mm cube whose
+/// faces are cut into 0.25 mm triangles, with a 1 mm tolerance: a collision 2.5 mm deep.
+/// The box's first probe, its centre, lies 12.5 mm outside; only its far corners are deep.
+/// No triangle sinks into the needle by more than about 0.55 mm (it can be slid off sideways),
+/// so the depth must come from the probes after the first, and the yes/no check
+/// (`is_clear_on`) must not stop at a first probe shallower than the depth it may stop at.
+#[test]
+fn a_needle_deep_in_a_fine_mesh_is_found_by_its_late_probes() {
+    let mesh = fine_cube(0.006, 24);
+    assert!(mesh.report().is_closed_solid());
+    assert!(mesh.mass_properties().volume.is_some_and(|v| (v - 0.006f64.powi(3)).abs() < 1e-15));
+    let config = CollisionConfig { penetration_tolerance: 1e-3, ..Default::default() };
+    let checker =
+        Checker::new(probe_hand(r#"<box size="0.0003 0.0003 0.03"/>"#), ObjectCollider::new(&mesh).unwrap(), config)
+            .unwrap();
+    for flip in [UnitQuaternion::identity(), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)]
+    {
+        let pose = at([1e-4, 7e-5, 0.003 - 0.0025 + 0.015], flip);
+        let c = checker.check(&far_grasp(), &pose).unwrap_err();
+        assert!((c.depth - 0.0025).abs() < 1e-9, "{c}");
+        assert!((depth_of(&checker, &pose) - 0.0025).abs() < 1e-9);
+        assert!(!checker.is_clear_on(&far_grasp(), &pose, &[true]).unwrap(), "the yes/no check");
+        // 0.5 mm deep is within the tolerance.
+        let shallow = at([1e-4, 7e-5, 0.003 - 0.0005 + 0.015], flip);
+        assert!(checker.check(&far_grasp(), &shallow).is_ok());
+        assert!(checker.is_clear_on(&far_grasp(), &shallow, &[true]).unwrap());
+    }
+}
