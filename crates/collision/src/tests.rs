@@ -728,3 +728,46 @@ fn a_needle_deep_in_a_fine_mesh_is_found_by_its_late_probes() {
         assert!(checker.is_clear_on(&far_grasp(), &shallow, &[true]).unwrap());
     }
 }
+
+/// A cube's corner pushed 2 mm into a wide box's face, off its centre: the box's probes
+/// (its centre's inscribed ball and its corners) are all clear of the cube, so only the
+/// triangle search finds the depth. Its bounds on each triangle (the box's extent past the triangle's plane, either
+/// way, and past its nearest point toward the box's centre) must not depend on where the
+/// frame's origin is: the same depth with the cube's corner 10 µm off the origin on
+/// either side, and 0.17 to 0.87 m from it.
+#[test]
+fn a_corner_into_a_face_is_found_by_the_triangles_wherever_the_origin_is() {
+    let hand = || probe_hand(r#"<box size="0.1 0.1 0.02"/>"#);
+    let cube = object::primitives::cube().mesh;
+    let (low, _) = cube.bounding_box();
+    // Out of the cube's lowest corner, along the diagonal; the box's local z along it.
+    let out = -Vector3::new(1.0, 1.0, 1.0).normalize();
+    let turn = UnitQuaternion::rotation_between(&Vector3::z(), &out).unwrap();
+    for corner in [[1e-5; 3], [-1e-5; 3], [0.1; 3], [-0.2, 0.05, 0.3], [-0.5; 3]] {
+        let shift = Vector3::from(corner) - low.coords;
+        let vertices: Vec<Point3<f64>> = cube.vertices().iter().map(|v| v + shift).collect();
+        let moved = object::Mesh::new(vertices, cube.triangles().to_vec()).unwrap();
+        let checker = Checker::from_mesh(hand(), &moved).unwrap();
+        let c = Point3::from(corner);
+        for (sink, collides) in [(0.002, true), (0.0004, false)] {
+            // 3 cm off the face's centre, beyond the reach of the centre's inscribed ball.
+            let centre: Point3<f64> = c + (0.01 - sink) * out + turn * Vector3::new(0.03, 0.0, 0.0);
+            let config = at(centre.coords.into(), turn);
+            assert!(
+                checker.shapes[0]
+                    .probes
+                    .iter()
+                    .all(|p| checker.object.nearest(&(centre + turn * p.local.coords)).0 > p.radius + 0.01),
+                "every probe is 1 cm clear"
+            );
+            let depth = depth_of(&checker, &config);
+            assert!((depth - sink).abs() < 1e-6, "corner {corner:?}, sink {sink}: depth {depth}");
+            assert_eq!(checker.check(&far_grasp(), &config).is_err(), collides, "corner {corner:?}, sink {sink}");
+            assert_eq!(!checker.is_clear_on(&far_grasp(), &config, &[true]).unwrap(), collides, "{corner:?} {sink}");
+            if collides {
+                let found = checker.check(&far_grasp(), &config).unwrap_err();
+                assert!((found.depth - sink).abs() < 1e-6, "corner {corner:?}: {found}");
+            }
+        }
+    }
+}
