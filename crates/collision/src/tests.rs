@@ -771,3 +771,68 @@ fn a_corner_into_a_face_is_found_by_the_triangles_wherever_the_origin_is() {
         }
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+    /// A box at a random turn pushed up to 6 mm into (or held up to 3 mm off) a cube near
+    /// one of its corners, edges or faces, with the whole scene moved up to 1 m: the check
+    /// (probes, then the triangles its bounds cannot skip) gives the verdict of the report,
+    /// which runs parry's contact query over the whole mesh, and the same depth below the
+    /// allowance it may stop at; and both give the depths of the scene unmoved.
+    #[test]
+    fn box_checks_agree_with_the_full_report_anywhere(
+        size in (0.003..0.1f64, 0.003..0.1f64, 0.003..0.1f64),
+        turn in (-3.2..3.2f64, -3.2..3.2f64, -3.2..3.2f64),
+        spot in (0usize..8, 0.0..1.0f64, 0usize..3),
+        toward in (-0.5..0.5f64, -0.5..0.5f64, -0.5..0.5f64),
+        sink in -0.003..0.006f64,
+        shift in (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64),
+    ) {
+        let geometry = format!(r#"<box size="{} {} {}"/>"#, size.0, size.1, size.2);
+        let cube = object::primitives::cube().mesh;
+        let (low, high) = cube.bounding_box();
+        // A corner, or a point along one of its three edges (the fraction `spot.1`).
+        let corner = Vector3::new(
+            if spot.0 & 1 == 0 { low.x } else { high.x },
+            if spot.0 & 2 == 0 { low.y } else { high.y },
+            if spot.0 & 4 == 0 { low.z } else { high.z },
+        );
+        let mut target = corner;
+        let along = spot.2;
+        target[along] = low[along] + (high[along] - low[along]) * if corner[along] == low[along] { spot.1 } else { 1.0 - spot.1 };
+        let middle = (low.coords + high.coords) / 2.0;
+        let dir = ((target - middle).normalize() + Vector3::new(toward.0, toward.1, toward.2)).normalize();
+        let rotation = UnitQuaternion::from_scaled_axis(Vector3::new(turn.0, turn.1, turn.2));
+        let local = rotation.inverse() * dir;
+        let reach = 0.5 * (size.0 * local.x.abs() + size.1 * local.y.abs() + size.2 * local.z.abs());
+        let centre = target + dir * (reach - sink);
+        let scene = |offset: Vector3<f64>| {
+            let vertices: Vec<Point3<f64>> = cube.vertices().iter().map(|v| v + offset).collect();
+            let moved = object::Mesh::new(vertices, cube.triangles().to_vec()).unwrap();
+            let checker = Checker::from_mesh(probe_hand(&geometry), &moved).unwrap();
+            let config = at((centre + offset).into(), rotation);
+            let verdict = checker.check(&far_grasp(), &config);
+            let clear = checker.is_clear_on(&far_grasp(), &config, &[true]).unwrap();
+            let report = checker.report(&far_grasp(), &config).unwrap().remove(0);
+            (verdict, clear, report, checker.config().pad_allowance.max(checker.config().penetration_tolerance))
+        };
+        let (verdict, clear, report, beyond) = scene(Vector3::new(shift.0, shift.1, shift.2));
+        proptest::prop_assert_eq!(clear, verdict.is_ok());
+        proptest::prop_assert_eq!(report.collision.is_some(), verdict.is_err(), "{:?} against {:?}", report, verdict);
+        if let Err(check) = &verdict {
+            // Rounding: EPA's and the bounds' on coordinates up to 1 m.
+            let rounding = 1e-9;
+            proptest::prop_assert!(check.depth <= report.depth + rounding, "{} against {}", check.depth, report.depth);
+            proptest::prop_assert!(
+                check.depth > beyond || (check.depth - report.depth).abs() <= rounding,
+                "{} against {}", check.depth, report.depth
+            );
+        }
+        let (unmoved, _, unmoved_report, _) = scene(Vector3::zeros());
+        proptest::prop_assert_eq!(unmoved.is_ok(), verdict.is_ok());
+        if report.depth.is_finite() {
+            proptest::prop_assert!((unmoved_report.depth - report.depth).abs() < 1e-9, "{} moved, {} not", report.depth, unmoved_report.depth);
+        }
+    }
+}
