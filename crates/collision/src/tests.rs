@@ -95,8 +95,30 @@ fn capsule_inside_a_closed_mesh_is_a_collision() {
         assert!(!parry_says.intersecting, "parry sees no triangle");
         let c = checker.check(&far_grasp(), &config).unwrap_err();
         assert_eq!(c.kind, CollisionKind::Inside);
-        // The centre is 3 or 4 cm deep; plus the capsule's radius.
+        // The centre is 3 or 4 cm deep; plus the capsule's radius. The report says so too.
         assert!((c.depth - (centre + 0.009)).abs() < 1e-3, "{c}");
+        assert!((depth_of(&checker, &config) - (centre + 0.009)).abs() < 1e-3, "{c}");
+    }
+}
+
+/// A capsule lying inside the cube along x (radius 9 mm, 20 mm between its sphere
+/// centres), its axis `gap` below the top face: wholly inside, its kind is `Inside`, and
+/// with its surface out through the face, `Penetration`; its depth is the radius plus
+/// the axis' depth, in the check and in the report alike.
+#[test]
+fn capsules_inside_or_out_through_a_face_have_their_kinds() {
+    let checker = cube_checker(r#"<capsule radius="0.009" length="0.02"/>"#);
+    let lying = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2);
+    // 15 mm deep: more than radius + tolerance from every face. 9.2 mm: within that, but
+    // the capsule still 0.2 mm inside. 5 mm: 4 mm of the capsule out of the face.
+    for (gap, kind) in
+        [(0.015, CollisionKind::Inside), (0.0092, CollisionKind::Inside), (0.005, CollisionKind::Penetration)]
+    {
+        let config = at([0.0, 0.0, 0.06 - gap], lying);
+        let c = checker.check(&far_grasp(), &config).unwrap_err();
+        assert_eq!(c.kind, kind, "gap {gap}: {c}");
+        assert!((c.depth - (gap + 0.009)).abs() < 1e-9, "gap {gap}: {c}");
+        assert!((depth_of(&checker, &config) - (gap + 0.009)).abs() < 1e-9, "gap {gap}");
     }
 }
 
@@ -381,6 +403,27 @@ proptest::proptest! {
         proptest::prop_assert_eq!(clear, verdict.is_ok());
         let report = checker.report(&grasp, &config).unwrap();
         proptest::prop_assert_eq!(report[0].collision.clone(), verdict.err());
+        // The report's depth: exact while the axis is outside (to the samples' spacing,
+        // 15 µm at most, halved by the Lipschitz bound); where it crosses the surface, the
+        // deepest of probes half a radius apart, so within a quarter radius below the
+        // deepest sample; wholly inside, at least the shallowest point's; `-inf` only when
+        // every sample is clear by more than the tolerance.
+        let deepest = samples.iter().map(|(_, sd)| radius - sd).fold(f64::NEG_INFINITY, f64::max);
+        let depth = report[0].depth;
+        let spacing = length / 4000.0;
+        let crossing = samples.iter().any(|(_, sd)| *sd < 0.0) && samples.iter().any(|(_, sd)| *sd > 0.0);
+        if depth == f64::NEG_INFINITY {
+            proptest::prop_assert!(deepest < -cfg.penetration_tolerance + spacing, "deepest sample {}", deepest);
+        } else if crossing {
+            proptest::prop_assert!(depth <= deepest + spacing, "{} against {}", depth, deepest);
+            proptest::prop_assert!(depth >= deepest - 0.25 * radius - spacing, "{} against {}", depth, deepest);
+        } else if samples[0].1 > 0.0 {
+            proptest::prop_assert!((depth - deepest).abs() <= spacing, "{} against {}", depth, deepest);
+        } else {
+            // Wholly inside: at least as deep as the shallowest point of the axis.
+            let shallowest = samples.iter().map(|(_, sd)| radius - sd).fold(f64::INFINITY, f64::min);
+            proptest::prop_assert!(depth >= shallowest - spacing && depth <= deepest + spacing, "{}", depth);
+        }
     }
 }
 
