@@ -122,6 +122,29 @@ fn capsules_inside_or_out_through_a_face_have_their_kinds() {
     }
 }
 
+/// A ball, a box and a cylinder wholly inside the cube, touching no triangle: `Inside`,
+/// with the depth of the centre plus the radius of the shape's inscribed ball (its
+/// deepest point is at least that deep), in the check and in the report. At the cube's
+/// centre the centre alone settles it; 15 mm below the top face the shape's bounding
+/// ball reaches the face, so the mesh is asked whether the shape touches it first.
+#[test]
+fn shapes_wholly_inside_are_inside_by_their_centre_and_inscribed_ball() {
+    for (geometry, inner) in [
+        (r#"<sphere radius="0.009"/>"#, 0.009),
+        (r#"<box size="0.02 0.024 0.02"/>"#, 0.01),
+        (r#"<cylinder radius="0.008" length="0.026"/>"#, 0.008),
+    ] {
+        let checker = cube_checker(geometry);
+        for depth in [0.03, 0.015] {
+            let config = at([0.0, 0.0, 0.06 - depth], UnitQuaternion::identity());
+            let c = checker.check(&far_grasp(), &config).unwrap_err();
+            assert_eq!(c.kind, CollisionKind::Inside, "{geometry} {depth}: {c}");
+            assert!((c.depth - (depth + inner)).abs() < 1e-9, "{geometry} {depth}: {c}");
+            assert!((depth_of(&checker, &config) - (depth + inner)).abs() < 1e-9, "{geometry} {depth}");
+        }
+    }
+}
+
 #[test]
 fn capsule_just_touching_and_just_pushed_in() {
     let checker = cube_checker(r#"<capsule radius="0.009" length="0.04"/>"#);
