@@ -60,7 +60,9 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::query::{self, PointQuery};
-use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, Shape, TriMesh, TriMeshFlags};
+use parry3d_f64::shape::{
+    Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, Shape, SupportMap, TriMesh, TriMeshFlags, Triangle,
+};
 use std::path::PathBuf;
 
 /// The errors of this crate.
@@ -421,6 +423,31 @@ impl LinkShape {
     }
 }
 
+/// A bound on how deep `triangle` sinks into the convex shape `support` at `at_pose`,
+/// whose centre is `centre`: how far the shape reaches past the triangle along the
+/// triangle's normal, either way, and along the direction from `centre` to the
+/// triangle's nearest point (whose plane through that point has the whole triangle on
+/// its far side). Pushed that far along one of them, the triangle is clear of the shape,
+/// so its penetration depth is at most the smallest. Returns the first bound at most
+/// `floor` without computing the rest (a triangle bounded within `floor` is skipped).
+fn sink_bound(support: &dyn SupportMap, at_pose: &Pose, triangle: &Triangle, centre: Vector, floor: f64) -> f64 {
+    let mut bound = f64::INFINITY;
+    if let Some(n) = triangle.normal() {
+        let a = triangle.a.dot(n);
+        let up = support.support_point(at_pose, n).dot(n) - a;
+        let down = a - support.support_point(at_pose, -n).dot(n);
+        bound = up.min(down);
+        if bound <= floor {
+            return bound;
+        }
+    }
+    let q = triangle.project_local_point(centre, true).point;
+    if let Some(u) = (q - centre).try_normalize() {
+        bound = bound.min(support.support_point(at_pose, u).dot(u) - q.dot(u));
+    }
+    bound
+}
+
 /// The depth of one posed shape in the object, and where.
 #[derive(Debug, Clone, Copy)]
 struct Hit {
@@ -673,22 +700,8 @@ impl Checker {
                     continue;
                 }
             }
-            // Along the triangle's normal, either way.
-            if let Some(n) = triangle.normal() {
-                let a = triangle.a.dot(n);
-                let up = support.support_point(at_pose, n).dot(n) - a;
-                let down = a - support.support_point(at_pose, -n).dot(n);
-                if up.min(down) <= floor {
-                    continue;
-                }
-            }
-            // And along the direction from the shape's centre to the triangle's nearest point.
-            let q = triangle.project_local_point(centre, true).point;
-            if let Some(u) = (q - centre).try_normalize() {
-                let side = support.support_point(at_pose, u).dot(u) - q.dot(u);
-                if side <= floor {
-                    continue;
-                }
+            if sink_bound(support, at_pose, &triangle, centre, floor) <= floor {
+                continue;
             }
             if let Ok(Some(c)) = query::contact(&Pose::IDENTITY, &triangle, at_pose, s.shape.as_ref(), 0.0)
                 && -c.dist > floor

@@ -902,3 +902,44 @@ proptest::proptest! {
         }
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(512))]
+
+    /// The triangle search's bound is one: a triangle that sinks into a box, a cylinder
+    /// or a capsule (random sizes, turns and places, all within 2 cm) by parry's contact
+    /// depth (EPA) sinks no deeper than `sink_bound`, and `sink_bound` with a floor
+    /// returns either its full value or one at most the floor.
+    #[test]
+    fn the_sink_bound_bounds_the_penetration_depth(
+        corners in proptest::collection::vec((-0.02..0.02f64, -0.02..0.02f64, -0.02..0.02f64), 3),
+        kind in 0usize..3,
+        size in (0.002..0.03f64, 0.002..0.03f64, 0.002..0.03f64),
+        turn in (-3.2..3.2f64, -3.2..3.2f64, -3.2..3.2f64),
+        place in (-0.02..0.02f64, -0.02..0.02f64, -0.02..0.02f64),
+        floor in -0.01..0.01f64,
+    ) {
+        let [a, b, c] = [0, 1, 2].map(|i| Vector::new(corners[i].0, corners[i].1, corners[i].2));
+        let triangle = Triangle::new(a, b, c);
+        let shape: Box<dyn Shape> = match kind {
+            0 => Box::new(Cuboid::new(Vector::new(size.0, size.1, size.2))),
+            1 => Box::new(Cylinder::new(size.0, size.1)),
+            _ => Box::new(Capsule::new_z(size.0, size.1)),
+        };
+        let world = Isometry3::from_parts(
+            Translation3::new(place.0, place.1, place.2),
+            UnitQuaternion::from_scaled_axis(Vector3::new(turn.0, turn.1, turn.2)),
+        );
+        let at_pose = pose(&world);
+        let centre = point(&Point3::new(place.0, place.1, place.2));
+        let support = shape.as_support_map().unwrap();
+        let bound = sink_bound(support, &at_pose, &triangle, centre, f64::NEG_INFINITY);
+        if let Ok(Some(contact)) = query::contact(&Pose::IDENTITY, &triangle, &at_pose, shape.as_ref(), 0.0)
+            && contact.dist < 0.0
+        {
+            proptest::prop_assert!(-contact.dist <= bound + 1e-9, "sinks {} past the bound {}", -contact.dist, bound);
+        }
+        let early = sink_bound(support, &at_pose, &triangle, centre, floor);
+        proptest::prop_assert!(early == bound || (early <= floor && early >= bound), "{} {} {}", early, bound, floor);
+    }
+}
