@@ -28,8 +28,10 @@ pub enum CollisionKind {
 pub struct Collision {
     /// The offending link's name.
     pub link: String,
-    /// How deep it is, in m (for [`CollisionKind::Inside`], the depth of the link's
-    /// centre below the surface plus its inner radius).
+    /// How deep it is, in m (for [`CollisionKind::Inside`], a lower bound: the depth of
+    /// the link's centre below the surface plus its inner radius, or of the shallowest
+    /// point of a capsule's axis when that is within the radius and the tolerance of the
+    /// surface).
     pub depth: f64,
     /// How it collides.
     pub kind: CollisionKind,
