@@ -943,3 +943,17 @@ proptest::proptest! {
         proptest::prop_assert!(early == bound || (early <= floor && early >= bound), "{} {} {}", early, bound, floor);
     }
 }
+
+/// The bound is tight where the triangle's plane is the way out: a 2 cm box face down on
+/// a wide triangle, 2 mm into it or 1 mm above it, is bounded by its depth past the plane.
+#[test]
+fn the_sink_bound_is_the_depth_of_a_box_face_down_on_a_triangle() {
+    let triangle = Triangle::new(Vector::new(-1.0, -1.0, 0.0), Vector::new(1.0, -1.0, 0.0), Vector::new(0.0, 1.0, 0.0));
+    let cuboid = Cuboid::new(Vector::new(0.01, 0.01, 0.01));
+    for sink in [0.002, -0.001] {
+        let centre = Point3::new(0.001, -0.002, 0.01 - sink);
+        let at_pose = pose(&Isometry3::translation(centre.x, centre.y, centre.z));
+        let bound = sink_bound(&cuboid, &at_pose, &triangle, point(&centre), f64::NEG_INFINITY);
+        assert!((bound - sink).abs() < 1e-15, "sink {sink}: bound {bound}");
+    }
+}
