@@ -309,9 +309,8 @@ mod tests {
             let mut hint = 0;
             if hull.shallow(&[a, b, c], floor, &mut hint) {
                 let triangle = Triangle::new(a, b, c);
-                let depth = parry3d_f64::query::contact(&Pose::IDENTITY, &triangle, &Pose::IDENTITY, &hull, 0.0)
-                    .unwrap()
-                    .map_or(0.0, |c| -c.dist);
+                let depth = crate::depth::penetration(&triangle, &Pose::IDENTITY, &hull, &Pose::IDENTITY)
+                    .map_or(0.0, |hit| hit.lower);
                 proptest::prop_assert!(depth <= floor + 1e-9, "depth {depth} beyond {floor}");
             }
         }

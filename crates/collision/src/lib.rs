@@ -53,6 +53,7 @@
 //! ```
 
 mod climb;
+mod depth;
 
 use grasp::{Collision, CollisionChecker, CollisionKind, Grasp, HandConfiguration};
 use hand_kinematics::{Geometry, Hand};
@@ -595,8 +596,13 @@ impl Checker {
         if (ca - cb).norm() > a.bound + b.bound {
             return None;
         }
-        let c = query::contact(&pose(&pa), a.shape.as_ref(), &pose(&pb), b.shape.as_ref(), 0.0).ok()??;
-        (c.dist < 0.0).then_some(-c.dist)
+        match (a.shape.as_support_map(), b.shape.as_support_map()) {
+            (Some(sa), Some(sb)) => depth::penetration(sa, &pose(&pa), sb, &pose(&pb)).map(|hit| hit.depth),
+            _ => {
+                let c = query::contact(&pose(&pa), a.shape.as_ref(), &pose(&pb), b.shape.as_ref(), 0.0).ok()??;
+                (c.dist < 0.0).then_some(-c.dist)
+            }
+        }
     }
 
     /// The deepest probe of a shape: its depth and the nearest surface point.
@@ -661,6 +667,27 @@ impl Checker {
         Some(false)
     }
 
+    /// The deepest penetration of any mesh triangle into a convex shape at `at_pose`,
+    /// and its point on the triangle, with no triangle skipped: every triangle in the
+    /// shape's bounding box by [`depth::penetration`] (a report's reference for
+    /// [`Self::deepest_triangle`]). `None` when no triangle sinks in.
+    fn deepest_of_all(&self, s: &LinkShape, at_pose: &Pose) -> Option<(f64, Point3<f64>)> {
+        let mesh = &*self.object.mesh;
+        let Some(support) = s.shape.as_support_map() else {
+            let c = query::contact(&Pose::IDENTITY, mesh, at_pose, s.shape.as_ref(), 0.0).ok()??;
+            return (c.dist < 0.0).then(|| (-c.dist, back(c.point1)));
+        };
+        let mut best: Option<(f64, Point3<f64>)> = None;
+        for id in mesh.bvh().intersect_aabb(&s.shape.compute_aabb(at_pose)) {
+            if let Some(hit) = depth::penetration(&mesh.triangle(id), &Pose::IDENTITY, support, at_pose)
+                && best.is_none_or(|b| hit.depth > b.0)
+            {
+                best = Some((hit.depth, back(hit.point)));
+            }
+        }
+        best
+    }
+
     /// The deepest penetration of a mesh triangle into a convex shape at `at_pose`, and
     /// its point on the triangle, when some triangle sinks deeper than `floor` (m);
     /// `None` otherwise; with `enough`, the first found deeper than that. Parry's contact
@@ -703,11 +730,11 @@ impl Checker {
             if sink_bound(support, at_pose, &triangle, centre, floor) <= floor {
                 continue;
             }
-            if let Ok(Some(c)) = query::contact(&Pose::IDENTITY, &triangle, at_pose, s.shape.as_ref(), 0.0)
-                && -c.dist > floor
+            if let Some(hit) = depth::penetration(&triangle, &Pose::IDENTITY, support, at_pose)
+                && hit.depth > floor
             {
-                floor = -c.dist;
-                best = Some((floor, back(c.point1)));
+                floor = hit.depth;
+                best = Some((floor, back(hit.point)));
                 if enough.is_some_and(|e| floor > e) {
                     break;
                 }
@@ -824,10 +851,10 @@ impl Checker {
                     return crossing((depth, at));
                 }
                 if exact {
-                    if let Ok(Some(c)) = query::contact(&Pose::IDENTITY, mesh, &at_pose, s.shape.as_ref(), 0.0)
-                        && -c.dist > depth
+                    if let Some((d, p)) = self.deepest_of_all(s, &at_pose)
+                        && d > depth
                     {
-                        (depth, at) = (-c.dist, back(c.point1));
+                        (depth, at) = (d, p);
                     }
                 } else if let Some(deeper) = self.deepest_triangle(s, world, &at_pose, depth.max(tol), enough) {
                     (depth, at) = deeper;

@@ -855,51 +855,7 @@ proptest::proptest! {
         sink in -0.003..0.006f64,
         shift in (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64),
     ) {
-        let geometry = format!(r#"<box size="{} {} {}"/>"#, size.0, size.1, size.2);
-        let cube = object::primitives::cube().mesh;
-        let (low, high) = cube.bounding_box();
-        // A corner, or a point along one of its three edges (the fraction `spot.1`).
-        let corner = Vector3::new(
-            if spot.0 & 1 == 0 { low.x } else { high.x },
-            if spot.0 & 2 == 0 { low.y } else { high.y },
-            if spot.0 & 4 == 0 { low.z } else { high.z },
-        );
-        let mut target = corner;
-        let along = spot.2;
-        target[along] = low[along] + (high[along] - low[along]) * if corner[along] == low[along] { spot.1 } else { 1.0 - spot.1 };
-        let middle = (low.coords + high.coords) / 2.0;
-        let dir = ((target - middle).normalize() + Vector3::new(toward.0, toward.1, toward.2)).normalize();
-        let rotation = UnitQuaternion::from_scaled_axis(Vector3::new(turn.0, turn.1, turn.2));
-        let local = rotation.inverse() * dir;
-        let reach = 0.5 * (size.0 * local.x.abs() + size.1 * local.y.abs() + size.2 * local.z.abs());
-        let centre = target + dir * (reach - sink);
-        let scene = |offset: Vector3<f64>| {
-            let vertices: Vec<Point3<f64>> = cube.vertices().iter().map(|v| v + offset).collect();
-            let moved = object::Mesh::new(vertices, cube.triangles().to_vec()).unwrap();
-            let checker = Checker::from_mesh(probe_hand(&geometry), &moved).unwrap();
-            let config = at((centre + offset).into(), rotation);
-            let verdict = checker.check(&far_grasp(), &config);
-            let clear = checker.is_clear_on(&far_grasp(), &config, &[true]).unwrap();
-            let report = checker.report(&far_grasp(), &config).unwrap().remove(0);
-            (verdict, clear, report, checker.config().pad_allowance.max(checker.config().penetration_tolerance))
-        };
-        let (verdict, clear, report, beyond) = scene(Vector3::new(shift.0, shift.1, shift.2));
-        proptest::prop_assert_eq!(clear, verdict.is_ok());
-        proptest::prop_assert_eq!(report.collision.is_some(), verdict.is_err(), "{:?} against {:?}", report, verdict);
-        if let Err(check) = &verdict {
-            // Rounding: EPA's and the bounds' on coordinates up to 1 m.
-            let rounding = 1e-9;
-            proptest::prop_assert!(check.depth <= report.depth + rounding, "{} against {}", check.depth, report.depth);
-            proptest::prop_assert!(
-                check.depth > beyond || (check.depth - report.depth).abs() <= rounding,
-                "{} against {}", check.depth, report.depth
-            );
-        }
-        let (unmoved, _, unmoved_report, _) = scene(Vector3::zeros());
-        proptest::prop_assert_eq!(unmoved.is_ok(), verdict.is_ok());
-        if report.depth.is_finite() {
-            proptest::prop_assert!((unmoved_report.depth - report.depth).abs() < 1e-9, "{} moved, {} not", report.depth, unmoved_report.depth);
-        }
+        box_scene_checks_as_reported(size, turn, spot, toward, sink, shift)?;
     }
 }
 
@@ -907,8 +863,8 @@ proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig::with_cases(512))]
 
     /// The triangle search's bound is one: a triangle that sinks into a box, a cylinder
-    /// or a capsule (random sizes, turns and places, all within 2 cm) by parry's contact
-    /// depth (EPA) sinks no deeper than `sink_bound`, and `sink_bound` with a floor
+    /// or a capsule (random sizes, turns and places, all within 2 cm) by at least the
+    /// certified lower bound of [`depth::penetration`] sinks no deeper than `sink_bound`, and `sink_bound` with a floor
     /// returns either its full value or one at most the floor.
     #[test]
     fn the_sink_bound_bounds_the_penetration_depth(
@@ -934,10 +890,8 @@ proptest::proptest! {
         let centre = point(&Point3::new(place.0, place.1, place.2));
         let support = shape.as_support_map().unwrap();
         let bound = sink_bound(support, &at_pose, &triangle, centre, f64::NEG_INFINITY);
-        if let Ok(Some(contact)) = query::contact(&Pose::IDENTITY, &triangle, &at_pose, shape.as_ref(), 0.0)
-            && contact.dist < 0.0
-        {
-            proptest::prop_assert!(-contact.dist <= bound + 1e-9, "sinks {} past the bound {}", -contact.dist, bound);
+        if let Some(hit) = depth::penetration(&triangle, &Pose::IDENTITY, support, &at_pose) {
+            proptest::prop_assert!(hit.lower <= bound + 1e-12, "sinks {} past the bound {}", hit.lower, bound);
         }
         let early = sink_bound(support, &at_pose, &triangle, centre, floor);
         proptest::prop_assert!(early == bound || (early <= floor && early >= bound), "{} {} {}", early, bound, floor);
@@ -956,4 +910,88 @@ fn the_sink_bound_is_the_depth_of_a_box_face_down_on_a_triangle() {
         let bound = sink_bound(&cuboid, &at_pose, &triangle, point(&centre), f64::NEG_INFINITY);
         assert!((bound - sink).abs() < 1e-15, "sink {sink}: bound {bound}");
     }
+}
+
+/// The scene of `box_checks_agree_with_the_full_report_anywhere`.
+fn box_scene_checks_as_reported(
+    size: (f64, f64, f64),
+    turn: (f64, f64, f64),
+    spot: (usize, f64, usize),
+    toward: (f64, f64, f64),
+    sink: f64,
+    shift: (f64, f64, f64),
+) -> Result<(), proptest::test_runner::TestCaseError> {
+    let geometry = format!(r#"<box size="{} {} {}"/>"#, size.0, size.1, size.2);
+    let cube = object::primitives::cube().mesh;
+    let (low, high) = cube.bounding_box();
+    // A corner, or a point along one of its three edges (the fraction `spot.1`).
+    let corner = Vector3::new(
+        if spot.0 & 1 == 0 { low.x } else { high.x },
+        if spot.0 & 2 == 0 { low.y } else { high.y },
+        if spot.0 & 4 == 0 { low.z } else { high.z },
+    );
+    let mut target = corner;
+    let along = spot.2;
+    target[along] =
+        low[along] + (high[along] - low[along]) * if corner[along] == low[along] { spot.1 } else { 1.0 - spot.1 };
+    let middle = (low.coords + high.coords) / 2.0;
+    let dir = ((target - middle).normalize() + Vector3::new(toward.0, toward.1, toward.2)).normalize();
+    let rotation = UnitQuaternion::from_scaled_axis(Vector3::new(turn.0, turn.1, turn.2));
+    let local = rotation.inverse() * dir;
+    let reach = 0.5 * (size.0 * local.x.abs() + size.1 * local.y.abs() + size.2 * local.z.abs());
+    let centre = target + dir * (reach - sink);
+    let scene = |offset: Vector3<f64>| {
+        let vertices: Vec<Point3<f64>> = cube.vertices().iter().map(|v| v + offset).collect();
+        let moved = object::Mesh::new(vertices, cube.triangles().to_vec()).unwrap();
+        let checker = Checker::from_mesh(probe_hand(&geometry), &moved).unwrap();
+        let config = at((centre + offset).into(), rotation);
+        let verdict = checker.check(&far_grasp(), &config);
+        let clear = checker.is_clear_on(&far_grasp(), &config, &[true]).unwrap();
+        let report = checker.report(&far_grasp(), &config).unwrap().remove(0);
+        (verdict, clear, report, checker.config().pad_allowance.max(checker.config().penetration_tolerance))
+    };
+    let (verdict, clear, report, beyond) = scene(Vector3::new(shift.0, shift.1, shift.2));
+    proptest::prop_assert_eq!(clear, verdict.is_ok());
+    proptest::prop_assert_eq!(report.collision.is_some(), verdict.is_err(), "{:?} against {:?}", report, verdict);
+    if let Err(check) = &verdict {
+        // Rounding: EPA's and the bounds' on coordinates up to 1 m.
+        let rounding = 1e-9;
+        proptest::prop_assert!(check.depth <= report.depth + rounding, "{} against {}", check.depth, report.depth);
+        proptest::prop_assert!(
+            check.depth > beyond || (check.depth - report.depth).abs() <= rounding,
+            "{} against {}",
+            check.depth,
+            report.depth
+        );
+    }
+    let (unmoved, _, unmoved_report, _) = scene(Vector3::zeros());
+    proptest::prop_assert_eq!(unmoved.is_ok(), verdict.is_ok());
+    if report.depth.is_finite() {
+        proptest::prop_assert!(
+            (unmoved_report.depth - report.depth).abs() < 1e-9,
+            "{} moved, {} not",
+            report.depth,
+            unmoved_report.depth
+        );
+    }
+    Ok(())
+}
+
+/// A scene that parry's EPA got wrong once moved (1.41 mm for the triangles of a cube's
+/// edge in a thin box, 1.73 mm by the separating axes, and by parry unmoved): now the same
+/// depth in both places.
+#[test]
+fn a_box_on_an_edge_has_its_depth_a_metre_away() {
+    let size = (0.04749460096646756, 0.003, 0.09424116350375339);
+    let turn = (-1.2887758327722296, 0.7322310690625604, 2.3066560630558572);
+    let (toward, sink) = ((0.269055857351763, -0.026213515260232672, 0.0), 0.005430705958774907);
+    box_scene_checks_as_reported(
+        size,
+        turn,
+        (2, 0.36399204412961284, 1),
+        toward,
+        sink,
+        (0.5034458602473576, -0.8805717875149509, 0.0),
+    )
+    .unwrap();
 }
