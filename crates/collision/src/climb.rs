@@ -2,8 +2,8 @@
 //!
 //! parry's [`ConvexPolyhedron`] finds a support point by scanning every vertex. A link
 //! mesh's hull has hundreds of vertices (641 for the Barrett BH282's fingertip), and GJK
-//! and EPA ask for a support point many times per triangle the link overlaps, so the
-//! scan dominated the collision checks of real hands (56 % of a planning run on the
+//! and the depth's hull ask for a support point many times per triangle the link
+//! overlaps, so the scan dominated the collision checks of real hands (56 % of a planning run on the
 //! BH282). On a convex polytope, a vertex that no edge neighbour beats along a direction
 //! is a maximiser along it (the simplex method's optimality test), so climbing from a
 //! vertex to a better neighbour until none is better gives the same support value as the
@@ -293,8 +293,9 @@ mod tests {
             proptest::prop_assert!((a - b).abs() <= 1e-15 * b.abs().max(1e-3), "{a} against {b}");
         }
 
-        /// When a face bounds a triangle's push-out within `floor`, parry's penetration
-        /// depth (GJK/EPA) is within it too.
+        /// When a face bounds a triangle's push-out within `floor`, the triangle's
+        /// penetration depth (the certified lower bound of `depth::penetration`) is within
+        /// it too.
         #[test]
         fn a_shallow_triangle_sinks_no_deeper_than_the_floor(
             seed in 0u64..1000,

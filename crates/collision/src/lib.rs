@@ -21,13 +21,18 @@
 //! **Link meshes** become their convex hulls, which answer parry's support queries by
 //! climbing their edge graph rather than scanning every vertex (a real hand's link hull
 //! has hundreds). A yes/no check ([`Checker::check`], [`Checker::is_clear_on`]) gives
-//! the verdict that [`Checker::report`] gives with parry's queries over the whole mesh,
+//! the verdict that [`Checker::report`] gives with its queries over the whole mesh,
 //! but skips what cannot change it: triangles outside one of the hull's face planes,
 //! vertex probes that cannot be the deepest by the Lipschitz bound of the signed
 //! distance (one closed surface), and triangles that a separating axis shows sink no deeper
-//! than the deepest point found (they need no EPA). On the Barrett BH282's meshes this
+//! than the deepest point found (they need no depth computed). On the Barrett BH282's meshes this
 //! made the hand-driven generator 27× faster per candidate (569 → 21 ms on the wine
 //! glass, `docs/benchmarks.md`).
+//!
+//! **Depths** of a triangle in a convex shape, and of two shapes in each other, are
+//! bracketed by a 3-D hull of support points of their Minkowski difference (the quality
+//! measure's algorithm in three dimensions) to 10⁻¹⁰ m, never below the true depth:
+//! parry's EPA can stop short of it.
 //!
 //! The object's acceleration structure (parry's BVH over the triangles, and the
 //! pseudo-normals) is built once in [`ObjectCollider::new`] and shared by every check.
@@ -690,9 +695,9 @@ impl Checker {
 
     /// The deepest penetration of a mesh triangle into a convex shape at `at_pose`, and
     /// its point on the triangle, when some triangle sinks deeper than `floor` (m);
-    /// `None` otherwise; with `enough`, the first found deeper than that. Parry's contact
-    /// query over the mesh gives the same deepest triangle, but runs GJK and EPA on every
-    /// triangle in the shape's bounding box. Here a triangle is first bounded: pushing it
+    /// `None` otherwise; with `enough`, the first found deeper than that.
+    /// [`Self::deepest_of_all`] gives the same deepest triangle, but brackets the depth of
+    /// every triangle in the shape's bounding box. Here a triangle is first bounded: pushing it
     /// out along a direction `u` by `h(u) − min u·v` (`h` the shape's support function,
     /// `v` its vertices) separates it, so its penetration depth is at most that. The
     /// directions tried are a link hull's face normals ([`climb::ClimbingHull::shallow`],
