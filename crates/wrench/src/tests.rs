@@ -482,6 +482,17 @@ fn a_torque_length_far_from_the_grasp_is_a_typed_error() {
     let far = Grasp::new(vec![c([1e300, 0.0, 0.0], [1.0, 0.0, 0.0]), c([0.0, 0.0, RADIUS], [0.0, 0.0, 1.0])]).unwrap();
     let e = SphereEvaluator::new(mu(0.5), reference(), Method::Exact).unwrap().try_quality(&far).unwrap_err();
     assert!(matches!(e, Error::LeverRatio { contact: 0, .. }), "{e:?}");
+    // A lever that overflows to infinity is named as infinite, not passed over; of two
+    // contacts equally far out, the first is named.
+    let evaluator = |at: [f64; 3]| SphereEvaluator::new(mu(0.5), TorqueReference::new(at, 1.0).unwrap(), Method::Exact);
+    let overflow =
+        Grasp::new(vec![c([1.5e308, 0.0, 0.0], [1.0, 0.0, 0.0]), c([0.0, 0.0, 1.0], [0.0, 0.0, 1.0])]).unwrap();
+    let e = evaluator([-1.5e308, 0.0, 0.0]).unwrap().try_quality(&overflow).unwrap_err();
+    assert!(matches!(e, Error::LeverRatio { contact: 0, ratio } if ratio == f64::INFINITY), "{e:?}");
+    let pair =
+        Grasp::new(vec![c([1e300, 0.0, 0.0], [1.0, 0.0, 0.0]), c([-1e300, 0.0, 0.0], [-1.0, 0.0, 0.0])]).unwrap();
+    let e = evaluator([0.0; 3]).unwrap().try_quality(&pair).unwrap_err();
+    assert!(matches!(e, Error::LeverRatio { contact: 0, .. }), "{e:?}");
     // Every contact at the reference point: torques are exactly zero, not badly scaled.
     let at_r = Grasp::new(vec![c([0.0; 3], [0.0, 0.0, 1.0]), c([0.0; 3], [0.0, 0.0, -1.0])]).unwrap();
     let q = SphereEvaluator::new(mu(0.5), reference(), Method::Exact).unwrap().try_quality(&at_r).unwrap();
