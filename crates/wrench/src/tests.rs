@@ -1880,6 +1880,11 @@ fn bad_torsion_is_a_typed_error() {
     assert!(e.to_string().contains("torsional friction"), "{e}");
     let fine = Friction::soft(0.5, RADIUS * 0.9e6).unwrap();
     assert!(SphereEvaluator::new(fine, reference(), Method::Exact).unwrap().try_quality(&pinch(0.03)).is_ok());
+    // γ/λ exactly 10⁶ is within the limit; the next number up is not.
+    let unit = TorqueReference::new([0.0; 3], 1.0).unwrap();
+    let at = |gamma: f64| GraspWrenchSpace::checked(&pinch(0.03), Friction::soft(0.5, gamma).unwrap(), &unit);
+    assert!(at(1e6).is_ok());
+    assert!(matches!(at(1e6f64.next_up()), Err(Error::TorsionRatio { contact: 0, .. })));
 }
 
 /// The certified lower bound on a polytope (14 random points in 6-D about the origin, at
