@@ -18,6 +18,12 @@ use parry3d_f64::shape::SupportMap;
 /// How closely (m) [`penetration`] brackets a depth before it stops.
 pub const DEPTH_TOLERANCE: f64 = 1e-10;
 
+/// How much deeper (m) than the deepest point found so far a triangle must sink to
+/// replace it: twice [`DEPTH_TOLERANCE`]. A bound that puts a triangle no deeper than a
+/// depth (a check skips it) leaves its bracketed depth (a report's) at most
+/// [`DEPTH_TOLERANCE`] and rounding above it, so check and report take the same triangle.
+pub const DEEPER_BY: f64 = 2.0 * DEPTH_TOLERANCE;
+
 /// The most support queries of one depth after the starting six; a curved shape needs
 /// about 20 to reach [`DEPTH_TOLERANCE`], a box against a triangle fewer.
 const MAX_QUERIES: usize = 100;
@@ -32,7 +38,10 @@ pub(crate) struct Penetration {
     pub lower: f64,
     /// The direction `u` of `depth`: moving `a` by `depth · u` separates the shapes.
     pub normal: Vector,
-    /// The point of `a` deepest in `b` along `normal`.
+    /// A point of `a` where the two overlap: the convex combination of `a`'s support
+    /// points at the nearest facet's vertices that its foot from the origin has in the
+    /// facet (EPA's witness), or `a`'s support point along `−normal` (a vertex, for a
+    /// triangle) when the hull was refused.
     pub point: Vector,
     /// Whether the bounds met within [`DEPTH_TOLERANCE`].
     pub converged: bool,
@@ -50,6 +59,8 @@ pub(crate) fn penetration(a: &dyn SupportMap, pose_a: &Pose, b: &dyn SupportMap,
     };
     let mut best = (f64::INFINITY, Vector::X, Vector::ZERO);
     let mut points = Vec::with_capacity(MAX_QUERIES + 6);
+    // `a`'s part of each hull point, by the hull's point index.
+    let mut of_a = Vec::with_capacity(MAX_QUERIES + 6);
     for u in [Vector::X, -Vector::X, Vector::Y, -Vector::Y, Vector::Z, -Vector::Z] {
         let (p, h, pa) = support(u);
         if h.is_nan() || h <= 0.0 {
@@ -59,6 +70,7 @@ pub(crate) fn penetration(a: &dyn SupportMap, pose_a: &Pose, b: &dyn SupportMap,
             best = (h, u, pa);
         }
         points.push(p.to_array());
+        of_a.push(pa);
     }
     let done = |best: (f64, Vector, Vector), lower: f64, converged: bool| {
         Some(Penetration { depth: best.0, lower, normal: best.1, point: best.2, converged })
@@ -70,6 +82,18 @@ pub(crate) fn penetration(a: &dyn SupportMap, pose_a: &Pose, b: &dyn SupportMap,
         return done(best, f64::NEG_INFINITY, false);
     };
     let mut lower = f64::NEG_INFINITY;
+    // The witness on `a` of the hull's nearest facet, with `best`'s depth and direction.
+    let witness = |hull: &ConvexHull<3>, of_a: &[Vector], best: (f64, Vector, Vector)| {
+        let facet = hull.nearest_facet();
+        let [p, q, r] = facet.vertices.map(|v| Vector::from_array(hull.points()[v as usize]));
+        let foot = Vector::from_array(*facet.normal) * facet.offset;
+        let weights = barycentric(foot, p, q, r);
+        let point = weights.map_or(best.2, |w| {
+            let [i, j, k] = facet.vertices.map(|v| of_a[v as usize]);
+            i * w[0] + j * w[1] + k * w[2]
+        });
+        (best.0, best.1, point)
+    };
     for _ in 0..MAX_QUERIES {
         let facet = hull.nearest_facet();
         let u = Vector::from_array(*facet.normal);
@@ -87,15 +111,33 @@ pub(crate) fn penetration(a: &dyn SupportMap, pose_a: &Pose, b: &dyn SupportMap,
             best = (h, u, pa);
         }
         if best.0 - lower <= DEPTH_TOLERANCE {
-            return done(best, lower, true);
+            return done(witness(&hull, &of_a, best), lower, true);
         }
         match hull.add_point(p.to_array()) {
-            Ok(Insertion::Added { .. }) => {}
+            Ok(Insertion::Added { .. }) => of_a.push(pa),
             // Within the hull's tolerance of the facet: no nearer facet can be found.
-            Ok(Insertion::Inside) | Err(_) => return done(best, lower, best.0 - lower <= DEPTH_TOLERANCE),
+            Ok(Insertion::Inside) | Err(_) => {
+                return done(witness(&hull, &of_a, best), lower, best.0 - lower <= DEPTH_TOLERANCE);
+            }
         }
     }
-    done(best, lower, false)
+    done(witness(&hull, &of_a, best), lower, false)
+}
+
+/// The barycentric coordinates of `x` (in the plane of `p`, `q`, `r`) in that triangle,
+/// clamped to it; `None` for a triangle without area.
+fn barycentric(x: Vector, p: Vector, q: Vector, r: Vector) -> Option<[f64; 3]> {
+    let (e, f, g) = (q - p, r - p, x - p);
+    let (ee, ef, ff, ge, gf) = (e.dot(e), e.dot(f), f.dot(f), g.dot(e), g.dot(f));
+    let det = ee * ff - ef * ef;
+    if det.is_nan() || det <= 1e-12 * ee * ff {
+        return None;
+    }
+    let (v, w) = ((ff * ge - ef * gf) / det, (ee * gf - ef * ge) / det);
+    let (v, w) = (v.clamp(0.0, 1.0), w.clamp(0.0, 1.0));
+    let sum = v + w;
+    let (v, w) = if sum > 1.0 { (v / sum, w / sum) } else { (v, w) };
+    Some([1.0 - v - w, v, w])
 }
 
 #[cfg(test)]
@@ -135,6 +177,21 @@ mod tests {
             Vector::new(place.0, place.1, place.2),
             Rotation::from_scaled_axis(Vector::new(turn.0, turn.1, turn.2)),
         )
+    }
+
+    /// The point is where the two overlap: under a box pressed 2 mm into a 2 m triangle,
+    /// not at one of the triangle's far corners.
+    #[test]
+    fn the_point_is_under_the_box() {
+        let triangle =
+            Triangle::new(Vector::new(-1.0, -1.0, 0.0), Vector::new(1.0, -1.0, 0.0), Vector::new(0.0, 1.0, 0.0));
+        let cuboid = Cuboid::new(Vector::new(0.01, 0.02, 0.01));
+        let at = Pose::from_translation(Vector::new(0.3, -0.2, 0.01 - 0.002));
+        let hit = penetration(&triangle, &Pose::IDENTITY, &cuboid, &at).unwrap();
+        assert!((hit.depth - 0.002).abs() < 1e-12, "{hit:?}");
+        assert!((hit.normal - Vector::NEG_Z).length() < 1e-9, "{hit:?}");
+        let p = hit.point;
+        assert!((p.x - 0.3).abs() <= 0.01 + 1e-12 && (p.y + 0.2).abs() <= 0.02 + 1e-12 && p.z.abs() < 1e-12, "{p:?}");
     }
 
     proptest::proptest! {

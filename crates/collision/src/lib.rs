@@ -672,32 +672,14 @@ impl Checker {
         Some(false)
     }
 
-    /// The deepest penetration of any mesh triangle into a convex shape at `at_pose`,
-    /// and its point on the triangle, with no triangle skipped: every triangle in the
-    /// shape's bounding box by [`depth::penetration`] (a report's reference for
-    /// [`Self::deepest_triangle`]). `None` when no triangle sinks in.
-    fn deepest_of_all(&self, s: &LinkShape, at_pose: &Pose) -> Option<(f64, Point3<f64>)> {
-        let mesh = &*self.object.mesh;
-        let Some(support) = s.shape.as_support_map() else {
-            let c = query::contact(&Pose::IDENTITY, mesh, at_pose, s.shape.as_ref(), 0.0).ok()??;
-            return (c.dist < 0.0).then(|| (-c.dist, back(c.point1)));
-        };
-        let mut best: Option<(f64, Point3<f64>)> = None;
-        for id in mesh.bvh().intersect_aabb(&s.shape.compute_aabb(at_pose)) {
-            if let Some(hit) = depth::penetration(&mesh.triangle(id), &Pose::IDENTITY, support, at_pose)
-                && best.is_none_or(|b| hit.depth > b.0)
-            {
-                best = Some((hit.depth, back(hit.point)));
-            }
-        }
-        best
-    }
-
     /// The deepest penetration of a mesh triangle into a convex shape at `at_pose`, and
     /// its point on the triangle, when some triangle sinks deeper than `floor` (m);
-    /// `None` otherwise; with `enough`, the first found deeper than that.
-    /// [`Self::deepest_of_all`] gives the same deepest triangle, but brackets the depth of
-    /// every triangle in the shape's bounding box. Here a triangle is first bounded: pushing it
+    /// `None` otherwise; with `enough`, the first found deeper than that. A triangle
+    /// replaces the deepest so far only when deeper by more than [`depth::DEEPER_BY`],
+    /// in the mesh's order, so a report (`skip` false: the depth of every triangle in the
+    /// shape's bounding box is bracketed) and a check (`skip` true) take the same
+    /// triangle, and with it the same point, whose distance to a contact decides a pad's
+    /// allowance. Here a triangle is first bounded: pushing it
     /// out along a direction `u` by `h(u) − min u·v` (`h` the shape's support function,
     /// `v` its vertices) separates it, so its penetration depth is at most that. The
     /// directions tried are a link hull's face normals ([`climb::ClimbingHull::shallow`],
@@ -712,6 +694,7 @@ impl Checker {
         at_pose: &Pose,
         floor: f64,
         enough: Option<f64>,
+        skip: bool,
     ) -> Option<(f64, Point3<f64>)> {
         let mesh = &*self.object.mesh;
         let Some(support) = s.shape.as_support_map() else {
@@ -726,17 +709,17 @@ impl Checker {
         let mut floor = floor;
         for id in mesh.bvh().intersect_aabb(&aabb) {
             let triangle = mesh.triangle(id);
-            if let Some(hull) = hull {
+            if skip && let Some(hull) = hull {
                 let local = [triangle.a, triangle.b, triangle.c].map(|v| at_pose.inverse_transform_point(v));
                 if hull.shallow(&local, floor, &mut hint) {
                     continue;
                 }
             }
-            if sink_bound(support, at_pose, &triangle, centre, floor) <= floor {
+            if skip && sink_bound(support, at_pose, &triangle, centre, floor) <= floor {
                 continue;
             }
             if let Some(hit) = depth::penetration(&triangle, &Pose::IDENTITY, support, at_pose)
-                && hit.depth > floor
+                && hit.depth > floor + depth::DEEPER_BY
             {
                 floor = hit.depth;
                 best = Some((floor, back(hit.point)));
@@ -856,12 +839,10 @@ impl Checker {
                     return crossing((depth, at));
                 }
                 if exact {
-                    if let Some((d, p)) = self.deepest_of_all(s, &at_pose)
-                        && d > depth
-                    {
-                        (depth, at) = (d, p);
+                    if let Some(deeper) = self.deepest_triangle(s, world, &at_pose, depth, None, false) {
+                        (depth, at) = deeper;
                     }
-                } else if let Some(deeper) = self.deepest_triangle(s, world, &at_pose, depth.max(tol), enough) {
+                } else if let Some(deeper) = self.deepest_triangle(s, world, &at_pose, depth.max(tol), enough, true) {
                     (depth, at) = deeper;
                 }
                 crossing((depth, at))

@@ -995,3 +995,37 @@ fn a_box_on_an_edge_has_its_depth_a_metre_away() {
     )
     .unwrap();
 }
+
+/// A 4 cm box lying 0.7 to 0.95 mm deep on the cube's top face, its assigned contact under
+/// one end, its middle or the other end: its deepest points (two or four bottom corners,
+/// and the face's triangles) tie.
+/// The check and the report must take the same one, since the allowance depends on how
+/// far it lies from the contact. (Where a triangle's bracketed depth came out above a
+/// tied probe's by rounding, 10⁻¹⁸ m, a report once took the triangle and a check the
+/// probe: the Schunk SDH on the pybullet mug in the suite over `../shared/data`. A
+/// triangle now replaces the probes' deepest point only when deeper by more than
+/// `depth::DEEPER_BY`; these boxes tie without that margin too.)
+#[test]
+fn a_box_lying_flat_gets_one_verdict_from_check_and_report() {
+    let checker = cube_checker(r#"<box size="0.04 0.01 0.01"/>"#);
+    // Rolled about its length, so that one bottom edge is deepest (its two corners and
+    // the face's triangles tie), and sunk by various amounts, for various roundings.
+    for (i, roll) in [0.0f64, 0.05, 0.3, -0.2].into_iter().enumerate() {
+        for k in 0..25 {
+            let sink = 0.0007 + 1e-5 * f64::from(k) + 1e-7 * i as f64;
+            let turn = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll);
+            let lowest = 0.005 * (roll.cos() + roll.sin().abs());
+            let config = HandConfiguration { assignment: vec![0], ..at([0.001, -0.002, 0.06 + lowest - sink], turn) };
+            let end = Vector3::new(0.018, 0.0, 0.0);
+            for x in [-1.0, 0.0, 1.0] {
+                let c = [0.001 + x * end.x, -0.002 + x * end.y, 0.06];
+                let contact = Grasp::new(vec![Contact::new(c, [0.0, 0.0, 1.0]).unwrap()]).unwrap();
+                let verdict = checker.check(&contact, &config);
+                let report = checker.report(&contact, &config).unwrap().remove(0);
+                assert_eq!(report.collision, verdict.clone().err(), "roll {roll}, sink {sink}, contact at {c:?}");
+                assert_eq!(checker.is_clear_on(&contact, &config, &[true]).unwrap(), verdict.is_ok());
+                assert!((report.depth - sink).abs() < 1e-12, "{report:?}");
+            }
+        }
+    }
+}
