@@ -2039,3 +2039,61 @@ fn a_force_closure_verdict_rests_on_a_lower_bound_above_zero_support() {
     }
     assert!(verdicts[1] > 0, "no grasp in the window where the bounds cannot decide: {verdicts:?}");
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The linearised sets' support functions against their point sets: the L1 set's is
+    /// the largest of `u·w` over the union of edge wrenches and the zero wrench, the L∞
+    /// set's the largest over the Minkowski sum's points (`(m + 1)^k` of them), each with
+    /// a point that attains it; both are at most the exact GWS's; and a mapped set's is
+    /// the inner set's along `Lᵀu`, at the mapped point.
+    #[test]
+    fn support_functions_agree_with_their_point_sets(
+        seed in 0u64..1000,
+        k in 2usize..4,
+        m in 3usize..6,
+        u in proptest::array::uniform6(-1.0..1.0f64),
+        map in proptest::array::uniform6(0.2..2.0f64),
+    ) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let grasp = sphere_grasp(&mut rng, k);
+        let gws = GraspWrenchSpace::new(&grasp, mu(0.5), &reference());
+        let u = Wrench::from(u);
+        prop_assume!(u.norm() > 1e-3);
+        let brute = |points: &[Wrench]| points.iter().map(|w| u.dot(w)).fold(0.0, f64::max);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + a.abs());
+        for convention in [EdgeConvention::UnitNorm, EdgeConvention::UnitNormal] {
+            let (l1, linf) = (UnionGws::new(&gws, m, convention).unwrap(), LinearizedGws::new(&gws, m, convention).unwrap());
+            let (h1, w1) = l1.support(&u);
+            prop_assert!(close(h1, brute(&union_points(&gws, m, convention).unwrap())), "L1 {}", h1);
+            prop_assert!(close(u.dot(&w1), h1));
+            let (h2, w2) = linf.support(&u);
+            prop_assert!(close(h2, brute(&minkowski_points(&gws, m, convention).unwrap())), "L∞ {}", h2);
+            prop_assert!(close(u.dot(&w2), h2));
+            if convention == EdgeConvention::UnitNorm {
+                let (h, _) = gws.support(&u);
+                prop_assert!(h1 <= h + 1e-12 && h2 <= h + 1e-12, "{} {} above the exact {}", h1, h2, h);
+            }
+        }
+        let l = nalgebra::Matrix6::from_diagonal(&Wrench::from(map));
+        let (h, w) = Mapped::new(&gws, l).support(&u);
+        let (inner, w_inner) = gws.support(&(l.transpose() * u));
+        prop_assert!(close(h, inner) && (w - l * w_inner).norm() <= 1e-12);
+    }
+}
+
+/// A mapped set's witness goes back to the inner set's: along `Lᵀu / ‖Lᵀu‖` with the
+/// support divided by `‖Lᵀu‖`; a map that is not finite leaves the witness as it is.
+#[test]
+fn a_witness_maps_back_through_a_finite_map_only() {
+    let gws = GraspWrenchSpace::new(&sphere_grasp(&mut ChaCha8Rng::seed_from_u64(3), 3), mu(0.5), &reference());
+    let witness = Witness { direction: Wrench::new(0.6, 0.8, 0.0, 0.0, 0.0, 0.0), support: 0.5 };
+    let map = nalgebra::Matrix6::from_diagonal(&Wrench::new(2.0, 0.5, 1.0, 1.0, 1.0, 1.0));
+    let back = Mapped::new(&gws, map).unmap_witness(&witness);
+    let along = Wrench::new(1.2, 0.4, 0.0, 0.0, 0.0, 0.0);
+    assert!((back.direction - along / along.norm()).norm() < 1e-15, "{back:?}");
+    assert!((back.support - 0.5 / along.norm()).abs() < 1e-15, "{back:?}");
+    let broken = nalgebra::Matrix6::from_diagonal(&Wrench::new(f64::INFINITY, 1.0, 1.0, 1.0, 1.0, 1.0));
+    assert_eq!(Mapped::new(&gws, broken).unmap_witness(&witness), witness);
+}
