@@ -2069,7 +2069,9 @@ proptest! {
             prop_assert!(close(h1, brute(&union_points(&gws, m, convention).unwrap())), "L1 {}", h1);
             prop_assert!(close(u.dot(&w1), h1));
             let (h2, w2) = linf.support(&u);
-            prop_assert!(close(h2, brute(&minkowski_points(&gws, m, convention).unwrap())), "L∞ {}", h2);
+            let sums = minkowski_points(&gws, m, convention).unwrap();
+            prop_assert_eq!(sums.len(), (m + 1).pow(k as u32));
+            prop_assert!(close(h2, brute(&sums)), "L∞ {}", h2);
             prop_assert!(close(u.dot(&w2), h2));
             if convention == EdgeConvention::UnitNorm {
                 let (h, _) = gws.support(&u);
@@ -2096,4 +2098,14 @@ fn a_witness_maps_back_through_a_finite_map_only() {
     assert!((back.support - 0.5 / along.norm()).abs() < 1e-15, "{back:?}");
     let broken = nalgebra::Matrix6::from_diagonal(&Wrench::new(f64::INFINITY, 1.0, 1.0, 1.0, 1.0, 1.0));
     assert_eq!(Mapped::new(&gws, broken).unmap_witness(&witness), witness);
+    assert_eq!(Mapped::new(&gws, nalgebra::Matrix6::zeros()).unmap_witness(&witness), witness);
+}
+
+/// The Minkowski point set's limit counts the zero wrench of every finger: 3 contacts
+/// with 125 edges each make 126³ = 2,000,376 sums, over [`MAX_MINKOWSKI_POINTS`].
+#[test]
+fn the_minkowski_limit_counts_every_sum() {
+    let gws = GraspWrenchSpace::new(&sphere_grasp(&mut ChaCha8Rng::seed_from_u64(5), 3), mu(0.5), &reference());
+    let e = minkowski_points(&gws, 125, EdgeConvention::UnitNorm).unwrap_err();
+    assert!(matches!(e, Error::TooManyPoints { edges: 125, contacts: 3, limit: MAX_MINKOWSKI_POINTS }), "{e:?}");
 }
