@@ -83,13 +83,31 @@ pub(crate) fn penetration(a: &dyn SupportMap, pose_a: &Pose, b: &dyn SupportMap,
     };
     let mut lower = f64::NEG_INFINITY;
     // The witness on `a` of the hull's nearest facet, with `best`'s depth and direction.
+    // A face of the hull may be cut into several coplanar facets, and the foot of the
+    // origin on its plane lies in one of them: the one where its barycentric coordinates
+    // are least negative.
     let witness = |hull: &ConvexHull<3>, of_a: &[Vector], best: (f64, Vector, Vector)| {
-        let facet = hull.nearest_facet();
-        let [p, q, r] = facet.vertices.map(|v| Vector::from_array(hull.points()[v as usize]));
-        let foot = Vector::from_array(*facet.normal) * facet.offset;
-        let weights = barycentric(foot, p, q, r);
-        let point = weights.map_or(best.2, |w| {
-            let [i, j, k] = facet.vertices.map(|v| of_a[v as usize]);
+        let nearest = hull.nearest_facet();
+        let n = Vector::from_array(*nearest.normal);
+        let foot = n * nearest.offset;
+        let coplanar = hull.facets().filter(|f| {
+            Vector::from_array(*f.normal).dot(n) > 1.0 - 1e-9
+                && (f.offset - nearest.offset).abs() <= hull.offset_slack()
+        });
+        let holding = coplanar
+            .filter_map(|f| {
+                let [p, q, r] = f.vertices.map(|v| Vector::from_array(hull.points()[v as usize]));
+                barycentric(foot, p, q, r).map(|w| (w, f.vertices))
+            })
+            .max_by(|a, b| {
+                a.0.iter()
+                    .copied()
+                    .fold(f64::INFINITY, f64::min)
+                    .total_cmp(&b.0.iter().copied().fold(f64::INFINITY, f64::min))
+            });
+        let point = holding.map_or(best.2, |(w, vertices)| {
+            let w = clamped(w);
+            let [i, j, k] = vertices.map(|v| of_a[v as usize]);
             i * w[0] + j * w[1] + k * w[2]
         });
         (best.0, best.1, point)
@@ -124,8 +142,8 @@ pub(crate) fn penetration(a: &dyn SupportMap, pose_a: &Pose, b: &dyn SupportMap,
     done(witness(&hull, &of_a, best), lower, false)
 }
 
-/// The barycentric coordinates of `x` (in the plane of `p`, `q`, `r`) in that triangle,
-/// clamped to it; `None` for a triangle without area.
+/// The barycentric coordinates of `x` (projected on the plane of `p`, `q`, `r`) in that
+/// triangle; `None` for a triangle without area.
 fn barycentric(x: Vector, p: Vector, q: Vector, r: Vector) -> Option<[f64; 3]> {
     let (e, f, g) = (q - p, r - p, x - p);
     let (ee, ef, ff, ge, gf) = (e.dot(e), e.dot(f), f.dot(f), g.dot(e), g.dot(f));
@@ -134,10 +152,15 @@ fn barycentric(x: Vector, p: Vector, q: Vector, r: Vector) -> Option<[f64; 3]> {
         return None;
     }
     let (v, w) = ((ff * ge - ef * gf) / det, (ee * gf - ef * ge) / det);
-    let (v, w) = (v.clamp(0.0, 1.0), w.clamp(0.0, 1.0));
-    let sum = v + w;
-    let (v, w) = if sum > 1.0 { (v / sum, w / sum) } else { (v, w) };
     Some([1.0 - v - w, v, w])
+}
+
+/// Barycentric coordinates moved into the triangle: negative ones to 0, then scaled to
+/// sum to 1.
+fn clamped(w: [f64; 3]) -> [f64; 3] {
+    let w = w.map(|x| x.max(0.0));
+    let sum = w[0] + w[1] + w[2];
+    if sum > 0.0 { w.map(|x| x / sum) } else { [1.0 / 3.0; 3] }
 }
 
 #[cfg(test)]
@@ -180,18 +203,29 @@ mod tests {
     }
 
     /// The point is where the two overlap: under a box pressed 2 mm into a 2 m triangle,
-    /// not at one of the triangle's far corners.
+    /// or into a sliver 9 cm long (a cylinder's side, as the collision bench has it), not
+    /// at one of the triangle's far corners, though the hull's nearest face is cut into
+    /// several facets.
     #[test]
     fn the_point_is_under_the_box() {
-        let triangle =
-            Triangle::new(Vector::new(-1.0, -1.0, 0.0), Vector::new(1.0, -1.0, 0.0), Vector::new(0.0, 1.0, 0.0));
-        let cuboid = Cuboid::new(Vector::new(0.01, 0.02, 0.01));
-        let at = Pose::from_translation(Vector::new(0.3, -0.2, 0.01 - 0.002));
-        let hit = penetration(&triangle, &Pose::IDENTITY, &cuboid, &at).unwrap();
-        assert!((hit.depth - 0.002).abs() < 1e-12, "{hit:?}");
-        assert!((hit.normal - Vector::NEG_Z).length() < 1e-9, "{hit:?}");
-        let p = hit.point;
-        assert!((p.x - 0.3).abs() <= 0.01 + 1e-12 && (p.y + 0.2).abs() <= 0.02 + 1e-12 && p.z.abs() < 1e-12, "{p:?}");
+        let wide = Triangle::new(Vector::new(-1.0, -1.0, 0.0), Vector::new(1.0, -1.0, 0.0), Vector::new(0.0, 1.0, 0.0));
+        let sliver = Triangle::new(
+            Vector::new(0.29, -0.245, 0.0),
+            Vector::new(0.31, -0.245, 0.0),
+            Vector::new(0.3, -0.155, 0.0),
+        );
+        let cuboid = Cuboid::new(Vector::new(0.01, 0.005, 0.01));
+        for triangle in [wide, sliver] {
+            for y in [-0.225, -0.2, -0.18] {
+                let at = Pose::from_translation(Vector::new(0.3, y, 0.01 - 0.002));
+                let hit = penetration(&triangle, &Pose::IDENTITY, &cuboid, &at).unwrap();
+                assert!((hit.depth - 0.002).abs() < 1e-12, "{hit:?}");
+                assert!((hit.normal - Vector::NEG_Z).length() < 1e-9, "{hit:?}");
+                let p = hit.point;
+                let under = (p.x - 0.3).abs() <= 0.01 + 1e-12 && (p.y - y).abs() <= 0.005 + 1e-12;
+                assert!(under && p.z.abs() < 1e-12, "y {y}: {p:?}");
+            }
+        }
     }
 
     proptest::proptest! {

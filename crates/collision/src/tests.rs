@@ -1029,3 +1029,51 @@ fn a_box_lying_flat_gets_one_verdict_from_check_and_report() {
         }
     }
 }
+
+/// The collision bench's mesh finger on its rounded cylinder (the side cut into 9 cm
+/// tall slivers): 32 poses, its flat side sunk 0 to 4 mm with its assigned contact under
+/// its middle, along the cylinder or across it. Up to the pad's 3 mm it may sink; deeper
+/// it collides; and check and report agree. (A first version of the depth's point, the
+/// foot's barycentric coordinates in the hull's nearest facet clamped one by one, put it
+/// 17.6 mm from the contact on the pose sunk 0.57 mm, beyond the pad's reach, and the
+/// pad's allowance was lost. The point is now taken in the facet, of those coplanar with
+/// the nearest, that holds the foot.)
+#[test]
+fn a_mesh_finger_on_a_cylinder_may_sink_by_the_pad_allowance() {
+    let rim = 0.005;
+    let (radius, height) = (0.03, 0.1);
+    let arc = |c: (f64, f64), a0: f64, a1: f64| -> Vec<(f64, f64)> {
+        (0..=30)
+            .map(|i| a0 + (a1 - a0) * f64::from(i) / 30.0)
+            .map(|a| (c.0 + rim * a.cos(), c.1 + rim * a.sin()))
+            .collect()
+    };
+    let mut profile = vec![(0.0, 0.0)];
+    profile.extend(arc((radius - rim, rim), -std::f64::consts::FRAC_PI_2, 0.0));
+    profile.extend(arc((radius - rim, height - rim), 0.0, std::f64::consts::FRAC_PI_2));
+    profile.push((0.0, height));
+    let cylinder = object::primitives::revolve(&profile, 128);
+    let shared = finger_mesh();
+    let path = shared.with_extension("pad.obj");
+    std::fs::copy(&shared, &path).unwrap();
+    let geometry = format!(r#"<mesh filename="{}" scale="1 0.8 0.6"/>"#, path.display());
+    let checker = Checker::from_mesh(probe_hand(&geometry), &cylinder).unwrap();
+    std::fs::remove_file(&path).ok();
+    for i in 0..32 {
+        let angle = f64::from(i) * 0.7;
+        let n = Vector3::new(angle.cos(), angle.sin(), 0.0);
+        let sink = 0.004 * f64::from(i % 8) / 7.0;
+        let z = 0.03 + 0.001 * f64::from(i);
+        let axis = if i % 2 == 0 { Vector3::z() } else { Vector3::z().cross(&n) };
+        let rotation = UnitQuaternion::from_matrix(&nalgebra::Matrix3::from_columns(&[n.cross(&axis), n, axis]));
+        let centre = n * (radius + 0.0072 - sink) + Vector3::z() * z;
+        let config = HandConfiguration { assignment: vec![0], ..at(centre.into(), rotation) };
+        let contact =
+            Grasp::new(vec![Contact::new((n * radius + Vector3::z() * z).into(), n.into()).unwrap()]).unwrap();
+        let verdict = checker.check(&contact, &config);
+        let report = checker.report(&contact, &config).unwrap().remove(0);
+        assert_eq!(report.collision, verdict.clone().err(), "pose {i}");
+        assert_eq!(verdict.is_ok(), sink < 0.003, "pose {i}, sunk {sink}: {verdict:?}");
+        assert_eq!(checker.is_clear_on(&contact, &config, &[true]).unwrap(), verdict.is_ok());
+    }
+}
