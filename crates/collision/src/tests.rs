@@ -9,13 +9,18 @@ fn probe_hand(geometry: &str) -> Hand {
     let urdf = format!(
         r#"<robot name="probe"><link name="probe"><collision><geometry>{geometry}</geometry></collision></link></robot>"#
     );
-    let model = HandModel::from_urdf_str(&urdf, Path::new(".")).unwrap();
+    one_finger_hand(&urdf, "probe")
+}
+
+/// The hand of `urdf` with one finger, `tip_link`, whose pad is at the link's origin.
+fn one_finger_hand(urdf: &str, tip_link: &str) -> Hand {
+    let model = HandModel::from_urdf_str(urdf, Path::new(".")).unwrap();
     let sidecar = Sidecar {
-        name: "probe".into(),
-        urdf: "probe.urdf".into(),
+        name: model.name().into(),
+        urdf: "hand.urdf".into(),
         fingers: vec![FingerSpec {
-            name: "probe".into(),
-            tip_link: "probe".into(),
+            name: tip_link.into(),
+            tip_link: tip_link.into(),
             tip: Tip::Pad { point: [0.0; 3], normal: [0.0, 0.0, 1.0], radius: 0.01 },
             thumb: false,
             max_force: 1.0,
@@ -694,21 +699,7 @@ fn self_collision_leaves_out_neighbours_and_overlaps_at_mid_range() {
         cube("0 0 0.08", 0.02),
         cube("0.2 0 0.08", 0.02),
     );
-    let model = HandModel::from_urdf_str(&urdf, Path::new(".")).unwrap();
-    let sidecar = Sidecar {
-        name: "tree".into(),
-        urdf: "tree.urdf".into(),
-        fingers: vec![FingerSpec {
-            name: "c".into(),
-            tip_link: "c".into(),
-            tip: Tip::Pad { point: [0.0; 3], normal: [0.0, 0.0, 1.0], radius: 0.005 },
-            thumb: false,
-            max_force: 1.0,
-        }],
-        constraints: Constraints { min_contact_distance: 0.0, max_contact_distance: 1.0 },
-        torsion: 0.0,
-    };
-    let hand = Hand::new(model, sidecar, ".".into()).unwrap();
+    let hand = one_finger_hand(&urdf, "c");
     let mesh = object::primitives::cube().mesh;
     let config = CollisionConfig { self_collision: true, ..Default::default() };
     let checker = Checker::new(hand, ObjectCollider::new(&mesh).unwrap(), config).unwrap();
