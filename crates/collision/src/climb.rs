@@ -3,8 +3,8 @@
 //! parry's [`ConvexPolyhedron`] finds a support point by scanning every vertex. A link
 //! mesh's hull has hundreds of vertices (641 for the Barrett BH282's fingertip), and GJK
 //! and the depth's hull ask for a support point many times per triangle the link
-//! overlaps, so the scan dominated the collision checks of real hands (56 % of a planning run on the
-//! BH282). On a convex polytope, a vertex that no edge neighbour beats along a direction
+//! overlaps, so the scan dominated the collision checks of real hands (56 % of a
+//! planning run on the BH282). On a convex polytope, a vertex that no edge neighbour beats along a direction
 //! is a maximiser along it (the simplex method's optimality test), so climbing from a
 //! vertex to a better neighbour until none is better gives the same support value as the
 //! scan, after visiting a few vertices. Every other query goes to the hull itself.

@@ -24,10 +24,10 @@
 //! the verdict that [`Checker::report`] gives with its queries over the whole mesh,
 //! but skips what cannot change it: triangles outside one of the hull's face planes,
 //! vertex probes that cannot be the deepest by the Lipschitz bound of the signed
-//! distance (one closed surface), and triangles that a separating axis shows sink no deeper
-//! than the deepest point found (they need no depth computed). On the Barrett BH282's meshes this
-//! made the hand-driven generator 27× faster per candidate (569 → 21 ms on the wine
-//! glass, `docs/benchmarks.md`).
+//! distance (one closed surface), and triangles that a separating axis shows sink no
+//! deeper than the deepest point found (they need no depth computed). On the Barrett
+//! BH282's meshes this made the hand-driven generator 27× faster per candidate (569 →
+//! 21 ms on the wine glass, `docs/benchmarks.md`).
 //!
 //! **Depths** of a triangle in a convex shape, and of two shapes in each other, are
 //! bracketed by a 3-D hull of support points of their Minkowski difference (the quality
@@ -679,9 +679,9 @@ impl Checker {
     /// in the mesh's order, so a report (`skip` false: the depth of every triangle in the
     /// shape's bounding box is bracketed) and a check (`skip` true) take the same
     /// triangle, and with it the same point, whose distance to a contact decides a pad's
-    /// allowance. Here a triangle is first bounded: pushing it
-    /// out along a direction `u` by `h(u) − min u·v` (`h` the shape's support function,
-    /// `v` its vertices) separates it, so its penetration depth is at most that. The
+    /// allowance. With `skip`, a triangle is first bounded: pushing it out along a
+    /// direction `u` by `h(u) − min u·v` (`h` the shape's support function, `v` its
+    /// vertices) separates it, so its penetration depth is at most that. The
     /// directions tried are a link hull's face normals ([`climb::ClimbingHull::shallow`],
     /// the face that bounded the last triangle first), the triangle's own normal either
     /// way, and the direction from the shape's centre to the triangle. A triangle that
@@ -780,10 +780,10 @@ impl Checker {
     /// The centre's signed distance settles far and wholly-inside shapes. A ball's depth
     /// is then `r − sd(centre)`; a capsule's is `r − d(axis, surface)` from parry's exact
     /// segment–mesh distance while the axis is outside; other convex shapes use parry's
-    /// distance and, when they touch, its contact depth. Where the core crosses the
-    /// surface, the deepest probe gives the depth.
-    /// How a shape meets the object, or `None` when it is clear. A report (`want` =
-    /// [`Depth::Report`]) computes every depth with parry's queries over the whole mesh. A
+    /// distance and, when they touch, the deeper of the deepest probe and the deepest
+    /// triangle in them (bracketed by [`depth::penetration`]).
+    ///
+    /// A report (`want` = [`Depth::Report`]) computes every depth over the whole mesh. A
     /// check computes the same verdict with less: for a convex shape, whether it meets the
     /// mesh at all ([`Self::touches`]), the probes with Lipschitz skipping, and only the
     /// triangles that could sink deeper than the probes ([`Self::deepest_triangle`]); a
