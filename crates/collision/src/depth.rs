@@ -24,8 +24,9 @@ pub const DEPTH_TOLERANCE: f64 = 1e-10;
 /// [`DEPTH_TOLERANCE`] and rounding above it, so check and report take the same triangle.
 pub const DEEPER_BY: f64 = 2.0 * DEPTH_TOLERANCE;
 
-/// The most support queries of one depth after the starting six; a curved shape needs
-/// about 20 to reach [`DEPTH_TOLERANCE`], a box against a triangle fewer.
+/// The most support queries of one depth after the starting six. A polytope pair's
+/// bracket closes in finitely many (its support points are vertices); every case of the
+/// cylinder test below converges within it.
 const MAX_QUERIES: usize = 100;
 
 /// How deep two convex shapes overlap.
@@ -38,10 +39,11 @@ pub(crate) struct Penetration {
     pub lower: f64,
     /// The direction `u` of `depth`: moving `a` by `depth · u` separates the shapes.
     pub normal: Vector,
-    /// A point of `a` where the two overlap: the convex combination of `a`'s support
-    /// points at the nearest facet's vertices that its foot from the origin has in the
-    /// facet (EPA's witness), or `a`'s support point along `−normal` (a vertex, for a
-    /// triangle) when the hull was refused.
+    /// A point of `a` where the two overlap: EPA's witness, the convex combination of
+    /// `a`'s support points at a facet's vertices with the barycentric coordinates of the
+    /// origin's foot on the nearest facet's plane, in the facet (of those coplanar with
+    /// the nearest) that holds the foot; or `a`'s support point along `−normal` (a
+    /// vertex, for a triangle) when the hull was refused.
     pub point: Vector,
     /// Whether the bounds met within [`DEPTH_TOLERANCE`].
     pub converged: bool,
