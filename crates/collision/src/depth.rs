@@ -169,6 +169,7 @@ fn clamped(w: [f64; 3]) -> [f64; 3] {
 mod tests {
     use super::*;
     use parry3d_f64::math::Rotation;
+    use parry3d_f64::query::PointQuery;
     use parry3d_f64::shape::{Cuboid, Cylinder, Triangle};
 
     /// The penetration depth of two convex polytopes by separating axes: the smallest
@@ -230,6 +231,26 @@ mod tests {
         }
     }
 
+    /// Apart along an axis or along a diagonal, or just touching, two shapes have no depth.
+    #[test]
+    fn shapes_apart_have_no_depth() {
+        let triangle =
+            Triangle::new(Vector::new(0.0, 0.0, 0.0), Vector::new(0.01, 0.0, 0.0), Vector::new(0.0, 0.01, 0.0));
+        let cuboid = Cuboid::new(Vector::splat(0.005));
+        let turn = Rotation::from_rotation_arc(Vector::Z, Vector::ONE.normalize());
+        for (at, apart) in [
+            (Pose::from_translation(Vector::new(0.002, 0.002, 0.015)), true),
+            (Pose::from_translation(Vector::new(0.002, 0.002, 0.005)), true),
+            (Pose::from_translation(Vector::new(0.002, 0.002, 0.0049)), false),
+            (Pose::from_parts(Vector::new(0.02, 0.02, 0.02), turn), true),
+            (Pose::from_parts(Vector::new(-0.004, -0.004, 0.004), turn), false),
+        ] {
+            let hit = penetration(&triangle, &Pose::IDENTITY, &cuboid, &at);
+            assert_eq!(hit.is_none(), apart, "{at:?}: {hit:?}");
+            assert!(hit.is_none_or(|h| h.depth > 0.0 && h.converged), "{hit:?}");
+        }
+    }
+
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
 
@@ -272,6 +293,11 @@ mod tests {
                     // Moved by the depth along the normal (and a hair more), the triangle is clear.
                     let moved = Pose::from_translation(hit.normal * (hit.depth + 1e-9));
                     proptest::prop_assert!(penetration(&triangle, &moved, &cuboid, &at).is_none());
+                    // The point is on the triangle, and the depth along the normal from it
+                    // reaches the box (EPA's witness pair).
+                    let on_triangle = triangle.distance_to_local_point(hit.point, true);
+                    let reached = cuboid.distance_to_point(&at, hit.point + hit.normal * hit.depth, true);
+                    proptest::prop_assert!(on_triangle < 1e-9 && reached < 1e-9, "{} {}: {:?}", on_triangle, reached, hit);
                 }
             }
         }
