@@ -11,8 +11,8 @@
 //! finger-like capsule of 9 mm radius and 58 mm length revolved in 24 segments, scaled
 //! to 9 × 7.2 × 5.4 mm; a hull of hundreds of vertices, as a real hand's link meshes)
 //! lying on the same cylinder, at 32 poses that sink it 0–4 mm into the surface with its
-//! contact under it: the case of a fingertip link at its contact, where parry's queries
-//! over the link's hull are the cost. `is_clear_on` is the same verdict without a depth,
+//! contact under it: the case of a fingertip link at its contact, where the queries
+//! over the link's hull (parry's, and the bracketed depths') are the cost. `is_clear_on` is the same verdict without a depth,
 //! as the hand-driven contact generator asks for it while placing fingers.
 
 use collision::Checker;

@@ -497,8 +497,8 @@ proptest::proptest! {
 
     /// A mesh link (a convex hull of hundreds of vertices): the checks, which skip what
     /// cannot change the verdict (climbing support points, Lipschitz-skipped probes,
-    /// triangles bounded by separating axes), give the verdict of the report, which runs
-    /// parry's queries over the whole mesh and every probe: on the cube, the sphere, an
+    /// triangles bounded by separating axes), give the verdict of the report, which
+    /// brackets the depth of every triangle in the link's box and asks every probe: on the cube, the sphere, an
     /// open sphere and two overlapping bodies, at the top of the ball and inside it above
     /// the cube's top face (where the nearest face, and with it the sign, changes between
     /// the bodies: there the probes cannot be skipped by the Lipschitz bound).
@@ -556,7 +556,7 @@ proptest::proptest! {
         if let (Err(check), Some(full)) = (&verdict, &report[0].collision) {
             proptest::prop_assert_eq!(&check.kind, &full.kind);
             // A check stops at a probe beyond every allowance; below that its depth is the
-            // report's (to rounding: a bound and EPA may round a touching triangle apart).
+            // report's (to rounding: a bound and a bracket may round a touching triangle apart).
             let beyond = checker.config().pad_allowance.max(checker.config().penetration_tolerance);
             let rounding = 1e-12;
             proptest::prop_assert!(check.depth <= full.depth + rounding);
@@ -835,7 +835,7 @@ proptest::proptest! {
     /// A box at a random turn pushed up to 6 mm into (or held up to 3 mm off) a cube near
     /// one of its corners, edges or faces, with the whole scene moved up to 1 m: the check
     /// (probes, then the triangles its bounds cannot skip) gives the verdict of the report,
-    /// which runs parry's contact query over the whole mesh, and the same depth below the
+    /// which brackets the depth of every triangle in the box's reach, and the same depth below the
     /// allowance it may stop at; and both give the depths of the scene unmoved.
     #[test]
     fn box_checks_agree_with_the_full_report_anywhere(
@@ -945,7 +945,7 @@ fn box_scene_checks_as_reported(
     proptest::prop_assert_eq!(clear, verdict.is_ok());
     proptest::prop_assert_eq!(report.collision.is_some(), verdict.is_err(), "{:?} against {:?}", report, verdict);
     if let Err(check) = &verdict {
-        // Rounding: EPA's and the bounds' on coordinates up to 1 m.
+        // Rounding: the brackets' and the bounds' on coordinates up to 1 m.
         let rounding = 1e-9;
         proptest::prop_assert!(check.depth <= report.depth + rounding, "{} against {}", check.depth, report.depth);
         proptest::prop_assert!(
