@@ -275,15 +275,22 @@ enum Core {
     Ball { radius: f64 },
     /// A capsule: its axis segment, ±`half` along z.
     Capsule { half: f64, radius: f64 },
-    /// Any other convex shape: parry's distance and contact queries.
+    /// Any other convex shape: parry's distance and intersection tests, and bracketed depths.
     Convex,
 }
+
+/// A convex shape that answers parry's queries and support queries: every link shape
+/// (balls, capsules, boxes, cylinders and link-mesh hulls), so the depths never need a
+/// path for a shape without a support map.
+trait ConvexShape: Shape + SupportMap {}
+
+impl<T: Shape + SupportMap> ConvexShape for T {}
 
 struct LinkShape {
     link: usize,
     origin: Isometry3<f64>,
     core: Core,
-    shape: Box<dyn Shape>,
+    shape: Box<dyn ConvexShape>,
     probes: Vec<Probe>,
     center: Point3<f64>,
     bound: f64,
@@ -346,6 +353,16 @@ fn axis_probes(a: Point3<f64>, b: Point3<f64>, radius: f64) -> Vec<Probe> {
 }
 
 impl LinkShape {
+    /// The shape, for parry's queries.
+    fn shape(&self) -> &dyn Shape {
+        self.shape.as_ref()
+    }
+
+    /// Its support map.
+    fn support(&self) -> &dyn SupportMap {
+        self.shape.as_ref()
+    }
+
     fn new(link: usize, name: &str, s: &hand_kinematics::Shape) -> Result<Self, Error> {
         let z = Vector3::z();
         Ok(match &s.geometry {
@@ -420,7 +437,7 @@ impl LinkShape {
     fn primitive(
         link: usize,
         origin: Isometry3<f64>,
-        shape: Box<dyn Shape>,
+        shape: Box<dyn ConvexShape>,
         probes: Vec<Probe>,
         bound: f64,
         inner: f64,
@@ -601,13 +618,7 @@ impl Checker {
         if (ca - cb).norm() > a.bound + b.bound {
             return None;
         }
-        match (a.shape.as_support_map(), b.shape.as_support_map()) {
-            (Some(sa), Some(sb)) => depth::penetration(sa, &pose(&pa), sb, &pose(&pb)).map(|hit| hit.depth),
-            _ => {
-                let c = query::contact(&pose(&pa), a.shape.as_ref(), &pose(&pb), b.shape.as_ref(), 0.0).ok()??;
-                (c.dist < 0.0).then_some(-c.dist)
-            }
-        }
+        depth::penetration(a.support(), &pose(&pa), b.support(), &pose(&pb)).map(|hit| hit.depth)
     }
 
     /// The deepest probe of a shape: its depth and the nearest surface point.
@@ -654,8 +665,8 @@ impl Checker {
     /// (the face that separated the last triangle is tried first).
     fn touches(&self, s: &LinkShape, at_pose: &Pose) -> Option<bool> {
         let mesh = &*self.object.mesh;
-        let Some(hull) = s.shape.as_shape::<climb::ClimbingHull>() else {
-            return Some(query::intersection_test(&Pose::IDENTITY, mesh, at_pose, s.shape.as_ref()).ok()?.intersecting);
+        let Some(hull) = s.shape().as_shape::<climb::ClimbingHull>() else {
+            return Some(query::intersection_test(&Pose::IDENTITY, mesh, at_pose, s.shape()).ok()?.intersecting);
         };
         let aabb = s.shape.compute_aabb(at_pose);
         let mut hint = 0;
@@ -665,7 +676,7 @@ impl Checker {
             if hull.shallow(&local, 0.0, &mut hint) {
                 continue;
             }
-            if query::intersection_test(&Pose::IDENTITY, &triangle, at_pose, s.shape.as_ref()).ok()?.intersecting {
+            if query::intersection_test(&Pose::IDENTITY, &triangle, at_pose, s.shape()).ok()?.intersecting {
                 return Some(true);
             }
         }
@@ -697,11 +708,8 @@ impl Checker {
         skip: bool,
     ) -> Option<(f64, Point3<f64>)> {
         let mesh = &*self.object.mesh;
-        let Some(support) = s.shape.as_support_map() else {
-            let c = query::contact(&Pose::IDENTITY, mesh, at_pose, s.shape.as_ref(), 0.0).ok()??;
-            return (-c.dist > floor).then(|| (-c.dist, back(c.point1)));
-        };
-        let hull = s.shape.as_shape::<climb::ClimbingHull>();
+        let support = s.support();
+        let hull = s.shape().as_shape::<climb::ClimbingHull>();
         let aabb = s.shape.compute_aabb(at_pose);
         let centre = point(&(world * s.center));
         let mut hint = 0;
@@ -817,7 +825,7 @@ impl Checker {
                 // How far the shape is from the surface: a report's exact distance; for a
                 // check only whether it meets the surface at all ([`Self::touches`]).
                 let clearance = if exact {
-                    query::distance(&Pose::IDENTITY, mesh, &at_pose, s.shape.as_ref()).ok()?.distance
+                    query::distance(&Pose::IDENTITY, mesh, &at_pose, s.shape()).ok()?.distance
                 } else if self.touches(s, &at_pose)? {
                     0.0
                 } else {
@@ -1036,7 +1044,7 @@ impl Checker {
     /// along −z).
     fn below_table(&self, s: &LinkShape, world: &Isometry3<f64>) -> Option<f64> {
         let table = self.config.table?;
-        let lowest = s.shape.as_support_map()?.support_point(&pose(world), -Vector::Z).z;
+        let lowest = s.support().support_point(&pose(world), -Vector::Z).z;
         let below = table - lowest;
         (below > self.config.penetration_tolerance).then_some(below)
     }
